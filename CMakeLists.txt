@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.18)
+project(zoo VERSION 0.1.0 DESCRIPTION "Interaction-aware vehicle trajectory prediction" LANGUAGES CXX)
+
+option(ZOO_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ZOO_BUILD_BENCH "Build the Google Benchmark binaries" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(ZOO_CCACHE ccache)
+if(ZOO_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${ZOO_CCACHE})
+endif()
+
+include(GNUInstallDirs)
+# The build tree mirrors the install tree (bin/, lib/, lib/zoo/plugins/), so
+# the plugin folder is found next to libzoo_core in both.
+set(ZOO_PLUGIN_SUBDIR "${CMAKE_INSTALL_LIBDIR}/zoo/plugins")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(ZOO_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${ZOO_PLUGIN_SUBDIR})
+
+find_package(Torch REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+add_compile_definitions(BOOST_DLL_USE_STD_FS)
+add_compile_options(-Wall -Wextra)
+
+set(ZOO_IN_TREE ON)
+include(cmake/ZooPlugin.cmake)
+
+add_subdirectory(core)
+add_subdirectory(datasets)
+add_subdirectory(eval)
+add_subdirectory(plugins)
+
+if(ZOO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# find_package(zoo) for out-of-tree plugins.
+include(CMakePackageConfigHelpers)
+set(ZOO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/zoo)
+install(EXPORT zooTargets NAMESPACE zoo:: DESTINATION ${ZOO_CMAKE_DIR})
+configure_package_config_file(cmake/zooConfig.cmake.in ${PROJECT_BINARY_DIR}/zooConfig.cmake
+  INSTALL_DESTINATION ${ZOO_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/zooConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/zooConfig.cmake ${PROJECT_BINARY_DIR}/zooConfigVersion.cmake
+  cmake/ZooPlugin.cmake DESTINATION ${ZOO_CMAKE_DIR})
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/zoo/configs)

@@ -1,0 +1,38 @@
+# zoo_add_plugin(NAME SOURCES src... [LIBRARIES libs...] [INCLUDE_DIRS dirs...])
+#
+# Builds a zoo plugin: a MODULE library named libzoo_<NAME>.so that links
+# only zoo::core (and what LIBRARIES adds), with every symbol resolved at link
+# time (-Wl,--no-undefined) and everything but the plugin entry hidden.
+# In zoo's own tree it lands in <build>/lib/zoo/plugins and is installed with
+# zoo; out of tree it lands in the project's build folder, which is what
+# ZOO_PLUGIN_PATH or --plugin-dir then names.
+function(zoo_add_plugin name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;INCLUDE_DIRS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    message(FATAL_ERROR "zoo_add_plugin(${name}): SOURCES is empty")
+  endif()
+  add_library(${name} MODULE ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE zoo::core ${ARG_LIBRARIES})
+  if(ARG_INCLUDE_DIRS)
+    target_include_directories(${name} PRIVATE ${ARG_INCLUDE_DIRS})
+  endif()
+  target_compile_definitions(${name} PRIVATE BOOST_DLL_USE_STD_FS)
+  # -fno-gnu-unique: inline statics would otherwise be STB_GNU_UNIQUE, which
+  # makes dlclose a no-op and hides lifetime bugs.
+  target_compile_options(${name} PRIVATE -fno-gnu-unique)
+  target_link_options(${name} PRIVATE -Wl,--no-undefined)
+  set_target_properties(${name} PROPERTIES
+    PREFIX "lib"
+    OUTPUT_NAME "zoo_${name}"
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  if(ZOO_IN_TREE)
+    set_target_properties(${name} PROPERTIES
+      LIBRARY_OUTPUT_DIRECTORY ${ZOO_PLUGIN_OUTPUT_DIR}
+      BUILD_RPATH "$ORIGIN/../.."
+      INSTALL_RPATH "$ORIGIN/../..")
+    install(TARGETS ${name} LIBRARY DESTINATION ${ZOO_PLUGIN_SUBDIR})
+  else()
+    set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  endif()
+endfunction()

@@ -1,0 +1,33 @@
+configure_file(include/zoo/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/zoo/version.h @ONLY)
+
+add_library(zoo_core SHARED
+  src/batch.cpp
+  src/components.cpp
+  src/config.cpp
+  src/error.cpp
+  src/json.cpp
+  src/plugin_loader.cpp
+  src/runtime.cpp
+  src/text.cpp)
+add_library(zoo::core ALIAS zoo_core)
+target_include_directories(zoo_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(zoo_core PUBLIC BOOST_DLL_USE_STD_FS)
+# Boost.DLL is header-only; its headers come with the SDK's plugin.h.
+target_link_libraries(zoo_core
+  PUBLIC ${TORCH_LIBRARIES} fmt::fmt ${CMAKE_DL_LIBS}
+  PRIVATE tomlplusplus::tomlplusplus)
+target_link_options(zoo_core PRIVATE -Wl,--no-undefined)
+set_target_properties(zoo_core PROPERTIES
+  OUTPUT_NAME zoo_core
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  EXPORT_NAME core)
+
+install(TARGETS zoo_core EXPORT zooTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/zoo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/zoo/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/zoo)

@@ -1,0 +1,33 @@
+#pragma once
+// Batch: B windows stacked densely (DESIGN §2). Every tensor is float32
+// unless noted; positions in metres, in the target-centred frame (x along
+// travel, y to the left, origin at the target's position at t).
+#include <ATen/core/Tensor.h>
+
+#include "zoo/slots.h"
+
+namespace zoo {
+
+struct Batch {
+  at::Tensor history;        // [B, N, T, 4]  x, y, vx, vy
+  at::Tensor history_mask;   // [B, N, T] bool, frame observed
+  at::Tensor future;         // [B, N, F, 2]  x, y ground truth
+  at::Tensor future_mask;    // [B, N, F] bool
+  at::Tensor agent_mask;     // [B, N] bool, slot holds a vehicle
+  at::Tensor lane_feasible;  // [B, N, 3] bool, L / K / R possible at t
+  at::Tensor maneuver;       // [B, N] int64, 0 = L, 1 = K, 2 = R
+  double dt = 0.1;           // seconds between frames
+
+  int64_t batch_size() const { return history.size(0); }
+  int64_t history_frames() const { return history.size(2); }
+  int64_t future_frames() const { return future.size(2); }
+
+  // Throws zoo::Error naming the first tensor whose presence, dtype or shape
+  // breaks the contract, with the expected and the actual shape.
+  void validate() const;
+
+  // The same batch with every tensor moved to `device`.
+  Batch to(const at::Device& device) const;
+};
+
+}  // namespace zoo

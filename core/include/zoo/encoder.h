@@ -1,0 +1,15 @@
+#pragma once
+#include "zoo/batch.h"
+#include "zoo/component.h"
+#include "zoo/graph.h"
+
+namespace zoo {
+
+// A torch module from a batch (and a graph, may be null) to node embeddings.
+class Encoder : public Component {
+ public:
+  ~Encoder() override;
+  virtual at::Tensor encode(const Batch& batch, const Graph* graph) = 0;
+};
+
+}  // namespace zoo

@@ -1,0 +1,16 @@
+#pragma once
+// zoo::Error: the one exception type of the framework. Its message is a
+// single line that names the file, key or tensor at fault and what was
+// expected; the `zoo` command prints it as is and exits 1.
+#include <stdexcept>
+#include <string>
+
+namespace zoo {
+
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& message);
+  ~Error() override;
+};
+
+}  // namespace zoo

@@ -1,0 +1,28 @@
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "zoo/batch.h"
+#include "zoo/component.h"
+#include "zoo/prediction.h"
+
+namespace zoo {
+
+struct PredictOptions {
+  int64_t samples = 0;  // K for generators; 0 = the model's configured default
+};
+
+// A predictor: wires its builders, encoders and generators from its config
+// table. A model may hold another model as a stage (RHINO holds GIRAFFE).
+class Model : public Component {
+ public:
+  ~Model() override;
+  virtual std::string name() const = 0;
+  virtual Prediction predict(const Batch& batch, const PredictOptions& options) = 0;
+  // Loss terms for one training step; "total" is what the trainer optimises.
+  // Models without parameters keep the default, which throws.
+  virtual LossTerms loss(const Batch& batch);
+  virtual bool trainable() const { return false; }
+};
+
+}  // namespace zoo

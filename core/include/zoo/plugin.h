@@ -1,0 +1,46 @@
+#pragma once
+// What a plugin exports: one Boost.DLL alias, `zoo_plugin`, to a function
+// returning its manifest. A plugin's source says
+//
+//   static void register_components(zoo::Registries& r) { r.models.add(...); }
+//   ZOO_PLUGIN("baselines", "0.1.0", "classic highway baselines", register_components)
+//
+// The manifest records the ABI and LibTorch versions the plugin was built
+// against; the loader checks both before it calls register_components.
+#include <boost/dll/alias.hpp>
+#include <torch/version.h>
+
+#include "zoo/registry.h"
+#include "zoo/version.h"
+
+namespace zoo {
+
+// Plain data with a fixed layout: abi_version comes first so that a loader
+// of any version can read it before trusting the rest.
+struct PluginManifest {
+  int abi_version;
+  const char* name;
+  const char* version;
+  const char* torch_version;
+  const char* description;
+  void (*register_components)(Registries& registries);
+};
+
+using PluginEntry = const PluginManifest*();
+
+inline constexpr const char* kPluginEntryName = "zoo_plugin";
+
+}  // namespace zoo
+
+// Internal form with explicit versions (the tests build mismatched plugins).
+#define ZOO_DETAIL_PLUGIN(NAME, VERSION, DESCRIPTION, REGISTER, ABI, TORCH)                    \
+  namespace {                                                                                  \
+  const ::zoo::PluginManifest* zoo_plugin_manifest() {                                         \
+    static const ::zoo::PluginManifest manifest{ABI, NAME, VERSION, TORCH, DESCRIPTION, REGISTER}; \
+    return &manifest;                                                                          \
+  }                                                                                            \
+  }                                                                                            \
+  BOOST_DLL_ALIAS(zoo_plugin_manifest, zoo_plugin)
+
+#define ZOO_PLUGIN(NAME, VERSION, DESCRIPTION, REGISTER) \
+  ZOO_DETAIL_PLUGIN(NAME, VERSION, DESCRIPTION, REGISTER, ZOO_PLUGIN_ABI_VERSION, TORCH_VERSION)

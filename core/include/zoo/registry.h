@@ -1,0 +1,117 @@
+#pragma once
+// Registry: one per component kind, name -> factory taking the component's
+// config table. Registries groups them; it is owned by whoever runs zoo (no
+// global state), filled by the plugin loader, and handed to factories so a
+// model can build its parts (or another model as a stage) by name.
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "zoo/config.h"
+#include "zoo/encoder.h"
+#include "zoo/error.h"
+#include "zoo/generator.h"
+#include "zoo/graph_builder.h"
+#include "zoo/metric.h"
+#include "zoo/model.h"
+
+namespace zoo {
+
+struct Registries;
+
+namespace detail {
+// Wraps `object` in a shared_ptr whose control block and deleter live in
+// libzoo_core and which holds `library` until the object is destroyed.
+std::shared_ptr<Component> adopt(std::unique_ptr<Component> object,
+                                 std::shared_ptr<void> library);
+[[noreturn]] void throw_unknown(const std::string& kind, const std::string& name,
+                                const std::vector<std::string>& known);
+[[noreturn]] void throw_duplicate(const std::string& kind, const std::string& name,
+                                  const std::string& new_origin, const std::string& old_origin);
+}  // namespace detail
+
+template <class T>
+class Registry {
+ public:
+  using Factory = std::function<std::unique_ptr<T>(const Config& config, Registries& registries)>;
+
+  struct Entry {
+    std::shared_ptr<void> library;  // keeps the plugin loaded; declared first, released last
+    Factory factory;
+    std::string description;
+    std::string origin;  // "plugin 'name' (file)", or "built-in"
+  };
+
+  explicit Registry(std::string kind) : kind_(std::move(kind)) {}
+
+  const std::string& kind() const { return kind_; }
+
+  void add(const std::string& name, Factory factory, std::string description = {}) {
+    add_entry(name, Entry{nullptr, std::move(factory), std::move(description), "built-in"});
+  }
+
+  void add_entry(const std::string& name, Entry entry) {
+    auto it = entries_.find(name);
+    if (it != entries_.end()) detail::throw_duplicate(kind_, name, entry.origin, it->second.origin);
+    entries_.emplace(name, std::move(entry));
+  }
+
+  bool has(const std::string& name) const { return entries_.count(name) > 0; }
+
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& kv : entries_) out.push_back(kv.first);
+    return out;
+  }
+
+  const Entry& entry(const std::string& name) const {
+    auto it = entries_.find(name);
+    if (it == entries_.end()) detail::throw_unknown(kind_, name, names());
+    return it->second;
+  }
+
+  std::shared_ptr<T> create(const std::string& name, const Config& config,
+                            Registries& registries) const {
+    const Entry& e = entry(name);
+    std::unique_ptr<T> object = e.factory(config, registries);
+    if (!object) throw Error(kind_ + " '" + name + "': its factory returned nothing");
+    std::shared_ptr<Component> held = detail::adopt(std::move(object), e.library);
+    return std::shared_ptr<T>(held, static_cast<T*>(held.get()));
+  }
+
+  std::map<std::string, Entry>& entries() { return entries_; }
+  const std::map<std::string, Entry>& entries() const { return entries_; }
+
+ private:
+  std::string kind_;
+  std::map<std::string, Entry> entries_;
+};
+
+struct Registries {
+  Registry<GraphBuilder> graph_builders{"graph builder"};
+  Registry<Encoder> encoders{"encoder"};
+  Registry<Generator> generators{"generator"};
+  Registry<Metric> metrics{"metric"};
+  Registry<Model> models{"model"};
+
+  // Calls f(registry) for each kind, in the order above.
+  template <class F>
+  void for_each(F&& f) {
+    f(graph_builders), f(encoders), f(generators), f(metrics), f(models);
+  }
+  template <class F>
+  void for_each(F&& f) const {
+    f(graph_builders), f(encoders), f(generators), f(metrics), f(models);
+  }
+
+  // Moves every entry of `other` in, all or nothing: a name already present
+  // throws before anything is added.
+  void merge(Registries&& other);
+
+  // Builds the model named by config.table("model").get_string("name").
+  std::shared_ptr<Model> create_model(const Config& root);
+};
+
+}  // namespace zoo

@@ -1,0 +1,107 @@
+#include "zoo/batch.h"
+
+#include <ATen/ATen.h>
+#include <fmt/format.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "zoo/error.h"
+#include "zoo/prediction.h"
+#include "zoo/text.h"
+
+namespace zoo {
+namespace {
+
+struct Dim {
+  const char* name;
+  int64_t size;  // -1: any size (still printed)
+};
+
+std::string shape_string(const at::Tensor& t) {
+  std::vector<std::string> parts;
+  for (int64_t s : t.sizes()) parts.push_back(std::to_string(s));
+  return "[" + join(parts, ", ") + "]";
+}
+
+std::string expected_string(const std::vector<Dim>& dims) {
+  std::vector<std::string> parts;
+  for (const Dim& d : dims) {
+    parts.push_back(d.size < 0 ? std::string(d.name) : fmt::format("{}={}", d.name, d.size));
+  }
+  return "[" + join(parts, ", ") + "]";
+}
+
+// Checks presence, dtype and shape of one tensor of the contract.
+void check(const char* what, const at::Tensor& t, at::ScalarType dtype,
+           const std::vector<Dim>& dims) {
+  if (!t.defined()) throw Error(fmt::format("{}: missing (undefined tensor)", what));
+  if (t.scalar_type() != dtype) {
+    throw Error(fmt::format("{}: expected dtype {}, got {}", what, c10::toString(dtype),
+                            c10::toString(t.scalar_type())));
+  }
+  bool ok = t.dim() == static_cast<int64_t>(dims.size());
+  for (std::size_t i = 0; ok && i < dims.size(); ++i) {
+    ok = dims[i].size < 0 || t.size(i) == dims[i].size;
+  }
+  if (!ok) {
+    throw Error(fmt::format("{}: expected shape {}, got {}", what, expected_string(dims),
+                            shape_string(t)));
+  }
+}
+
+void check_finite(const char* what, const at::Tensor& t) {
+  if (t.numel() > 0 && !at::isfinite(t).all().item<bool>()) {
+    throw Error(fmt::format("{}: contains NaN or inf", what));
+  }
+}
+
+}  // namespace
+
+void Batch::validate() const {
+  check("batch.history", history, at::kFloat, {{"B", -1}, {"N", kNumSlots}, {"T", -1}, {"4", 4}});
+  const int64_t B = history.size(0), N = kNumSlots, T = history.size(2);
+  if (T < 1) throw Error("batch.history: expected at least one history frame, got T=0");
+  check("batch.history_mask", history_mask, at::kBool, {{"B", B}, {"N", N}, {"T", T}});
+  if (!future.defined()) throw Error("batch.future: missing (undefined tensor)");
+  const int64_t F = future.dim() == 4 ? future.size(2) : -1;
+  check("batch.future", future, at::kFloat, {{"B", B}, {"N", N}, {"F", F}, {"2", 2}});
+  check("batch.future_mask", future_mask, at::kBool, {{"B", B}, {"N", N}, {"F", F}});
+  check("batch.agent_mask", agent_mask, at::kBool, {{"B", B}, {"N", N}});
+  check("batch.lane_feasible", lane_feasible, at::kBool, {{"B", B}, {"N", N}, {"3", 3}});
+  check("batch.maneuver", maneuver, at::kLong, {{"B", B}, {"N", N}});
+  if (!(dt > 0)) throw Error(fmt::format("batch.dt: expected a positive frame interval, got {}", dt));
+  check_finite("batch.history", history);
+}
+
+Batch Batch::to(const at::Device& device) const {
+  Batch out = *this;
+  for (at::Tensor* t : {&out.history, &out.history_mask, &out.future, &out.future_mask,
+                        &out.agent_mask, &out.lane_feasible, &out.maneuver}) {
+    if (t->defined()) *t = t->to(device);
+  }
+  return out;
+}
+
+void Prediction::validate(const Batch& batch) const {
+  const int64_t B = batch.batch_size(), N = kNumSlots, F = batch.future_frames();
+  check("prediction.point", point, at::kFloat, {{"B", B}, {"N", N}, {"F", F}, {"2", 2}});
+  check_finite("prediction.point", point);
+  if (modes.defined() || mode_prob.defined()) {
+    const int64_t M = modes.defined() && modes.dim() == 5 ? modes.size(2) : -1;
+    check("prediction.modes", modes, at::kFloat, {{"B", B}, {"N", N}, {"M", M}, {"F", F}, {"2", 2}});
+    check("prediction.mode_prob", mode_prob, at::kFloat, {{"B", B}, {"N", N}, {"M", M}});
+    check_finite("prediction.modes", modes);
+  }
+  if (samples.defined()) {
+    check("prediction.samples", samples, at::kFloat, {{"B", B}, {"N", N}, {"K", -1}, {"F", F}, {"2", 2}});
+    check_finite("prediction.samples", samples);
+  }
+  if (gaussian.defined()) {
+    const int64_t M = modes.defined() ? modes.size(2) : -1;
+    check("prediction.gaussian", gaussian, at::kFloat, {{"B", B}, {"N", N}, {"M", M}, {"F", F}, {"5", 5}});
+  }
+}
+
+}  // namespace zoo

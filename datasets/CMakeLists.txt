@@ -1,0 +1,1 @@
+# Readers, window builder and simulator land here (see README.md).

@@ -1,0 +1,3 @@
+# Each plugin folder is self-contained: its own CMakeLists.txt calling
+# zoo_add_plugin(), its README and its default configs.
+add_subdirectory(baselines)

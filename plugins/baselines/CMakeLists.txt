@@ -1,0 +1,4 @@
+zoo_add_plugin(baselines
+  SOURCES
+    src/constant_velocity.cpp
+    src/plugin.cpp)

@@ -1,0 +1,22 @@
+#pragma once
+// ConstantVelocityModel ("cv"): every agent keeps its recent velocity.
+#include <zoo/config.h>
+#include <zoo/model.h>
+
+namespace zoo::baselines {
+
+class ConstantVelocityModel : public Model {
+ public:
+  // Keys: frames (int >= 1, default 1): how many of the agent's last
+  // observed history frames the velocity is averaged over.
+  explicit ConstantVelocityModel(const Config& config);
+  ~ConstantVelocityModel() override;
+
+  std::string name() const override { return "cv"; }
+  Prediction predict(const Batch& batch, const PredictOptions& options) override;
+
+ private:
+  int64_t frames_;
+};
+
+}  // namespace zoo::baselines

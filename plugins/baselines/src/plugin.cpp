@@ -1,0 +1,20 @@
+// The baselines plugin: classic highway predictors to compare against.
+#include <zoo/plugin.h>
+
+#include "constant_velocity.h"
+
+namespace {
+
+void register_components(zoo::Registries& registries) {
+  registries.models.add(
+      "cv",
+      [](const zoo::Config& config, zoo::Registries&) {
+        return std::make_unique<zoo::baselines::ConstantVelocityModel>(config);
+      },
+      "constant velocity: each agent's recent mean velocity, extrapolated");
+}
+
+}  // namespace
+
+ZOO_PLUGIN("baselines", "0.1.0", "classic highway baselines (constant velocity, ...)",
+           register_components)

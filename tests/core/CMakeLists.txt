@@ -1,0 +1,34 @@
+# Fixture plugins for the loader tests, each in its own folder.
+function(zoo_test_plugin name source)
+  zoo_add_plugin(${name} SOURCES ${source})
+  set_target_properties(${name} PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures/${name})
+  # Test fixtures are not installed.
+  set_property(TARGET ${name} PROPERTY EXCLUDE_FROM_ALL OFF)
+endfunction()
+
+add_library(fixture_no_entry MODULE fixtures/no_entry.cpp)
+set_target_properties(fixture_no_entry PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures/no_entry)
+
+set(ZOO_IN_TREE_SAVED ${ZOO_IN_TREE})
+set(ZOO_IN_TREE OFF)  # fixtures: no install rule, output set below
+zoo_test_plugin(fixture_good fixtures/good_plugin.cpp)
+zoo_test_plugin(fixture_twin fixtures/twin_plugin.cpp)
+zoo_test_plugin(fixture_wrong_abi fixtures/wrong_abi_plugin.cpp)
+zoo_test_plugin(fixture_wrong_torch fixtures/wrong_torch_plugin.cpp)
+set(ZOO_IN_TREE ${ZOO_IN_TREE_SAVED})
+
+add_executable(zoo_core_tests
+  batch_test.cpp
+  config_test.cpp
+  loader_test.cpp
+  registry_test.cpp
+  text_test.cpp)
+target_link_libraries(zoo_core_tests PRIVATE zoo::core GTest::gtest_main ${CMAKE_DL_LIBS})
+target_compile_definitions(zoo_core_tests PRIVATE
+  ZOO_TEST_FIXTURES="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+set_target_properties(zoo_core_tests PROPERTIES BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+add_dependencies(zoo_core_tests fixture_no_entry fixture_good fixture_twin fixture_wrong_abi
+  fixture_wrong_torch)
+gtest_discover_tests(zoo_core_tests TEST_PREFIX "core." DISCOVERY_TIMEOUT 60)
