@@ -28,7 +28,8 @@ std::string shape_string(const at::Tensor& t) {
 std::string expected_string(const std::vector<Dim>& dims) {
   std::vector<std::string> parts;
   for (const Dim& d : dims) {
-    parts.push_back(d.size < 0 ? std::string(d.name) : fmt::format("{}={}", d.name, d.size));
+    bool literal = d.size < 0 || std::to_string(d.size) == d.name;  // "B" or "4", else "N=9"
+    parts.push_back(literal ? std::string(d.name) : fmt::format("{}={}", d.name, d.size));
   }
   return "[" + join(parts, ", ") + "]";
 }

@@ -49,7 +49,7 @@ std::string child_key(const std::string& prefix, std::string_view key) {
 }
 
 bool is_within(const std::string& key, const std::string& ancestor) {
-  return key == ancestor ||
+  return ancestor.empty() || key == ancestor ||
          (key.size() > ancestor.size() && key.compare(0, ancestor.size(), ancestor) == 0 &&
           key[ancestor.size()] == '.');
 }

@@ -46,6 +46,9 @@ void apply_runtime(const CommonOptions& c) {
   if (c.device != "cpu" && c.device != "cuda") {
     throw UsageError(fmt::format("--device: expected cpu or cuda, got '{}'", c.device));
   }
+  if (c.threads < 0) {
+    throw UsageError(fmt::format("--threads: expected 0 (all cores) or more, got {}", c.threads));
+  }
   if (c.device == "cuda" && !at::hasCUDA()) {
     throw Error("--device cuda: this LibTorch was built without CUDA support (or no GPU is visible)");
   }

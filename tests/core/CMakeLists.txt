@@ -25,6 +25,7 @@ add_executable(zoo_core_tests
   loader_test.cpp
   registry_test.cpp
   text_test.cpp)
+target_include_directories(zoo_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_link_libraries(zoo_core_tests PRIVATE zoo::core GTest::gtest_main ${CMAKE_DL_LIBS})
 target_compile_definitions(zoo_core_tests PRIVATE
   ZOO_TEST_FIXTURES="${CMAKE_CURRENT_BINARY_DIR}/fixtures")

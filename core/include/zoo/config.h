@@ -36,7 +36,7 @@ class Config {
   Config table(const std::string& key) const;
   bool has(const std::string& key) const;
   bool empty() const;
-  // Direct keys of this table, in file order.
+  // Direct keys of this table, sorted.
   std::vector<std::string> keys() const;
   // Dotted path of this view from the root ("" for the root).
   const std::string& prefix() const { return prefix_; }

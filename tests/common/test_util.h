@@ -1,0 +1,41 @@
+#pragma once
+// Helpers shared by the core tests.
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include <zoo/error.h>
+
+namespace zoo::test {
+
+// The message of the zoo::Error that f throws, or "(no error)".
+inline std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const zoo::Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// A fresh folder under the test temp dir, removed with the object.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "zoo-test-XXXXXX").string();
+    path = ::mkdtemp(tmpl.data());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    std::filesystem::path p = path / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p;
+  }
+};
+
+}  // namespace zoo::test

@@ -1,0 +1,106 @@
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <zoo/batch.h>
+#include <zoo/error.h>
+#include <zoo/prediction.h>
+
+#include "test_util.h"
+
+using zoo::test::error_of;
+
+namespace {
+
+zoo::Batch valid_batch(int64_t B = 2, int64_t T = 30, int64_t F = 50) {
+  const int64_t N = zoo::kNumSlots;
+  zoo::Batch b;
+  b.history = torch::zeros({B, N, T, 4});
+  b.history_mask = torch::ones({B, N, T}, torch::kBool);
+  b.future = torch::zeros({B, N, F, 2});
+  b.future_mask = torch::ones({B, N, F}, torch::kBool);
+  b.agent_mask = torch::ones({B, N}, torch::kBool);
+  b.lane_feasible = torch::ones({B, N, 3}, torch::kBool);
+  b.maneuver = torch::ones({B, N}, torch::kLong);
+  return b;
+}
+
+
+}  // namespace
+
+TEST(Batch, ValidBatchPasses) {
+  zoo::Batch b = valid_batch();
+  EXPECT_NO_THROW(b.validate());
+  EXPECT_EQ(b.batch_size(), 2);
+  EXPECT_EQ(b.history_frames(), 30);
+  EXPECT_EQ(b.future_frames(), 50);
+}
+
+TEST(Batch, NamesTheTensorAndTheExpectedAndActualShape) {
+  zoo::Batch b = valid_batch();
+  b.history_mask = torch::ones({2, 9, 29}, torch::kBool);
+  EXPECT_EQ(error_of([&] { b.validate(); }),
+            "batch.history_mask: expected shape [B=2, N=9, T=30], got [2, 9, 29]");
+
+  b = valid_batch();
+  b.history = torch::zeros({2, 8, 30, 4});
+  EXPECT_EQ(error_of([&] { b.validate(); }),
+            "batch.history: expected shape [B, N=9, T, 4], got [2, 8, 30, 4]");
+
+  b = valid_batch();
+  b.future_mask = torch::ones({2, 9, 40}, torch::kBool);
+  EXPECT_EQ(error_of([&] { b.validate(); }),
+            "batch.future_mask: expected shape [B=2, N=9, F=50], got [2, 9, 40]");
+
+  b = valid_batch();
+  b.lane_feasible = torch::ones({2, 9}, torch::kBool);
+  EXPECT_EQ(error_of([&] { b.validate(); }),
+            "batch.lane_feasible: expected shape [B=2, N=9, 3], got [2, 9]");
+}
+
+TEST(Batch, RejectsWrongDtypeMissingTensorAndNonFiniteHistory) {
+  zoo::Batch b = valid_batch();
+  b.maneuver = torch::ones({2, 9});
+  EXPECT_EQ(error_of([&] { b.validate(); }), "batch.maneuver: expected dtype Long, got Float");
+
+  b = valid_batch();
+  b.agent_mask = at::Tensor();
+  EXPECT_EQ(error_of([&] { b.validate(); }), "batch.agent_mask: missing (undefined tensor)");
+
+  b = valid_batch();
+  b.history[1][3][4][0] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(error_of([&] { b.validate(); }), "batch.history: contains NaN or inf");
+
+  b = valid_batch();
+  b.dt = 0;
+  EXPECT_EQ(error_of([&] { b.validate(); }), "batch.dt: expected a positive frame interval, got 0");
+}
+
+TEST(Prediction, ChecksEachFieldAgainstTheBatch) {
+  zoo::Batch b = valid_batch();
+  zoo::Prediction p;
+  EXPECT_EQ(error_of([&] { p.validate(b); }), "prediction.point: missing (undefined tensor)");
+  p.point = torch::zeros({2, 9, 50, 2});
+  EXPECT_NO_THROW(p.validate(b));
+
+  p.modes = torch::zeros({2, 9, 3, 50, 2});
+  EXPECT_EQ(error_of([&] { p.validate(b); }), "prediction.mode_prob: missing (undefined tensor)");
+  p.mode_prob = torch::zeros({2, 9, 2});
+  EXPECT_EQ(error_of([&] { p.validate(b); }),
+            "prediction.mode_prob: expected shape [B=2, N=9, M=3], got [2, 9, 2]");
+  p.mode_prob = torch::zeros({2, 9, 3});
+  EXPECT_NO_THROW(p.validate(b));
+
+  p.samples = torch::zeros({2, 9, 20, 49, 2});
+  EXPECT_EQ(error_of([&] { p.validate(b); }),
+            "prediction.samples: expected shape [B=2, N=9, K, F=50, 2], got [2, 9, 20, 49, 2]");
+  p.samples = at::Tensor();
+
+  p.point[0][0][0][0] = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(error_of([&] { p.validate(b); }), "prediction.point: contains NaN or inf");
+}
+
+TEST(Batch, MovesEveryTensorToADevice) {
+  zoo::Batch b = valid_batch().to(torch::kCPU);
+  EXPECT_NO_THROW(b.validate());
+  EXPECT_TRUE(b.maneuver.device().is_cpu());
+}

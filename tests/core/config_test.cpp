@@ -1,0 +1,190 @@
+#include <gtest/gtest.h>
+
+#include <zoo/config.h>
+
+#include "test_util.h"
+
+using zoo::Config;
+using zoo::test::error_of;
+using zoo::test::TempDir;
+
+TEST(Config, TypedGettersReadValuesAndDefaults) {
+  Config c = Config::parse(R"(
+[model]
+name = "rhino"
+dim = 128
+lr = 1e-3
+decay = 1
+multimodal = true
+scales = [2, 3, 5]
+weights = [0.5, 1]
+parts = ["a", "b"]
+)",
+                           "m.toml");
+  Config m = c.table("model");
+  EXPECT_EQ(m.get_string("name"), "rhino");
+  EXPECT_EQ(m.get_int("dim"), 128);
+  EXPECT_DOUBLE_EQ(m.get_double("lr"), 1e-3);
+  EXPECT_DOUBLE_EQ(m.get_double("decay"), 1.0);  // an integer reads as a number
+  EXPECT_TRUE(m.get_bool("multimodal"));
+  EXPECT_EQ(m.get_int_list("scales"), (std::vector<int64_t>{2, 3, 5}));
+  EXPECT_EQ(m.get_double_list("weights"), (std::vector<double>{0.5, 1.0}));
+  EXPECT_EQ(m.get_string_list("parts"), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(m.get_int("samples", 20), 20);
+  EXPECT_EQ(m.get_string("missing", "x"), "x");
+  EXPECT_EQ(m.prefix(), "model");
+  EXPECT_EQ(m.keys().size(), 8u);
+  EXPECT_TRUE(c.unused_keys().empty());
+}
+
+TEST(Config, WrongTypesNameTheFileTheDottedKeyAndWhatWasExpected) {
+  Config c = Config::parse(
+      "[model.encoder]\nscales = \"2,3\"\ndim = 1.5\nmix = [1, 2.5]\nflag = 1\n",
+      "configs/models/x.toml");
+  Config e = c.table("model.encoder");
+  EXPECT_EQ(error_of([&] { e.get_int_list("scales"); }),
+            "configs/models/x.toml: model.encoder.scales: expected an array of integers, got a "
+            "string");
+  EXPECT_EQ(error_of([&] { e.get_int("dim"); }),
+            "configs/models/x.toml: model.encoder.dim: expected an integer, got a float");
+  EXPECT_EQ(error_of([&] { e.get_int_list("mix"); }),
+            "configs/models/x.toml: model.encoder.mix: expected an array of integers, got a float "
+            "at index 1");
+  EXPECT_EQ(error_of([&] { e.get_bool("flag"); }),
+            "configs/models/x.toml: model.encoder.flag: expected a boolean, got an integer");
+  EXPECT_EQ(error_of([&] { e.get_string("name"); }),
+            "configs/models/x.toml: model.encoder.name: missing, expected a string");
+  EXPECT_EQ(error_of([&] { c.table("model.encoder.dim"); }),
+            "configs/models/x.toml: model.encoder.dim: expected a table, got a float");
+  EXPECT_EQ(error_of([&] { e.fail("dim", "expected a positive integer, got -1"); }),
+            "configs/models/x.toml: model.encoder.dim: expected a positive integer, got -1");
+}
+
+TEST(Config, UnknownKeysAreErrorsWithTheClosestKnownKey) {
+  Config c = Config::parse("[model]\nname = 'cv'\nframse = 3\n", "cv.toml");
+  Config m = c.table("model");
+  m.get_string("name");
+  m.get_int("frames", 1);
+  EXPECT_EQ(c.unused_keys(), std::vector<std::string>{"model.framse"});
+  EXPECT_EQ(error_of([&] { c.check_unused(); }),
+            "cv.toml: model.framse: unknown key (did you mean 'model.frames'?)");
+
+  Config far = Config::parse("[model]\nname = 'cv'\ncompletely_different = 1\n", "cv.toml");
+  far.table("model").get_string("name");
+  EXPECT_EQ(error_of([&] { far.check_unused(); }),
+            "cv.toml: model.completely_different: unknown key");
+
+  Config marked = Config::parse("[model.extra]\na = 1\n", "cv.toml");
+  marked.mark_used("model.extra");
+  EXPECT_NO_THROW(marked.check_unused());
+}
+
+TEST(Config, ParseErrorsNameFileLineAndColumn) {
+  std::string e = error_of([] { Config::parse("[model]\nname = \n", "bad.toml"); });
+  EXPECT_EQ(e.rfind("bad.toml:2:", 0), 0u) << e;
+  TempDir dir;
+  EXPECT_EQ(error_of([&] { Config::load(dir.path / "none.toml"); }),
+            (dir.path / "none.toml").string() + ": cannot open config file");
+}
+
+TEST(Config, ExtendsMergesTheBaseAndResolvesPathsAgainstTheirFile) {
+  TempDir dir;
+  dir.write("base/base.toml",
+            "[model]\nname = 'rhino'\ndim = 64\ncheckpoint = 'weights/g.pt'\n[model.encoder]\n"
+            "scales = [2, 3]\n");
+  auto child = dir.write("child.toml",
+                         "extends = 'base/base.toml'\n[model]\ndim = 128\n[model.encoder]\n"
+                         "heads = 2\n");
+  Config c = Config::load(child);
+  Config m = c.table("model");
+  EXPECT_EQ(m.get_string("name"), "rhino");
+  EXPECT_EQ(m.get_int("dim"), 128);  // the file's own value wins
+  EXPECT_EQ(m.get_int_list("encoder.scales"), (std::vector<int64_t>{2, 3}));
+  EXPECT_EQ(m.get_int("encoder.heads"), 2);
+  EXPECT_EQ(m.get_path("checkpoint"), dir.path / "base" / "weights" / "g.pt");
+  EXPECT_EQ(m.source_of("encoder.scales"), (dir.path / "base/base.toml").string());
+  EXPECT_EQ(m.source_of("encoder.heads"), child.string());
+  EXPECT_FALSE(c.has("extends"));
+}
+
+TEST(Config, ExtendsErrors) {
+  TempDir dir;
+  auto a = dir.write("a.toml", "extends = 'b.toml'\n");
+  dir.write("b.toml", "extends = 'a.toml'\n");
+  std::string cycle = error_of([&] { Config::load(a); });
+  EXPECT_NE(cycle.find("extends: 'a.toml' is already being loaded (a cycle)"), std::string::npos)
+      << cycle;
+  auto missing = dir.write("m.toml", "extends = 'nope.toml'\n");
+  EXPECT_EQ(error_of([&] { Config::load(missing); }),
+            missing.string() + ": extends: cannot open '" + (dir.path / "nope.toml").string() + "'");
+  auto wrong = dir.write("w.toml", "extends = 3\n");
+  EXPECT_EQ(error_of([&] { Config::load(wrong); }),
+            wrong.string() + ": extends: expected a file name or an array of file names, got an "
+                             "integer");
+}
+
+TEST(Config, SetOverridesWithTomlValues) {
+  Config c = Config::parse("[model]\nname = 'rhino'\n[model.encoder]\nscales = [2, 3, 5]\n", "r.toml");
+  c.set_assignment("model.encoder.scales=[2,3]");
+  c.set_assignment("model.encoder.name=graph");  // a bare word is a string
+  c.set_assignment("model.generator.samples=50");  // creates the table
+  c.set_assignment("model.lr=1e-4");
+  Config m = c.table("model");
+  EXPECT_EQ(m.get_int_list("encoder.scales"), (std::vector<int64_t>{2, 3}));
+  EXPECT_EQ(m.get_string("encoder.name"), "graph");
+  EXPECT_EQ(m.get_int("generator.samples"), 50);
+  EXPECT_DOUBLE_EQ(m.get_double("lr"), 1e-4);
+  EXPECT_EQ(m.source_of("generator.samples"), "--set");
+  EXPECT_EQ(m.source_of("name"), "r.toml");
+}
+
+TEST(Config, SetErrors) {
+  Config c = Config::parse("[model]\nname = 'rhino'\n", "r.toml");
+  EXPECT_EQ(error_of([&] { c.set_assignment("model.name"); }),
+            "--set 'model.name': expected key=value");
+  std::string e = error_of([&] { c.set_assignment("model.scales=[2,"); });
+  EXPECT_EQ(e.rfind("--set model.scales=[2,: expected a TOML value", 0), 0u) << e;
+  EXPECT_EQ(error_of([&] { c.set_assignment("model.name.x=1"); }),
+            "--set model.name.x=1: 'model.name' is a string, not a table");
+  c.set_assignment("model.nmae=cv");
+  c.table("model").get_string("name");
+  EXPECT_EQ(error_of([&] { c.check_unused(); }),
+            "--set: model.nmae: unknown key (did you mean 'model.name'?)");
+}
+
+TEST(Config, ProfilesMergeOverTheRoot) {
+  Config c = Config::parse(
+      "[model]\nname = 'rhino'\ndim = 128\n[profile.quick.model]\ndim = 16\n[profile.paper]\n",
+      "r.toml");
+  c.apply_profile("quick");
+  EXPECT_EQ(c.table("model").get_int("dim"), 16);
+  c.table("model").get_string("name");
+  EXPECT_NO_THROW(c.check_unused());  // the [profile] tables are not unknown keys
+  EXPECT_EQ(error_of([&] { c.apply_profile("quik"); }),
+            "r.toml: profile 'quik' not found (did you mean 'quick'? known: paper, quick)");
+}
+
+TEST(Config, ResolvedConfigRoundTripsToTheSameValues) {
+  TempDir dir;
+  dir.write("base.toml", "[model]\nname = 'rhino'\nlr = 0.001\ndata = 'd/x.csv'\n");
+  auto file = dir.write("sub/m.toml",
+                        "extends = '../base.toml'\n[model]\nscales = [2, 3, 5]\nbeta = 0.8\n"
+                        "flag = true\n[profile.quick.model]\nbeta = 0.1\n");
+  Config c = Config::load(file);
+  c.set_assignment("model.tau=0.3333333333333333");
+  c.table("model").get_path("data");
+  std::string text = c.to_toml();
+
+  Config back = Config::parse(text, "resolved.toml", "/elsewhere");
+  Config a = c.table("model"), b = back.table("model");
+  EXPECT_EQ(b.get_string("name"), a.get_string("name"));
+  EXPECT_EQ(b.get_double("lr"), a.get_double("lr"));
+  EXPECT_EQ(b.get_double("beta"), a.get_double("beta"));
+  EXPECT_EQ(b.get_double("tau"), a.get_double("tau"));  // bit-identical float
+  EXPECT_EQ(b.get_bool("flag"), a.get_bool("flag"));
+  EXPECT_EQ(b.get_int_list("scales"), a.get_int_list("scales"));
+  EXPECT_EQ(b.get_path("data"), dir.path / "d" / "x.csv");  // written absolute
+  EXPECT_FALSE(back.has("extends"));
+  EXPECT_FALSE(back.has("profile"));
+  EXPECT_EQ(back.to_toml(), text);
+}

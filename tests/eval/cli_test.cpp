@@ -1,0 +1,149 @@
+// The `zoo` command end to end: exit codes, one-line errors, JSON output.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "test_util.h"
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+  int err_lines() const {
+    int n = 0;
+    for (char c : err) n += c == '\n';
+    return n;
+  }
+};
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `zoo ARGS` with stdin closed; `env` is prepended (VAR=value ...).
+Result run_zoo(const std::string& args, const std::string& env = "") {
+  zoo::test::TempDir dir;
+  std::string cmd = env + " " + ZOO_BINARY + " " + args + " > " + (dir.path / "out").string() +
+                    " 2> " + (dir.path / "err").string() + " < /dev/null";
+  int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(dir.path / "out");
+  r.err = slurp(dir.path / "err");
+  return r;
+}
+
+const std::string kSource = ZOO_TEST_SOURCE_DIR;
+
+}  // namespace
+
+TEST(Cli, HelpAndUsageErrors) {
+  Result help = run_zoo("--help");
+  EXPECT_EQ(help.code, 0);
+  for (const char* sub : {"plugins", "config check", "demo"}) {
+    EXPECT_NE(help.out.find(sub), std::string::npos) << sub;
+  }
+  EXPECT_EQ(run_zoo("").code, 2);
+
+  Result unknown = run_zoo("plugns");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("unknown subcommand 'plugns' (did you mean 'plugins'?)"),
+            std::string::npos)
+      << unknown.err;
+
+  Result flag = run_zoo("plugins --frobnicate");
+  EXPECT_EQ(flag.code, 2);
+  EXPECT_NE(flag.err.find("usage: zoo plugins"), std::string::npos) << flag.err;
+
+  Result sub_help = run_zoo("config check --help");
+  EXPECT_EQ(sub_help.code, 0);
+  EXPECT_NE(sub_help.out.find("--set"), std::string::npos);
+
+  EXPECT_EQ(run_zoo("config check").code, 2);  // FILE is required
+  EXPECT_EQ(run_zoo("plugins --threads many").code, 2);
+  EXPECT_EQ(run_zoo("plugins --device tpu").code, 2);
+}
+
+TEST(Cli, PluginsJsonListsTheConstantVelocityModel) {
+  Result r = run_zoo("plugins --json");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.front(), '{');
+  EXPECT_NE(r.out.find(R"("name":"baselines")"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(R"({"kind":"model","name":"cv")"), std::string::npos) << r.out;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(Cli, PluginPathFromTheEnvironment) {
+  Result r = run_zoo("plugins", "ZOO_PLUGIN_PATH=" ZOO_TEST_FIXTURES "/fixture_good");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("fixture-offset"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cv"), std::string::npos) << r.out;
+}
+
+TEST(Cli, LoadingANonPluginLibraryIsOneLine) {
+  Result r = run_zoo("plugins --plugin-dir /usr/lib/x86_64-linux-gnu/libz.so.1");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("libz.so.1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'zoo_plugin'"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+
+  Result missing = run_zoo("plugins --plugin-dir /nonexistent/dir");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_EQ(missing.err, "plugin path /nonexistent/dir: no such file or folder\n");
+}
+
+TEST(Cli, ConfigCheckReportsAMisspeltKeyWithTheSuggestion) {
+  zoo::test::TempDir dir;
+  auto file = dir.write("cv.toml", "[model]\nname = 'cv'\nframse = 3\n");
+  Result r = run_zoo("config check " + file.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, file.string() + ": model.framse: unknown key (did you mean 'model.frames'?)\n");
+
+  auto typo = dir.write("typo.toml", "[model]\nname = 'cvv'\n");
+  Result t = run_zoo("config check " + typo.string());
+  EXPECT_EQ(t.code, 1);
+  EXPECT_EQ(t.err, "unknown model 'cvv' (did you mean 'cv'? known: cv)\n");
+
+  auto no_model = dir.write("empty.toml", "x = 1\n");
+  Result e = run_zoo("config check " + no_model.string());
+  EXPECT_EQ(e.code, 1);
+  EXPECT_EQ(e.err_lines(), 1) << e.err;
+}
+
+TEST(Cli, ConfigCheckPrintsTheResolvedConfig) {
+  Result r = run_zoo("config check " + kSource + "/configs/models/cv.toml --set model.frames=4 --quiet");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("frames = 4"), std::string::npos) << r.out;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+
+  Result bad = run_zoo("config check " + kSource + "/configs/models/cv.toml --set model.frames=[1,");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_EQ(bad.err_lines(), 1) << bad.err;
+
+  Result profile = run_zoo("config check " + kSource + "/configs/models/cv.toml --profile nope");
+  EXPECT_EQ(profile.code, 1);
+  EXPECT_NE(profile.err.find("profile 'nope' not found"), std::string::npos) << profile.err;
+}
+
+TEST(Cli, DemoPredictsTheHandMadeScene) {
+  Result r = run_zoo("demo " + kSource + "/configs/models/cv.toml --threads 1");
+  EXPECT_EQ(r.code, 0) << r.err;
+  // The demo target brakes at 0.5 m/s^2, so constant velocity is off by
+  // a t^2 / 2 = 0.25 m at 1 s and 6.25 m at 5 s.
+  EXPECT_NE(r.out.find("0.250"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("6.250"), std::string::npos) << r.out;
+}
+
+TEST(Cli, CudaOnACpuOnlyBuildIsOneLine) {
+  Result r = run_zoo("plugins --device cuda");
+  if (r.code == 0) GTEST_SKIP() << "this LibTorch has CUDA";
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+}
