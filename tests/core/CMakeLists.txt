@@ -29,7 +29,7 @@ target_include_directories(zoo_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..
 target_link_libraries(zoo_core_tests PRIVATE zoo::core GTest::gtest_main ${CMAKE_DL_LIBS})
 target_compile_definitions(zoo_core_tests PRIVATE
   ZOO_TEST_FIXTURES="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
-set_target_properties(zoo_core_tests PROPERTIES BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(zoo_core_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 add_dependencies(zoo_core_tests fixture_no_entry fixture_good fixture_twin fixture_wrong_abi
   fixture_wrong_torch)
 gtest_discover_tests(zoo_core_tests TEST_PREFIX "core." DISCOVERY_TIMEOUT 60)
