@@ -21,7 +21,8 @@ struct Dim {
 
 std::string shape_string(const at::Tensor& t) {
   std::vector<std::string> parts;
-  for (int64_t s : t.sizes()) parts.push_back(std::to_string(s));
+  for (int64_t s : t.sizes())
+    parts.push_back(std::to_string(s));
   return "[" + join(parts, ", ") + "]";
 }
 
@@ -47,8 +48,8 @@ void check(const char* what, const at::Tensor& t, at::ScalarType dtype,
     ok = dims[i].size < 0 || t.size(i) == dims[i].size;
   }
   if (!ok) {
-    throw Error(fmt::format("{}: expected shape {}, got {}", what, expected_string(dims),
-                            shape_string(t)));
+    throw Error(
+        fmt::format("{}: expected shape {}, got {}", what, expected_string(dims), shape_string(t)));
   }
 }
 
@@ -72,8 +73,23 @@ void Batch::validate() const {
   check("batch.agent_mask", agent_mask, at::kBool, {{"B", B}, {"N", N}});
   check("batch.lane_feasible", lane_feasible, at::kBool, {{"B", B}, {"N", N}, {"3", 3}});
   check("batch.maneuver", maneuver, at::kLong, {{"B", B}, {"N", N}});
-  if (!(dt > 0)) throw Error(fmt::format("batch.dt: expected a positive frame interval, got {}", dt));
+  if (!(dt > 0))
+    throw Error(fmt::format("batch.dt: expected a positive frame interval, got {}", dt));
   check_finite("batch.history", history);
+}
+
+Batch Batch::empty(int64_t B, int64_t T, int64_t F, double dt) {
+  const int64_t N = kNumSlots;
+  Batch b;
+  b.history = at::zeros({B, N, T, 4});
+  b.history_mask = at::zeros({B, N, T}, at::kBool);
+  b.future = at::zeros({B, N, F, 2});
+  b.future_mask = at::zeros({B, N, F}, at::kBool);
+  b.agent_mask = at::zeros({B, N}, at::kBool);
+  b.lane_feasible = at::ones({B, N, 3}, at::kBool);
+  b.maneuver = at::full({B, N}, static_cast<int64_t>(Maneuver::kKeep), at::kLong);
+  b.dt = dt;
+  return b;
 }
 
 Batch Batch::to(const at::Device& device) const {
@@ -91,17 +107,20 @@ void Prediction::validate(const Batch& batch) const {
   check_finite("prediction.point", point);
   if (modes.defined() || mode_prob.defined()) {
     const int64_t M = modes.defined() && modes.dim() == 5 ? modes.size(2) : -1;
-    check("prediction.modes", modes, at::kFloat, {{"B", B}, {"N", N}, {"M", M}, {"F", F}, {"2", 2}});
+    check("prediction.modes", modes, at::kFloat,
+          {{"B", B}, {"N", N}, {"M", M}, {"F", F}, {"2", 2}});
     check("prediction.mode_prob", mode_prob, at::kFloat, {{"B", B}, {"N", N}, {"M", M}});
     check_finite("prediction.modes", modes);
   }
   if (samples.defined()) {
-    check("prediction.samples", samples, at::kFloat, {{"B", B}, {"N", N}, {"K", -1}, {"F", F}, {"2", 2}});
+    check("prediction.samples", samples, at::kFloat,
+          {{"B", B}, {"N", N}, {"K", -1}, {"F", F}, {"2", 2}});
     check_finite("prediction.samples", samples);
   }
   if (gaussian.defined()) {
     const int64_t M = modes.defined() ? modes.size(2) : -1;
-    check("prediction.gaussian", gaussian, at::kFloat, {{"B", B}, {"N", N}, {"M", M}, {"F", F}, {"5", 5}});
+    check("prediction.gaussian", gaussian, at::kFloat,
+          {{"B", B}, {"N", N}, {"M", M}, {"F", F}, {"5", 5}});
   }
 }
 

@@ -20,8 +20,7 @@ LossTerms Model::loss(const Batch&) {
 
 namespace detail {
 
-std::shared_ptr<Component> adopt(std::unique_ptr<Component> object,
-                                 std::shared_ptr<void> library) {
+std::shared_ptr<Component> adopt(std::unique_ptr<Component> object, std::shared_ptr<void> library) {
   // The lambda is core code; it deletes through Component's virtual
   // destructor, then its captured `library` is released.
   return std::shared_ptr<Component>(object.release(),
@@ -62,7 +61,8 @@ void Registries::merge(Registries&& other) {
     using R = std::decay_t<decltype(theirs)>;
     for_each([&](auto& r) {
       if constexpr (std::is_same_v<std::decay_t<decltype(r)>, R>) {
-        for (auto& [name, entry] : theirs.entries()) r.add_entry(name, std::move(entry));
+        for (auto& [name, entry] : theirs.entries())
+          r.add_entry(name, std::move(entry));
       }
     });
     theirs.entries().clear();

@@ -2,12 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <toml++/toml.h>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "zoo/error.h"
 #include "zoo/text.h"
@@ -26,13 +26,20 @@ struct Origin {
 
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date or time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date or time";
   }
 }
 
@@ -40,7 +47,8 @@ std::vector<std::string> split_key(const std::string& dotted) {
   std::vector<std::string> parts;
   std::string part;
   std::istringstream in(dotted);
-  while (std::getline(in, part, '.')) parts.push_back(part);
+  while (std::getline(in, part, '.'))
+    parts.push_back(part);
   return parts;
 }
 
@@ -101,7 +109,8 @@ struct Config::State {
     }
     origin[key] = o;
     if (const toml::table* t = node.as_table()) {
-      for (auto&& [k, v] : *t) record(child_key(key, k.str()), v, o);
+      for (auto&& [k, v] : *t)
+        record(child_key(key, k.str()), v, o);
     }
   }
 
@@ -134,10 +143,12 @@ struct Config::State {
       if (auto s = ext->value<std::string>()) {
         bases.push_back(*s);
       } else if (const toml::array* a = ext->as_array(); a && a->is_homogeneous<std::string>()) {
-        for (auto&& b : *a) bases.push_back(*b.value<std::string>());
+        for (auto&& b : *a)
+          bases.push_back(*b.value<std::string>());
       } else {
-        throw Error(fmt::format("{}: extends: expected a file name or an array of file names, got {}",
-                                o.source, type_name(*ext)));
+        throw Error(
+            fmt::format("{}: extends: expected a file name or an array of file names, got {}",
+                        o.source, type_name(*ext)));
       }
       for (const std::string& b : bases) {
         fs::path base = fs::path(b).is_absolute() ? fs::path(b) : o.dir / b;
@@ -146,8 +157,8 @@ struct Config::State {
         }
         for (const fs::path& seen : stack) {
           if (seen == fs::weakly_canonical(base)) {
-            throw Error(fmt::format("{}: extends: '{}' is already being loaded (a cycle)",
-                                    o.source, b));
+            throw Error(
+                fmt::format("{}: extends: '{}' is already being loaded (a cycle)", o.source, b));
           }
         }
         load_file(base, stack);
@@ -159,7 +170,9 @@ struct Config::State {
   }
 };
 
-Config::Config() : state_(std::make_shared<State>()) { state_->top = {"<empty>", fs::current_path()}; }
+Config::Config() : state_(std::make_shared<State>()) {
+  state_->top = {"<empty>", fs::current_path()};
+}
 
 Config::Config(std::shared_ptr<State> state, std::string prefix)
     : state_(std::move(state)), prefix_(std::move(prefix)) {}
@@ -190,7 +203,9 @@ Config Config::table(const std::string& key) const {
   return Config(state_, full(key));
 }
 
-bool Config::has(const std::string& key) const { return state_->find(full(key)) != nullptr; }
+bool Config::has(const std::string& key) const {
+  return state_->find(full(key)) != nullptr;
+}
 
 bool Config::empty() const {
   const toml::node* n = state_->find(prefix_);
@@ -200,7 +215,8 @@ bool Config::empty() const {
 std::vector<std::string> Config::keys() const {
   std::vector<std::string> out;
   if (const toml::node* n = state_->find(prefix_); n && n->is_table()) {
-    for (auto&& [k, v] : *n->as_table()) out.emplace_back(k.str());
+    for (auto&& [k, v] : *n->as_table())
+      out.emplace_back(k.str());
   }
   return out;
 }
@@ -209,7 +225,9 @@ std::string Config::source_of(const std::string& key) const {
   return state_->origin_of(full(key)).source;
 }
 
-void Config::mark_used(const std::string& key) const { state_->used.insert(full(key)); }
+void Config::mark_used(const std::string& key) const {
+  state_->used.insert(full(key));
+}
 
 void Config::fail(const std::string& key, const std::string& message) const {
   throw Error(fmt::format("{}: {}: {}", source_of(key), full(key), message));
@@ -238,37 +256,44 @@ std::optional<T> scalar(const toml::node& n) {
 
 template <class T>
 const char* scalar_name() {
-  if constexpr (std::is_same_v<T, double>) return "a number";
-  else if constexpr (std::is_same_v<T, int64_t>) return "an integer";
-  else if constexpr (std::is_same_v<T, bool>) return "a boolean";
-  else return "a string";
+  if constexpr (std::is_same_v<T, double>)
+    return "a number";
+  else if constexpr (std::is_same_v<T, int64_t>)
+    return "an integer";
+  else if constexpr (std::is_same_v<T, bool>)
+    return "a boolean";
+  else
+    return "a string";
 }
 
 template <class T>
 const char* list_name() {
-  if constexpr (std::is_same_v<T, double>) return "an array of numbers";
-  else if constexpr (std::is_same_v<T, int64_t>) return "an array of integers";
-  else return "an array of strings";
+  if constexpr (std::is_same_v<T, double>)
+    return "an array of numbers";
+  else if constexpr (std::is_same_v<T, int64_t>)
+    return "an array of integers";
+  else
+    return "an array of strings";
 }
 
 }  // namespace
 
 // The getters share one shape: look the key up, mark it read, fall back or
 // fail when missing, convert or fail with the expected and actual types.
-#define ZOO_CONFIG_SCALAR_GETTER(TYPE, NAME)                                              \
-  TYPE Config::NAME(const std::string& key) const {                                       \
-    mark_used(key);                                                                       \
-    const toml::node* n = state_->find(full(key));                                        \
-    if (!n) fail(key, std::string("missing, expected ") + scalar_name<TYPE>());           \
-    if (auto v = scalar<TYPE>(*n)) return *v;                                             \
-    fail(key, fmt::format("expected {}, got {}", scalar_name<TYPE>(), type_name(*n)));    \
-  }                                                                                       \
-  TYPE Config::NAME(const std::string& key, TYPE fallback) const {                        \
-    if (!has(key)) {                                                                      \
-      mark_used(key);                                                                     \
-      return fallback;                                                                    \
-    }                                                                                     \
-    return NAME(key);                                                                     \
+#define ZOO_CONFIG_SCALAR_GETTER(TYPE, NAME)                                           \
+  TYPE Config::NAME(const std::string& key) const {                                    \
+    mark_used(key);                                                                    \
+    const toml::node* n = state_->find(full(key));                                     \
+    if (!n) fail(key, std::string("missing, expected ") + scalar_name<TYPE>());        \
+    if (auto v = scalar<TYPE>(*n)) return *v;                                          \
+    fail(key, fmt::format("expected {}, got {}", scalar_name<TYPE>(), type_name(*n))); \
+  }                                                                                    \
+  TYPE Config::NAME(const std::string& key, TYPE fallback) const {                     \
+    if (!has(key)) {                                                                   \
+      mark_used(key);                                                                  \
+      return fallback;                                                                 \
+    }                                                                                  \
+    return NAME(key);                                                                  \
   }
 
 ZOO_CONFIG_SCALAR_GETTER(int64_t, get_int)
@@ -302,8 +327,8 @@ std::vector<T> read_list(const Config& c, const toml::node* n, const std::string
   for (std::size_t i = 0; i < a->size(); ++i) {
     auto v = scalar<T>((*a)[i]);
     if (!v) {
-      c.fail(key, fmt::format("expected {}, got {} at index {}", list_name<T>(),
-                              type_name((*a)[i]), i));
+      c.fail(key,
+             fmt::format("expected {}, got {} at index {}", list_name<T>(), type_name((*a)[i]), i));
     }
     out.push_back(*v);
   }
@@ -390,7 +415,8 @@ void Config::apply_profile(const std::string& name) {
   if (!profile) {
     std::vector<std::string> known;
     if (profiles) {
-      for (auto&& [k, v] : *profiles) known.emplace_back(k.str());
+      for (auto&& [k, v] : *profiles)
+        known.emplace_back(k.str());
     }
     std::string hint = closest_match(name, known);
     throw Error(fmt::format("{}: profile '{}' not found ({}known: {})", state_->top.source, name,
@@ -405,7 +431,8 @@ void Config::apply_profile(const std::string& name) {
     if (is_within(k, from) && k != from) origins[k.substr(from.size() + 1)] = o;
   }
   state_->overlay(state_->root, copy, "", state_->origin_of(from));
-  for (auto&& [k, o] : origins) state_->origin[k] = o;
+  for (auto&& [k, o] : origins)
+    state_->origin[k] = o;
 }
 
 std::vector<std::string> Config::unused_keys() const {
@@ -461,8 +488,10 @@ std::string Config::to_toml() const {
     fs::path resolved = view.get_path(rel);
     std::vector<std::string> parts = split_key(rel);
     toml::table* t = &out;
-    for (std::size_t i = 0; t && i + 1 < parts.size(); ++i) t = t->get_as<toml::table>(parts[i]);
-    if (t && t->get_as<std::string>(parts.back())) t->insert_or_assign(parts.back(), resolved.string());
+    for (std::size_t i = 0; t && i + 1 < parts.size(); ++i)
+      t = t->get_as<toml::table>(parts[i]);
+    if (t && t->get_as<std::string>(parts.back()))
+      t->insert_or_assign(parts.back(), resolved.string());
   }
   std::ostringstream os;
   os << toml::toml_formatter(out) << "\n";

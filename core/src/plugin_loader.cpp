@@ -27,7 +27,9 @@ bool has_elf_header(const fs::path& file) {
 }
 
 // dlerror() text, cut to its first line.
-std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
+std::string first_line(const std::string& s) {
+  return s.substr(0, s.find('\n'));
+}
 
 }  // namespace
 
@@ -48,13 +50,14 @@ const PluginInfo* PluginLoader::load_file(const fs::path& file) {
   try {
     library->load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {
-    throw Error(fmt::format("{}: cannot be loaded as a shared library: {}", where,
-                            first_line(e.what())));
+    throw Error(
+        fmt::format("{}: cannot be loaded as a shared library: {}", where, first_line(e.what())));
   }
   if (!library->has(kPluginEntryName)) {
-    throw Error(fmt::format("{}: a shared library without the zoo plugin entry '{}' "
-                            "(not a zoo plugin, or built without ZOO_PLUGIN)",
-                            where, kPluginEntryName));
+    throw Error(
+        fmt::format("{}: a shared library without the zoo plugin entry '{}' "
+                    "(not a zoo plugin, or built without ZOO_PLUGIN)",
+                    where, kPluginEntryName));
   }
   PluginEntry* entry = library->get_alias<PluginEntry>(kPluginEntryName);
   const PluginManifest* m = entry ? entry() : nullptr;
@@ -62,18 +65,21 @@ const PluginInfo* PluginLoader::load_file(const fs::path& file) {
 
   // The ABI number is read before anything else of the manifest is trusted.
   if (m->abi_version != ZOO_PLUGIN_ABI_VERSION) {
-    throw Error(fmt::format("{}: built for zoo plugin ABI {}, this zoo has ABI {}; rebuild the "
-                            "plugin against this zoo",
-                            where, m->abi_version, ZOO_PLUGIN_ABI_VERSION));
+    throw Error(
+        fmt::format("{}: built for zoo plugin ABI {}, this zoo has ABI {}; rebuild the "
+                    "plugin against this zoo",
+                    where, m->abi_version, ZOO_PLUGIN_ABI_VERSION));
   }
   if (!m->name || !m->version || !m->torch_version || !m->register_components) {
-    throw Error(where + ": its manifest is incomplete (name, version, LibTorch version and "
-                        "register function are required)");
+    throw Error(where +
+                ": its manifest is incomplete (name, version, LibTorch version and "
+                "register function are required)");
   }
   if (std::string(m->torch_version) != TORCH_VERSION) {
-    throw Error(fmt::format("{} ('{}'): built with LibTorch {}, this zoo uses LibTorch {}; rebuild "
-                            "the plugin",
-                            where, m->name, m->torch_version, TORCH_VERSION));
+    throw Error(
+        fmt::format("{} ('{}'): built with LibTorch {}, this zoo uses LibTorch {}; rebuild "
+                    "the plugin",
+                    where, m->name, m->torch_version, TORCH_VERSION));
   }
   for (const PluginInfo& p : plugins_) {
     if (p.name == m->name) return nullptr;  // an earlier folder of the search path wins
@@ -122,7 +128,8 @@ void PluginLoader::load(const fs::path& dir_or_file) {
   }
   if (ec) throw Error("plugin folder " + dir_or_file.string() + ": " + ec.message());
   std::sort(files.begin(), files.end());
-  for (const fs::path& f : files) load_file(f);
+  for (const fs::path& f : files)
+    load_file(f);
 }
 
 void PluginLoader::load_search_path(const std::vector<std::string>& cli_dirs) {

@@ -15,7 +15,8 @@
 namespace zoo {
 
 int set_threads(int threads) {
-  if (threads < 0) throw Error(fmt::format("--threads: expected 0 (all cores) or more, got {}", threads));
+  if (threads < 0)
+    throw Error(fmt::format("--threads: expected 0 (all cores) or more, got {}", threads));
   if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   at::set_num_threads(threads);
   return at::get_num_threads();

@@ -11,18 +11,24 @@
 
 namespace zoo::cli {
 
+Command make_command(std::string name, std::string args, std::string summary,
+                     int (*run)(const Command&, const std::vector<std::string>&)) {
+  Command c{std::move(name), std::move(args), std::move(summary), {}};
+  c.run = [c, run](const std::vector<std::string>& a) { return run(c, a); };
+  return c;
+}
+
 void add_common_options(po::options_description& desc, CommonOptions& c) {
-  desc.add_options()
-      ("help,h", po::bool_switch(&c.help), "show this help")
-      ("threads", po::value<int>(&c.threads)->default_value(0), "LibTorch threads (0 = all cores)")
-      ("device", po::value<std::string>(&c.device)->default_value("cpu"), "cpu or cuda")
-      ("seed", po::value<uint64_t>(&c.seed)->default_value(0), "random seed")
-      ("plugin-dir", po::value<std::vector<std::string>>(&c.plugin_dirs)->composing(),
-       "plugin folder or file, searched before ZOO_PLUGIN_PATH (repeatable)")
-      ("set", po::value<std::vector<std::string>>(&c.sets)->composing(),
-       "config override key=value, value in TOML (repeatable)")
-      ("profile", po::value<std::string>(&c.profile), "apply the config's [profile.NAME] table")
-      ("quiet", po::bool_switch(&c.quiet), "no progress or info lines on stderr");
+  desc.add_options()("help,h", po::bool_switch(&c.help), "show this help")(
+      "threads", po::value<int>(&c.threads)->default_value(0), "LibTorch threads (0 = all cores)")(
+      "device", po::value<std::string>(&c.device)->default_value("cpu"), "cpu or cuda")(
+      "seed", po::value<uint64_t>(&c.seed)->default_value(0), "random seed")(
+      "plugin-dir", po::value<std::vector<std::string>>(&c.plugin_dirs)->composing(),
+      "plugin folder or file, searched before ZOO_PLUGIN_PATH (repeatable)")(
+      "set", po::value<std::vector<std::string>>(&c.sets)->composing(),
+      "config override key=value, value in TOML (repeatable)")(
+      "profile", po::value<std::string>(&c.profile), "apply the config's [profile.NAME] table")(
+      "quiet", po::bool_switch(&c.quiet), "no progress or info lines on stderr");
 }
 
 bool parse(const Command& command, const std::vector<std::string>& args,
@@ -50,7 +56,8 @@ void apply_runtime(const CommonOptions& c) {
     throw UsageError(fmt::format("--threads: expected 0 (all cores) or more, got {}", c.threads));
   }
   if (c.device == "cuda" && !at::hasCUDA()) {
-    throw Error("--device cuda: this LibTorch was built without CUDA support (or no GPU is visible)");
+    throw Error(
+        "--device cuda: this LibTorch was built without CUDA support (or no GPU is visible)");
   }
   set_threads(c.threads);
 }
@@ -65,12 +72,15 @@ void info(const CommonOptions& common, const std::string& line) {
   if (!common.quiet) std::cerr << line << "\n";
 }
 
-Session::Session(const CommonOptions& common) { loader.load_search_path(common.plugin_dirs); }
+Session::Session(const CommonOptions& common) {
+  loader.load_search_path(common.plugin_dirs);
+}
 
 Config Session::load_config(const std::string& file, const CommonOptions& common) const {
   Config config = Config::load(file);
   if (!common.profile.empty()) config.apply_profile(common.profile);
-  for (const std::string& s : common.sets) config.set_assignment(s);
+  for (const std::string& s : common.sets)
+    config.set_assignment(s);
   return config;
 }
 

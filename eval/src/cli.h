@@ -43,6 +43,10 @@ struct Command {
   std::function<int(const std::vector<std::string>& args)> run;
 };
 
+// A Command whose run calls `run(command, args)`.
+Command make_command(std::string name, std::string args, std::string summary,
+                     int (*run)(const Command& self, const std::vector<std::string>& args));
+
 // Adds the common flags to `desc`, bound to `common`.
 void add_common_options(po::options_description& desc, CommonOptions& common);
 

@@ -36,9 +36,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
 }  // namespace
 
 Command config_check_command() {
-  Command c{"config check", "FILE", "validate a config and print it fully resolved", {}};
-  c.run = [c](const std::vector<std::string>& args) { return run(c, args); };
-  return c;
+  return make_command("config check", "FILE", "validate a config and print it fully resolved", run);
 }
 
 }  // namespace zoo::cli

@@ -22,20 +22,12 @@ struct Vehicle {
 // A target braking gently at 0.5 m/s^2 from 25 m/s, a slower car 30 m
 // ahead and a faster car alongside in the left lane; T = 30, F = 50 at 10 Hz.
 Batch demo_batch() {
-  const int64_t T = 30, F = 50, N = kNumSlots;
+  const int64_t T = 30, F = 50;
   const double dt = 0.1;
   const Vehicle vehicles[] = {{Slot::kTarget, 0.0, 0.0, 25.0, -0.5},
                               {Slot::kPreceding, 30.0, 0.0, 24.0, 0.0},
                               {Slot::kLeftAlongside, 2.0, 3.7, 27.0, 0.0}};
-  Batch b;
-  b.dt = dt;
-  b.history = torch::zeros({1, N, T, 4});
-  b.history_mask = torch::zeros({1, N, T}, torch::kBool);
-  b.future = torch::zeros({1, N, F, 2});
-  b.future_mask = torch::zeros({1, N, F}, torch::kBool);
-  b.agent_mask = torch::zeros({1, N}, torch::kBool);
-  b.lane_feasible = torch::ones({1, N, 3}, torch::kBool);
-  b.maneuver = torch::ones({1, N}, torch::kLong);
+  Batch b = Batch::empty(1, T, F, dt);
   auto h = b.history.accessor<float, 4>();
   auto f = b.future.accessor<float, 4>();
   for (const Vehicle& v : vehicles) {
@@ -91,8 +83,9 @@ int run(const Command& self, const std::vector<std::string>& args) {
     int64_t i = h - 1;
     double ex = point[0][0][i][0] - truth[0][0][i][0], ey = point[0][0][i][1] - truth[0][0][i][1];
     std::cout << fmt::format("  {:.1f} s   {:8.2f} {:6.2f}      {:8.2f} {:6.2f}     {:6.3f}\n",
-                             static_cast<double>(h) * batch.dt, point[0][0][i][0], point[0][0][i][1],
-                             truth[0][0][i][0], truth[0][0][i][1], std::hypot(ex, ey));
+                             static_cast<double>(h) * batch.dt, point[0][0][i][0],
+                             point[0][0][i][1], truth[0][0][i][0], truth[0][0][i][1],
+                             std::hypot(ex, ey));
   }
   return kExitOk;
 }
@@ -100,9 +93,8 @@ int run(const Command& self, const std::vector<std::string>& args) {
 }  // namespace
 
 Command demo_command() {
-  Command c{"demo", "MODEL.toml", "predict a hand-made three-vehicle scene with a model", {}};
-  c.run = [c](const std::vector<std::string>& args) { return run(c, args); };
-  return c;
+  return make_command("demo", "MODEL.toml", "predict a hand-made three-vehicle scene with a model",
+                      run);
 }
 
 }  // namespace zoo::cli

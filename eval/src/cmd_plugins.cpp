@@ -37,7 +37,8 @@ int run(const Command& self, const std::vector<std::string>& args) {
     w.begin_object().key("zoo_version").value(ZOO_VERSION);
     w.key("plugin_abi").value(ZOO_PLUGIN_ABI_VERSION);
     w.key("search_path").begin_array();
-    for (const auto& p : PluginLoader::search_path(common.plugin_dirs)) w.value(p.string());
+    for (const auto& p : PluginLoader::search_path(common.plugin_dirs))
+      w.value(p.string());
     w.end_array().key("plugins").begin_array();
     for (const PluginInfo& p : plugins) {
       w.begin_object().key("name").value(p.name).key("version").value(p.version);
@@ -70,9 +71,8 @@ int run(const Command& self, const std::vector<std::string>& args) {
 }  // namespace
 
 Command plugins_command() {
-  Command c{"plugins", "[--json]", "list the plugins found and the components each registers", {}};
-  c.run = [c](const std::vector<std::string>& args) { return run(c, args); };
-  return c;
+  return make_command("plugins", "[--json]",
+                      "list the plugins found and the components each registers", run);
 }
 
 }  // namespace zoo::cli

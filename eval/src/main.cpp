@@ -15,8 +15,7 @@ namespace {
 using zoo::cli::Command;
 
 std::vector<Command> all_commands() {
-  return {zoo::cli::plugins_command(), zoo::cli::config_check_command(),
-          zoo::cli::demo_command()};
+  return {zoo::cli::plugins_command(), zoo::cli::config_check_command(), zoo::cli::demo_command()};
 }
 
 void print_usage(std::ostream& out, const std::vector<Command>& commands) {
@@ -57,7 +56,8 @@ int main(int argc, char** argv) {
   }
   if (!command) {
     std::vector<std::string> names;
-    for (const Command& c : commands) names.push_back(c.name);
+    for (const Command& c : commands)
+      names.push_back(c.name);
     std::string hint = zoo::closest_match(args[0], names);
     for (const Command& c : commands) {
       if (c.name.rfind(args[0] + " ", 0) == 0) hint = c.name;  // "config" -> "config check"
@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
     return command->run(args);
   } catch (const zoo::cli::UsageError& e) {
     std::cerr << "zoo " << command->name << ": " << e.what() << "\n"
-              << "usage: zoo " << command->name << " " << command->args
-              << "   (zoo " << command->name << " --help)\n";
+              << "usage: zoo " << command->name << " " << command->args << "   (zoo "
+              << command->name << " --help)\n";
     return zoo::cli::kExitUsage;
   } catch (const zoo::Error& e) {
     std::cerr << e.what() << "\n";

@@ -12,18 +12,11 @@ using zoo::test::error_of;
 namespace {
 
 zoo::Batch valid_batch(int64_t B = 2, int64_t T = 30, int64_t F = 50) {
-  const int64_t N = zoo::kNumSlots;
-  zoo::Batch b;
-  b.history = torch::zeros({B, N, T, 4});
-  b.history_mask = torch::ones({B, N, T}, torch::kBool);
-  b.future = torch::zeros({B, N, F, 2});
-  b.future_mask = torch::ones({B, N, F}, torch::kBool);
-  b.agent_mask = torch::ones({B, N}, torch::kBool);
-  b.lane_feasible = torch::ones({B, N, 3}, torch::kBool);
-  b.maneuver = torch::ones({B, N}, torch::kLong);
+  zoo::Batch b = zoo::Batch::empty(B, T, F);
+  b.history_mask.fill_(true);
+  b.agent_mask.fill_(true);
   return b;
 }
-
 
 }  // namespace
 
@@ -97,6 +90,18 @@ TEST(Prediction, ChecksEachFieldAgainstTheBatch) {
 
   p.point[0][0][0][0] = std::numeric_limits<float>::infinity();
   EXPECT_EQ(error_of([&] { p.validate(b); }), "prediction.point: contains NaN or inf");
+}
+
+TEST(Batch, EmptyBatchHasEverySlotMaskedAndLabelledKeep) {
+  zoo::Batch b = zoo::Batch::empty(3, 5, 7, 0.04);
+  EXPECT_NO_THROW(b.validate());
+  EXPECT_EQ(b.history.sizes(), (std::vector<int64_t>{3, zoo::kNumSlots, 5, 4}));
+  EXPECT_EQ(b.future.sizes(), (std::vector<int64_t>{3, zoo::kNumSlots, 7, 2}));
+  EXPECT_FALSE(b.agent_mask.any().item<bool>());
+  EXPECT_FALSE(b.history_mask.any().item<bool>());
+  EXPECT_TRUE(b.lane_feasible.all().item<bool>());
+  EXPECT_TRUE((b.maneuver == static_cast<int64_t>(zoo::Maneuver::kKeep)).all().item<bool>());
+  EXPECT_DOUBLE_EQ(b.dt, 0.04);
 }
 
 TEST(Batch, MovesEveryTensorToADevice) {

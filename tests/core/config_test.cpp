@@ -38,9 +38,9 @@ parts = ["a", "b"]
 }
 
 TEST(Config, WrongTypesNameTheFileTheDottedKeyAndWhatWasExpected) {
-  Config c = Config::parse(
-      "[model.encoder]\nscales = \"2,3\"\ndim = 1.5\nmix = [1, 2.5]\nflag = 1\n",
-      "configs/models/x.toml");
+  Config c =
+      Config::parse("[model.encoder]\nscales = \"2,3\"\ndim = 1.5\nmix = [1, 2.5]\nflag = 1\n",
+                    "configs/models/x.toml");
   Config e = c.table("model.encoder");
   EXPECT_EQ(error_of([&] { e.get_int_list("scales"); }),
             "configs/models/x.toml: model.encoder.scales: expected an array of integers, got a "
@@ -115,18 +115,21 @@ TEST(Config, ExtendsErrors) {
   EXPECT_NE(cycle.find("extends: 'a.toml' is already being loaded (a cycle)"), std::string::npos)
       << cycle;
   auto missing = dir.write("m.toml", "extends = 'nope.toml'\n");
-  EXPECT_EQ(error_of([&] { Config::load(missing); }),
-            missing.string() + ": extends: cannot open '" + (dir.path / "nope.toml").string() + "'");
+  EXPECT_EQ(
+      error_of([&] { Config::load(missing); }),
+      missing.string() + ": extends: cannot open '" + (dir.path / "nope.toml").string() + "'");
   auto wrong = dir.write("w.toml", "extends = 3\n");
   EXPECT_EQ(error_of([&] { Config::load(wrong); }),
-            wrong.string() + ": extends: expected a file name or an array of file names, got an "
-                             "integer");
+            wrong.string() +
+                ": extends: expected a file name or an array of file names, got an "
+                "integer");
 }
 
 TEST(Config, SetOverridesWithTomlValues) {
-  Config c = Config::parse("[model]\nname = 'rhino'\n[model.encoder]\nscales = [2, 3, 5]\n", "r.toml");
+  Config c =
+      Config::parse("[model]\nname = 'rhino'\n[model.encoder]\nscales = [2, 3, 5]\n", "r.toml");
   c.set_assignment("model.encoder.scales=[2,3]");
-  c.set_assignment("model.encoder.name=graph");  // a bare word is a string
+  c.set_assignment("model.encoder.name=graph");    // a bare word is a string
   c.set_assignment("model.generator.samples=50");  // creates the table
   c.set_assignment("model.lr=1e-4");
   Config m = c.table("model");

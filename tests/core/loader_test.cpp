@@ -26,14 +26,10 @@ bool is_loaded(const fs::path& file) {
 }
 
 zoo::Batch small_batch() {
-  zoo::Batch b;
+  zoo::Batch b = zoo::Batch::empty(1, 3, 4);
   b.history = torch::arange(1 * 9 * 3 * 4, torch::kFloat).view({1, 9, 3, 4});
-  b.history_mask = torch::ones({1, 9, 3}, torch::kBool);
-  b.future = torch::zeros({1, 9, 4, 2});
-  b.future_mask = torch::ones({1, 9, 4}, torch::kBool);
-  b.agent_mask = torch::ones({1, 9}, torch::kBool);
-  b.lane_feasible = torch::ones({1, 9, 3}, torch::kBool);
-  b.maneuver = torch::ones({1, 9}, torch::kLong);
+  b.history_mask.fill_(true);
+  b.agent_mask.fill_(true);
   return b;
 }
 
@@ -49,7 +45,8 @@ TEST(Loader, LoadsAPluginAndRegistersItsComponents) {
   EXPECT_EQ(info->torch_version, TORCH_VERSION);
   EXPECT_EQ(info->abi_version, ZOO_PLUGIN_ABI_VERSION);
   ASSERT_EQ(info->components.size(), 1u);
-  EXPECT_EQ(info->components[0], std::make_pair(std::string("model"), std::string("fixture-offset")));
+  EXPECT_EQ(info->components[0],
+            std::make_pair(std::string("model"), std::string("fixture-offset")));
   EXPECT_TRUE(r.models.has("fixture-offset"));
   EXPECT_NE(r.models.entry("fixture-offset").origin.find("fixture-good"), std::string::npos);
   // The same file again is skipped, not an error.
@@ -79,7 +76,8 @@ TEST(Loader, FileThatIsNotASharedLibrary) {
   in.read(head.data(), 64);
   fs::path broken = dir.write("libzoo_broken.so", head);
   std::string e = error_of([&] { loader.load_file(broken); });
-  EXPECT_EQ(e.rfind("plugin " + broken.string() + ": cannot be loaded as a shared library: ", 0), 0u)
+  EXPECT_EQ(e.rfind("plugin " + broken.string() + ": cannot be loaded as a shared library: ", 0),
+            0u)
       << e;
   EXPECT_EQ(e.find('\n'), std::string::npos);
 }
@@ -114,10 +112,11 @@ TEST(Loader, RefusesAnotherLibTorchBeforeRegisteringAnything) {
   zoo::Registries r;
   zoo::PluginLoader loader(r);
   fs::path lib = fixture("fixture_wrong_torch");
-  EXPECT_EQ(error_of([&] { loader.load_file(lib); }),
-            "plugin " + lib.string() +
-                " ('fixture-wrong-torch'): built with LibTorch 0.0.0-other, this zoo uses LibTorch " +
-                TORCH_VERSION + "; rebuild the plugin");
+  EXPECT_EQ(
+      error_of([&] { loader.load_file(lib); }),
+      "plugin " + lib.string() +
+          " ('fixture-wrong-torch'): built with LibTorch 0.0.0-other, this zoo uses LibTorch " +
+          TORCH_VERSION + "; rebuild the plugin");
 }
 
 TEST(Loader, TwoPluginsRegisteringTheSameNameIsAnErrorThatAddsNothing) {

@@ -21,7 +21,6 @@ zoo::Registry<zoo::Encoder>::Factory encoder_factory() {
   };
 }
 
-
 }  // namespace
 
 TEST(Registry, CreatesByNameWithTheComponentsConfigTable) {
@@ -59,9 +58,8 @@ TEST(Registry, MergeIsAllOrNothing) {
   zoo::Registries r;
   r.encoders.add("graph", encoder_factory());
   zoo::Registries other;
-  other.models.add("fresh", [](const zoo::Config&, zoo::Registries&) {
-    return std::unique_ptr<zoo::Model>();
-  });
+  other.models.add(
+      "fresh", [](const zoo::Config&, zoo::Registries&) { return std::unique_ptr<zoo::Model>(); });
   other.encoders.add("graph", encoder_factory());
   EXPECT_THROW(r.merge(std::move(other)), zoo::Error);
   EXPECT_FALSE(r.models.has("fresh"));
@@ -74,9 +72,8 @@ TEST(Registry, MergeIsAllOrNothing) {
 
 TEST(Registry, FactoryReturningNothingIsAnError) {
   zoo::Registries r;
-  r.models.add("empty", [](const zoo::Config&, zoo::Registries&) {
-    return std::unique_ptr<zoo::Model>();
-  });
+  r.models.add("empty",
+               [](const zoo::Config&, zoo::Registries&) { return std::unique_ptr<zoo::Model>(); });
   EXPECT_EQ(error_of([&] { r.models.create("empty", zoo::Config(), r); }),
             "model 'empty': its factory returned nothing");
 }
@@ -89,7 +86,7 @@ TEST(Registry, CreatedObjectHoldsItsLibraryUntilDestroyed) {
   r.encoders.add_entry("graph", std::move(entry));
   library.reset();
   auto object = r.encoders.create("graph", zoo::Config(), r);
-  r.encoders.entries().clear();  // the registry lets go ...
+  r.encoders.entries().clear();   // the registry lets go ...
   EXPECT_FALSE(watch.expired());  // ... the object still holds the library
   object.reset();
   EXPECT_TRUE(watch.expired());

@@ -14,7 +14,8 @@ struct Result {
   std::string out, err;
   int err_lines() const {
     int n = 0;
-    for (char c : err) n += c == '\n';
+    for (char c : err)
+      n += c == '\n';
     return n;
   }
 };
@@ -118,12 +119,14 @@ TEST(Cli, ConfigCheckReportsAMisspeltKeyWithTheSuggestion) {
 }
 
 TEST(Cli, ConfigCheckPrintsTheResolvedConfig) {
-  Result r = run_zoo("config check " + kSource + "/configs/models/cv.toml --set model.frames=4 --quiet");
+  Result r =
+      run_zoo("config check " + kSource + "/configs/models/cv.toml --set model.frames=4 --quiet");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("frames = 4"), std::string::npos) << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err;
 
-  Result bad = run_zoo("config check " + kSource + "/configs/models/cv.toml --set model.frames=[1,");
+  Result bad =
+      run_zoo("config check " + kSource + "/configs/models/cv.toml --set model.frames=[1,");
   EXPECT_EQ(bad.code, 1);
   EXPECT_EQ(bad.err_lines(), 1) << bad.err;
 

@@ -28,15 +28,8 @@ struct Baselines {
 //  slot 3: observed only at frame 2, at x = 5 with vx = 20;
 //  other slots empty.
 zoo::Batch hand_made_batch() {
-  const int64_t T = 4, F = 3, N = zoo::kNumSlots;
-  zoo::Batch b;
-  b.history = torch::zeros({1, N, T, 4});
-  b.history_mask = torch::zeros({1, N, T}, torch::kBool);
-  b.future = torch::zeros({1, N, F, 2});
-  b.future_mask = torch::zeros({1, N, F}, torch::kBool);
-  b.agent_mask = torch::zeros({1, N}, torch::kBool);
-  b.lane_feasible = torch::ones({1, N, 3}, torch::kBool);
-  b.maneuver = torch::ones({1, N}, torch::kLong);
+  const int64_t T = 4, F = 3;
+  zoo::Batch b = zoo::Batch::empty(1, T, F);
   for (int t = 0; t < T; ++t) {
     b.history[0][0][t] = torch::tensor({static_cast<float>(t), 0.5f, 10.0f, -1.0f});
   }
@@ -47,7 +40,8 @@ zoo::Batch hand_made_batch() {
   b.history_mask[0][0] = true;
   b.history_mask[0][1] = true;
   b.history_mask[0][3][2] = true;  // frames 0, 1 and 3 unobserved
-  for (int n : {0, 1, 3}) b.agent_mask[0][n] = true;
+  for (int n : {0, 1, 3})
+    b.agent_mask[0][n] = true;
   return b;
 }
 

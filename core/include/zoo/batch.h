@@ -22,6 +22,10 @@ struct Batch {
   int64_t history_frames() const { return history.size(2); }
   int64_t future_frames() const { return future.size(2); }
 
+  // B windows of T history and F future frames with every slot empty: zero
+  // tensors, all masks false, every behaviour feasible, every label K.
+  static Batch empty(int64_t B, int64_t T, int64_t F, double dt = 0.1);
+
   // Throws zoo::Error naming the first tensor whose presence, dtype or shape
   // breaks the contract, with the expected and the actual shape.
   void validate() const;

@@ -7,8 +7,8 @@
 //
 // The manifest records the ABI and LibTorch versions the plugin was built
 // against; the loader checks both before it calls register_components.
-#include <boost/dll/alias.hpp>
 #include <torch/version.h>
+#include <boost/dll/alias.hpp>
 
 #include "zoo/registry.h"
 #include "zoo/version.h"
@@ -33,13 +33,13 @@ inline constexpr const char* kPluginEntryName = "zoo_plugin";
 }  // namespace zoo
 
 // Internal form with explicit versions (the tests build mismatched plugins).
-#define ZOO_DETAIL_PLUGIN(NAME, VERSION, DESCRIPTION, REGISTER, ABI, TORCH)                    \
-  namespace {                                                                                  \
-  const ::zoo::PluginManifest* zoo_plugin_manifest() {                                         \
+#define ZOO_DETAIL_PLUGIN(NAME, VERSION, DESCRIPTION, REGISTER, ABI, TORCH)                        \
+  namespace {                                                                                      \
+  const ::zoo::PluginManifest* zoo_plugin_manifest() {                                             \
     static const ::zoo::PluginManifest manifest{ABI, NAME, VERSION, TORCH, DESCRIPTION, REGISTER}; \
-    return &manifest;                                                                          \
-  }                                                                                            \
-  }                                                                                            \
+    return &manifest;                                                                              \
+  }                                                                                                \
+  }                                                                                                \
   BOOST_DLL_ALIAS(zoo_plugin_manifest, zoo_plugin)
 
 #define ZOO_PLUGIN(NAME, VERSION, DESCRIPTION, REGISTER) \

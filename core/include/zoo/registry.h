@@ -24,8 +24,7 @@ struct Registries;
 namespace detail {
 // Wraps `object` in a shared_ptr whose control block and deleter live in
 // libzoo_core and which holds `library` until the object is destroyed.
-std::shared_ptr<Component> adopt(std::unique_ptr<Component> object,
-                                 std::shared_ptr<void> library);
+std::shared_ptr<Component> adopt(std::unique_ptr<Component> object, std::shared_ptr<void> library);
 [[noreturn]] void throw_unknown(const std::string& kind, const std::string& name,
                                 const std::vector<std::string>& known);
 [[noreturn]] void throw_duplicate(const std::string& kind, const std::string& name,
@@ -62,7 +61,8 @@ class Registry {
 
   std::vector<std::string> names() const {
     std::vector<std::string> out;
-    for (const auto& kv : entries_) out.push_back(kv.first);
+    for (const auto& kv : entries_)
+      out.push_back(kv.first);
     return out;
   }
 

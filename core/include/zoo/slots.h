@@ -22,14 +22,16 @@ enum class Slot : int {
 inline constexpr int kNumSlots = 9;
 
 inline constexpr std::array<std::string_view, kNumSlots> kSlotNames = {
-    "target",          "preceding",       "following",        "left-preceding", "left-alongside",
-    "left-following",  "right-preceding", "right-alongside",  "right-following"};
+    "target",         "preceding",       "following",       "left-preceding", "left-alongside",
+    "left-following", "right-preceding", "right-alongside", "right-following"};
 
 // Lateral behaviour over the future: L / K / R (the `maneuver` tensor).
 enum class Maneuver : std::int64_t { kLeft = 0, kKeep = 1, kRight = 2 };
 inline constexpr int kNumManeuvers = 3;
 inline constexpr std::array<std::string_view, kNumManeuvers> kManeuverNames = {"L", "K", "R"};
 
-constexpr std::string_view slot_name(Slot s) { return kSlotNames[static_cast<int>(s)]; }
+constexpr std::string_view slot_name(Slot s) {
+  return kSlotNames[static_cast<int>(s)];
+}
 
 }  // namespace zoo

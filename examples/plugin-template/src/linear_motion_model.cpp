@@ -28,24 +28,27 @@ LinearMotionModel::LinearMotionModel(const zoo::Config& config)
 
 LinearMotionModel::~LinearMotionModel() = default;
 
-std::shared_ptr<torch::nn::Module> LinearMotionModel::module() { return net_; }
+std::shared_ptr<torch::nn::Module> LinearMotionModel::module() {
+  return net_;
+}
 
 at::Tensor LinearMotionModel::forward(const zoo::Batch& batch) {
   const int64_t B = batch.batch_size(), N = batch.history.size(1), T = batch.history_frames();
   if (T < frames_) {
-    throw zoo::Error(fmt::format("template-linear: needs {} history frames, the batch has {}",
-                                 frames_, T));
+    throw zoo::Error(
+        fmt::format("template-linear: needs {} history frames, the batch has {}", frames_, T));
   }
   if (batch.future_frames() != future_frames_) {
     throw zoo::Error(fmt::format("template-linear: built for {} future frames, the batch has {}",
                                  future_frames_, batch.future_frames()));
   }
-  auto recent = batch.history.slice(2, T - frames_, T);                  // [B, N, frames, 4]
-  auto last_xy = batch.history.select(2, T - 1).slice(-1, 0, 2);         // [B, N, 2]
-  auto relative = torch::cat({recent.slice(-1, 0, 2) - last_xy.unsqueeze(2),
-                              recent.slice(-1, 2, 4)}, -1);              // [B, N, frames, 4]
+  auto recent = batch.history.slice(2, T - frames_, T);           // [B, N, frames, 4]
+  auto last_xy = batch.history.select(2, T - 1).slice(-1, 0, 2);  // [B, N, 2]
+  auto relative =
+      torch::cat({recent.slice(-1, 0, 2) - last_xy.unsqueeze(2), recent.slice(-1, 2, 4)},
+                 -1);  // [B, N, frames, 4]
   auto hidden = torch::relu(net_->encode(relative.reshape({B, N, frames_ * 4})));  // [B, N, H]
-  auto offsets = net_->decode(hidden).view({B, N, future_frames_, 2});  // [B, N, F, 2]
+  auto offsets = net_->decode(hidden).view({B, N, future_frames_, 2});             // [B, N, F, 2]
   return last_xy.unsqueeze(2) + offsets;
 }
 
