@@ -3,6 +3,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_subdirectory(core)
+add_subdirectory(datasets)
 add_subdirectory(plugins)
 add_subdirectory(eval)
 add_subdirectory(sdk)

@@ -1,0 +1,19 @@
+#pragma once
+// collate(): windows -> a validated zoo::Batch in the target-centred frame.
+#include <cstddef>
+#include <vector>
+
+#include <zoo/batch.h>
+
+#include "zoo/datasets/window.h"
+
+namespace zoo::data {
+
+// Stacks windows[indices[0..]] of `recording`. Positions are relative to
+// the target's position at t (x along travel, y to the left); a neighbour's
+// frames that its track lacks are masked; every slot's maneuver label and
+// feasibility come from its own lanes at t and t + label_seconds.
+Batch collate(const Recording& recording, const std::vector<Window>& windows,
+              const std::vector<std::size_t>& indices, const WindowOptions& options);
+
+}  // namespace zoo::data

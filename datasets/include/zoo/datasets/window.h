@@ -1,0 +1,77 @@
+#pragma once
+// Windows: one target vehicle at one frame t of a recording, with up to
+// eight neighbours in the SDK's slot order. A window is an index into the
+// recording (track and sample numbers), not a copy of its tensors; collate()
+// materialises a Batch from a set of them. Torch-free.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <zoo/slots.h>
+
+#include "zoo/datasets/recording.h"
+
+namespace zoo::data {
+
+struct WindowOptions {
+  int history = 30;            // T frames, up to and including t
+  int future = 50;             // F frames after t
+  int stride = 10;             // frames between two windows of one target
+  double behind = 100.0;       // m: neighbours at most this far behind the target
+  double ahead = 150.0;        // m: and this far ahead (and at most one lane away)
+  double label_seconds = 4.0;  // maneuver: lane at t vs lane at t + this (clamped to F)
+};
+
+enum class Split : uint8_t { kTrain = 0, kVal = 1, kTest = 2 };
+
+struct SplitOptions {
+  bool by_time = false;  // false: by vehicle (seeded); true: by the time of t
+  double test_fraction = 0.3;
+  double val_fraction = 0.1;  // of what is not test
+  uint64_t seed = 0;
+};
+
+struct Window {
+  int32_t target = -1;                            // track index in the recording
+  int32_t sample = -1;                            // sample index of t in the target's track
+  std::array<int32_t, kNumSlots - 1> neighbours;  // track index per slot 1..8, -1 = empty
+  Maneuver maneuver = Maneuver::kKeep;            // the target's label
+  Split split = Split::kTrain;
+};
+
+// Which vehicles are present at each frame, and track index by vehicle id.
+class SceneIndex {
+ public:
+  struct Present {
+    int32_t track;
+    int32_t sample;
+  };
+  explicit SceneIndex(const Recording& recording);
+  const std::vector<Present>& at(int64_t frame) const;
+  int32_t track_of(int64_t id) const;  // -1 if unknown
+
+ private:
+  int64_t first_frame_ = 0;
+  std::vector<std::vector<Present>> by_frame_;
+  std::vector<std::pair<int64_t, int32_t>> ids_;  // sorted (id, track)
+};
+
+// The 8 neighbours of track `target` at its sample `sample`: per lane
+// (same, left, right) the nearest vehicle ahead and behind, and on the side
+// lanes the nearest one alongside (longitudinal overlap of the vehicles'
+// lengths), within [-behind, +ahead] metres. HighD's given ids are used
+// when present (still within the distance range).
+std::array<int32_t, kNumSlots - 1> select_neighbours(const Recording& recording,
+                                                     const SceneIndex& scene, int32_t target,
+                                                     int32_t sample, const WindowOptions& options);
+
+// Every window of the recording: targets on a main lane at t with all T
+// history and F future frames present, every `stride` frames, labelled and
+// split. Order: by track, then by t.
+std::vector<Window> build_windows(const Recording& recording, const WindowOptions& options,
+                                  const SplitOptions& split);
+
+// Sample index of `frame` in `track`, or -1.
+int32_t find_sample(const Track& track, int64_t frame);
+
+}  // namespace zoo::data

@@ -1,0 +1,79 @@
+#include "zoo/datasets/collate.h"
+
+#include <ATen/ATen.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "zoo/datasets/labels.h"
+
+namespace zoo::data {
+
+Batch collate(const Recording& recording, const std::vector<Window>& windows,
+              const std::vector<std::size_t>& indices, const WindowOptions& options) {
+  const int64_t B = static_cast<int64_t>(indices.size()), N = kNumSlots;
+  const int64_t T = options.history, F = options.future;
+  const int label_frames = std::min(
+      options.future, static_cast<int>(std::lround(options.label_seconds * recording.frame_rate)));
+  Batch b = Batch::empty(B, T, F, 1.0 / recording.frame_rate);
+  float* history = b.history.data_ptr<float>();          // [B, N, T, 4]
+  bool* history_mask = b.history_mask.data_ptr<bool>();  // [B, N, T]
+  float* future = b.future.data_ptr<float>();            // [B, N, F, 2]
+  bool* future_mask = b.future_mask.data_ptr<bool>();    // [B, N, F]
+  bool* agent_mask = b.agent_mask.data_ptr<bool>();      // [B, N]
+  bool* feasible = b.lane_feasible.data_ptr<bool>();     // [B, N, 3]
+  int64_t* maneuver = b.maneuver.data_ptr<int64_t>();    // [B, N]
+
+  for (int64_t bi = 0; bi < B; ++bi) {
+    const Window& w = windows[indices[static_cast<std::size_t>(bi)]];
+    const Track& target = recording.tracks[static_cast<std::size_t>(w.target)];
+    const std::size_t ts = static_cast<std::size_t>(w.sample);
+    const int64_t t_frame = target.frame[ts];
+    const double x0 = target.x[ts], y0 = target.y[ts];
+    for (int64_t n = 0; n < N; ++n) {
+      const int32_t k = n == 0 ? w.target : w.neighbours[static_cast<std::size_t>(n - 1)];
+      if (k < 0) continue;
+      const Track& t = recording.tracks[static_cast<std::size_t>(k)];
+      const int32_t at_t = find_sample(t, t_frame);
+      if (at_t < 0) continue;
+      const int64_t slot = bi * N + n;
+      agent_mask[slot] = true;
+      // Walk the track once from the first history frame on.
+      int32_t i = at_t;
+      while (i > 0 && t.frame[static_cast<std::size_t>(i - 1)] > t_frame - T)
+        --i;
+      int32_t last_in_window = at_t;
+      for (; i < static_cast<int32_t>(t.size()); ++i) {
+        const std::size_t s = static_cast<std::size_t>(i);
+        const int64_t offset = t.frame[s] - t_frame;  // -(T-1) .. F
+        if (offset > F) break;
+        last_in_window = offset <= label_frames ? i : last_in_window;
+        if (offset <= 0) {
+          const int64_t f = T - 1 + offset;
+          float* h = history + (slot * T + f) * 4;
+          h[0] = static_cast<float>(t.x[s] - x0);
+          h[1] = static_cast<float>(t.y[s] - y0);
+          h[2] = static_cast<float>(t.vx[s]);
+          h[3] = static_cast<float>(t.vy[s]);
+          history_mask[slot * T + f] = true;
+        } else {
+          const int64_t f = offset - 1;
+          future[(slot * F + f) * 2] = static_cast<float>(t.x[s] - x0);
+          future[(slot * F + f) * 2 + 1] = static_cast<float>(t.y[s] - y0);
+          future_mask[slot * F + f] = true;
+        }
+      }
+      const int lane = t.lane[static_cast<std::size_t>(at_t)];
+      maneuver[slot] = static_cast<int64_t>(
+          n == 0 ? w.maneuver
+                 : maneuver_label(lane, t.lane[static_cast<std::size_t>(last_in_window)]));
+      auto ok = lane_feasible(lane, recording.num_lanes);
+      for (int m = 0; m < kNumManeuvers; ++m)
+        feasible[slot * 3 + m] = ok[static_cast<std::size_t>(m)];
+    }
+  }
+  b.validate();
+  return b;
+}
+
+}  // namespace zoo::data

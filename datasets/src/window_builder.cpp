@@ -1,0 +1,91 @@
+// Cutting a recording into labelled, split windows (DESIGN §2, §5).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <zoo/error.h>
+
+#include "zoo/datasets/labels.h"
+#include "zoo/datasets/window.h"
+
+namespace zoo::data {
+namespace {
+
+// splitmix64: a seeded hash giving each vehicle a uniform number in [0, 1).
+double unit_hash(uint64_t seed, int64_t id) {
+  uint64_t z = seed + 0x9e3779b97f4a7c15ull * (static_cast<uint64_t>(id) + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+Split split_of(double u, const SplitOptions& s) {
+  if (u < s.test_fraction) return Split::kTest;
+  if (u < s.test_fraction + (1.0 - s.test_fraction) * s.val_fraction) return Split::kVal;
+  return Split::kTrain;
+}
+
+void check_options(const WindowOptions& w, const SplitOptions& s, const Recording& r) {
+  auto bad = [](const std::string& what) { throw Error("window options: " + what); };
+  if (w.history < 1) bad(fmt::format("history: expected >= 1 frame, got {}", w.history));
+  if (w.future < 1) bad(fmt::format("future: expected >= 1 frame, got {}", w.future));
+  if (w.stride < 1) bad(fmt::format("stride: expected >= 1 frame, got {}", w.stride));
+  if (!(w.behind >= 0) || !(w.ahead >= 0)) bad("behind/ahead: expected distances >= 0 m");
+  if (!(w.label_seconds > 0)) bad("label_seconds: expected > 0");
+  if (!(s.test_fraction >= 0 && s.test_fraction < 1)) bad("test_fraction: expected in [0, 1)");
+  if (!(s.val_fraction >= 0 && s.val_fraction < 1)) bad("val_fraction: expected in [0, 1)");
+  if (!(r.frame_rate > 0)) bad(fmt::format("recording {}: frame rate must be > 0", r.name));
+}
+
+// Whether the target has every frame from sample - (T-1) to sample + F.
+bool complete(const Track& t, std::size_t sample, const WindowOptions& w) {
+  if (sample + 1 < static_cast<std::size_t>(w.history)) return false;
+  std::size_t first = sample + 1 - static_cast<std::size_t>(w.history);
+  std::size_t last = sample + static_cast<std::size_t>(w.future);
+  if (last >= t.size()) return false;
+  return t.frame[last] - t.frame[first] == static_cast<int64_t>(last - first);
+}
+
+}  // namespace
+
+std::vector<Window> build_windows(const Recording& recording, const WindowOptions& options,
+                                  const SplitOptions& split) {
+  check_options(options, split, recording);
+  const SceneIndex scene(recording);
+  const int label_frames = std::min(
+      options.future, static_cast<int>(std::lround(options.label_seconds * recording.frame_rate)));
+
+  // By time: windows whose t falls in the last test_fraction of the
+  // recording's frames are test, the val_fraction before them val.
+  int64_t first = std::numeric_limits<int64_t>::max(), last = std::numeric_limits<int64_t>::min();
+  for (const Track& t : recording.tracks) {
+    if (t.size() == 0) continue;
+    first = std::min(first, t.frame.front());
+    last = std::max(last, t.frame.back());
+  }
+  const double span = static_cast<double>(std::max<int64_t>(1, last - first));
+
+  std::vector<Window> out;
+  for (std::size_t k = 0; k < recording.tracks.size(); ++k) {
+    const Track& t = recording.tracks[k];
+    const double vehicle_u = unit_hash(split.seed, t.id);
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if ((t.frame[i] - t.frame.front()) % options.stride != 0) continue;
+      if (t.lane[i] < 0 || t.lane[i] >= recording.num_lanes || !complete(t, i, options)) continue;
+      Window w;
+      w.target = static_cast<int32_t>(k);
+      w.sample = static_cast<int32_t>(i);
+      w.neighbours = select_neighbours(recording, scene, w.target, w.sample, options);
+      w.maneuver = maneuver_label(t.lane[i], t.lane[i + static_cast<std::size_t>(label_frames)]);
+      double u = split.by_time ? 1.0 - static_cast<double>(t.frame[i] - first) / span : vehicle_u;
+      w.split = split_of(u, split);
+      out.push_back(w);
+    }
+  }
+  return out;
+}
+
+}  // namespace zoo::data

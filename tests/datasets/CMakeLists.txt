@@ -1,0 +1,16 @@
+# The datasets suite: every *_test.cpp here (window builder, simulator, ...).
+file(GLOB ZOO_DATASETS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(ZOO_DATASETS_TEST_SOURCES)
+  add_executable(zoo_datasets_tests ${ZOO_DATASETS_TEST_SOURCES})
+  target_include_directories(zoo_datasets_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+  foreach(lib zoo_datasets zoo_synthetic)
+    if(TARGET ${lib})
+      target_link_libraries(zoo_datasets_tests PRIVATE ${lib})
+    endif()
+  endforeach()
+  target_link_libraries(zoo_datasets_tests PRIVATE zoo::core GTest::gtest_main)
+  set_target_properties(zoo_datasets_tests PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests
+    BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+  gtest_discover_tests(zoo_datasets_tests TEST_PREFIX "datasets." DISCOVERY_TIMEOUT 60)
+endif()
