@@ -1,12 +1,14 @@
 # The `zoo` command. Subcommands live one per file in src/cmd_*.cpp and are
-# listed in src/main.cpp.
+# listed in src/main.cpp. Metrics are their own library in metrics/.
+add_subdirectory(metrics)
+
 add_executable(zoo
   src/main.cpp
   src/cli.cpp
   src/cmd_config.cpp
   src/cmd_demo.cpp
   src/cmd_plugins.cpp)
-target_link_libraries(zoo PRIVATE zoo::core Boost::program_options fmt::fmt)
+target_link_libraries(zoo PRIVATE zoo::core zoo_datasets zoo_metrics Boost::program_options fmt::fmt)
 set_target_properties(zoo PROPERTIES
   BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

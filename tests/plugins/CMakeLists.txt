@@ -1,8 +1,13 @@
-add_executable(zoo_plugins_tests cv_test.cpp)
+# The plugins suite: every *_test.cpp here, against the plugins as built.
+file(GLOB ZOO_PLUGINS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(zoo_plugins_tests ${ZOO_PLUGINS_TEST_SOURCES})
 target_include_directories(zoo_plugins_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_link_libraries(zoo_plugins_tests PRIVATE zoo::core GTest::gtest_main)
-target_compile_definitions(zoo_plugins_tests PRIVATE ZOO_TEST_PLUGIN_DIR="${ZOO_PLUGIN_OUTPUT_DIR}"
+target_compile_definitions(zoo_plugins_tests PRIVATE
+  ZOO_TEST_PLUGIN_DIR="${ZOO_PLUGIN_OUTPUT_DIR}"
   ZOO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set_target_properties(zoo_plugins_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(zoo_plugins_tests PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests
+  BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 add_dependencies(zoo_plugins_tests baselines)
 gtest_discover_tests(zoo_plugins_tests TEST_PREFIX "plugins." DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,2 @@
+# Placeholder: the metrics library lands here.
+add_library(zoo_metrics INTERFACE)
