@@ -7,8 +7,10 @@ add_library(zoo_core SHARED
   src/error.cpp
   src/json.cpp
   src/plugin_loader.cpp
+  src/progress.cpp
   src/runtime.cpp
-  src/text.cpp)
+  src/text.cpp
+  src/trainer.cpp)
 add_library(zoo::core ALIAS zoo_core)
 target_include_directories(zoo_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,15 +1,19 @@
-# zoo_datasets: the recording abstraction, the window builder and batching.
-# The synthetic highway simulator is its own torch-free library in synthetic/.
+# zoo_datasets: the recording abstraction, the window builder, its cache,
+# the loader and the dataset configs. The synthetic highway simulator is its
+# own torch-free library in synthetic/.
+add_subdirectory(synthetic)
+
 add_library(zoo_datasets SHARED
   src/collate.cpp
+  src/dataset.cpp
   src/labels.cpp
+  src/loader.cpp
   src/neighbours.cpp
-  src/window_builder.cpp)
+  src/synthetic_source.cpp
+  src/window_builder.cpp
+  src/window_cache.cpp)
 target_include_directories(zoo_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(zoo_datasets PUBLIC zoo::core fmt::fmt)
+target_link_libraries(zoo_datasets PUBLIC zoo::core fmt::fmt PRIVATE zoo_synthetic)
 target_link_options(zoo_datasets PRIVATE -Wl,--no-undefined)
-set_target_properties(zoo_datasets PROPERTIES
-  BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
+set_target_properties(zoo_datasets PROPERTIES BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
 install(TARGETS zoo_datasets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-
-add_subdirectory(synthetic)

@@ -498,4 +498,8 @@ std::string Config::to_toml() const {
   return os.str();
 }
 
+std::string Config::hash() const {
+  return fnv1a_hex(to_toml());
+}
+
 }  // namespace zoo

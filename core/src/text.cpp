@@ -1,6 +1,7 @@
 #include "zoo/text.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <numeric>
 
 namespace zoo {
@@ -28,6 +29,17 @@ std::string closest_match(std::string_view name, const std::vector<std::string>&
     if (d < best_distance) best_distance = d, best = c;
   }
   return best;
+}
+
+std::string fnv1a_hex(std::string_view data) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : data)
+    h = (h ^ c) * 0x100000001b3ull;
+  static const char* digits = "0123456789abcdef";
+  std::string out(16, '0');
+  for (int i = 15; i >= 0; --i, h >>= 4)
+    out[static_cast<std::size_t>(i)] = digits[h & 0xf];
+  return out;
 }
 
 std::string join(const std::vector<std::string>& parts, std::string_view separator) {

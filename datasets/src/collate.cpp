@@ -9,13 +9,15 @@
 
 namespace zoo::data {
 
-Batch collate(const Recording& recording, const std::vector<Window>& windows,
+Batch collate(const std::vector<Recording>& recordings, const std::vector<Window>& windows,
               const std::vector<std::size_t>& indices, const WindowOptions& options) {
   const int64_t B = static_cast<int64_t>(indices.size()), N = kNumSlots;
   const int64_t T = options.history, F = options.future;
-  const int label_frames = std::min(
-      options.future, static_cast<int>(std::lround(options.label_seconds * recording.frame_rate)));
-  Batch b = Batch::empty(B, T, F, 1.0 / recording.frame_rate);
+  // Readers bring every recording of a dataset to one rate.
+  const double rate = recordings.empty() ? 10.0 : recordings.front().frame_rate;
+  const int label_frames =
+      std::min(options.future, static_cast<int>(std::lround(options.label_seconds * rate)));
+  Batch b = Batch::empty(B, T, F, 1.0 / rate);
   float* history = b.history.data_ptr<float>();          // [B, N, T, 4]
   bool* history_mask = b.history_mask.data_ptr<bool>();  // [B, N, T]
   float* future = b.future.data_ptr<float>();            // [B, N, F, 2]
@@ -26,6 +28,7 @@ Batch collate(const Recording& recording, const std::vector<Window>& windows,
 
   for (int64_t bi = 0; bi < B; ++bi) {
     const Window& w = windows[indices[static_cast<std::size_t>(bi)]];
+    const Recording& recording = recordings[static_cast<std::size_t>(w.recording)];
     const Track& target = recording.tracks[static_cast<std::size_t>(w.target)];
     const std::size_t ts = static_cast<std::size_t>(w.sample);
     const int64_t t_frame = target.frame[ts];

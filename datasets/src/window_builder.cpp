@@ -52,7 +52,7 @@ bool complete(const Track& t, std::size_t sample, const WindowOptions& w) {
 }  // namespace
 
 std::vector<Window> build_windows(const Recording& recording, const WindowOptions& options,
-                                  const SplitOptions& split) {
+                                  const SplitOptions& split, int32_t recording_index) {
   check_options(options, split, recording);
   const SceneIndex scene(recording);
   const int label_frames = std::min(
@@ -76,6 +76,7 @@ std::vector<Window> build_windows(const Recording& recording, const WindowOption
       if ((t.frame[i] - t.frame.front()) % options.stride != 0) continue;
       if (t.lane[i] < 0 || t.lane[i] >= recording.num_lanes || !complete(t, i, options)) continue;
       Window w;
+      w.recording = recording_index;
       w.target = static_cast<int32_t>(k);
       w.sample = static_cast<int32_t>(i);
       w.neighbours = select_neighbours(recording, scene, w.target, w.sample, options);

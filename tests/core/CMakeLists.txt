@@ -24,7 +24,8 @@ add_executable(zoo_core_tests
   config_test.cpp
   loader_test.cpp
   registry_test.cpp
-  text_test.cpp)
+  text_test.cpp
+  trainer_test.cpp)
 target_include_directories(zoo_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_link_libraries(zoo_core_tests PRIVATE zoo::core GTest::gtest_main ${CMAKE_DL_LIBS})
 target_compile_definitions(zoo_core_tests PRIVATE

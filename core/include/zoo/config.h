@@ -82,6 +82,9 @@ class Config {
   void check_unused() const;
 
   std::string to_toml() const;
+  // A short stable hash (16 hex digits) of to_toml(): equal for equal
+  // resolved configs, different when any value differs.
+  std::string hash() const;
 
  private:
   struct State;

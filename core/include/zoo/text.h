@@ -13,6 +13,10 @@ std::size_t edit_distance(std::string_view a, std::string_view b);
 // close enough to be a plausible misspelling (distance > max(2, |name|/2)).
 std::string closest_match(std::string_view name, const std::vector<std::string>& candidates);
 
+// 64-bit FNV-1a of `data` as 16 hex digits: a stable content hash for cache
+// keys and config hashes (not cryptographic).
+std::string fnv1a_hex(std::string_view data);
+
 std::string join(const std::vector<std::string>& parts, std::string_view separator);
 
 }  // namespace zoo

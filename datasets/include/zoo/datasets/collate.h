@@ -9,11 +9,11 @@
 
 namespace zoo::data {
 
-// Stacks windows[indices[0..]] of `recording`. Positions are relative to
+// Stacks windows[indices[0..]], each from recordings[window.recording]. Positions are relative to
 // the target's position at t (x along travel, y to the left); a neighbour's
 // frames that its track lacks are masked; every slot's maneuver label and
 // feasibility come from its own lanes at t and t + label_seconds.
-Batch collate(const Recording& recording, const std::vector<Window>& windows,
+Batch collate(const std::vector<Recording>& recordings, const std::vector<Window>& windows,
               const std::vector<std::size_t>& indices, const WindowOptions& options);
 
 }  // namespace zoo::data

@@ -32,6 +32,7 @@ struct SplitOptions {
 };
 
 struct Window {
+  int32_t recording = 0;                          // index in the dataset's recordings
   int32_t target = -1;                            // track index in the recording
   int32_t sample = -1;                            // sample index of t in the target's track
   std::array<int32_t, kNumSlots - 1> neighbours;  // track index per slot 1..8, -1 = empty
@@ -68,8 +69,9 @@ std::array<int32_t, kNumSlots - 1> select_neighbours(const Recording& recording,
 // Every window of the recording: targets on a main lane at t with all T
 // history and F future frames present, every `stride` frames, labelled and
 // split. Order: by track, then by t.
+// `recording_index` is stored in each window.
 std::vector<Window> build_windows(const Recording& recording, const WindowOptions& options,
-                                  const SplitOptions& split);
+                                  const SplitOptions& split, int32_t recording_index = 0);
 
 // Sample index of `frame` in `track`, or -1.
 int32_t find_sample(const Track& track, int64_t frame);

@@ -1,0 +1,98 @@
+#pragma once
+// Trainer: Adam with step decay, gradient clipping, a validation pass per
+// epoch, best/last checkpoints written atomically, resume, and Ctrl-C that
+// saves a checkpoint and stops cleanly (DESIGN §8).
+//
+// Determinism: the trainer draws nothing itself; the BatchSource shuffles
+// with (seed, epoch), and the caller seeds torch before building the model.
+// With one thread, the same config and seed give bit-identical losses, also
+// across an interrupt and --resume.
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "zoo/batch.h"
+#include "zoo/config.h"
+#include "zoo/model.h"
+
+namespace zoo {
+
+// Where training batches come from (datasets/ implements it over windows).
+class BatchSource {
+ public:
+  virtual ~BatchSource();
+  virtual int64_t num_batches() const = 0;
+  virtual int64_t num_windows() const = 0;
+  // The index-th batch of `epoch` (the order may change with the epoch).
+  virtual Batch batch(int64_t index, int64_t epoch) = 0;
+};
+
+struct TrainOptions {
+  int64_t epochs = 10;
+  double lr = 1e-3;
+  double lr_decay = 0.6;    // step decay factor (paper: 0.6) ...
+  int64_t lr_step = 1;      // ... applied every lr_step epochs
+  double grad_clip = 10.0;  // max gradient norm; 0 = off
+  double weight_decay = 0.0;
+
+  // Reads the [train] table: epochs, lr, lr_decay, lr_step, grad_clip,
+  // weight_decay; each bad value is a one-line error.
+  static TrainOptions from_config(const Config& train);
+};
+
+struct EpochLog {
+  int64_t epoch = 0;                    // 1-based
+  std::map<std::string, double> train;  // mean of each loss term
+  std::map<std::string, double> val;    // empty without validation
+  double lr = 0.0;
+  double seconds = 0.0;
+  double windows_per_second = 0.0;
+};
+
+struct TrainResult {
+  std::vector<EpochLog> epochs;  // the epochs run by this call
+  int64_t completed_epochs = 0;  // in total, including resumed ones
+  double best_val = 0.0;         // lowest validation (or training) total
+  bool interrupted = false;      // stopped by Ctrl-C after saving last.pt
+};
+
+class Trainer {
+ public:
+  // `dir` receives last.pt and best.pt; `config_hash` is stored in them and
+  // must match on resume. Progress goes to `progress` (a bar on a terminal,
+  // periodic lines otherwise; nullptr for none), one line per epoch to `log`.
+  Trainer(TrainOptions options, std::filesystem::path dir, std::string config_hash,
+          std::ostream* progress, std::ostream* log);
+
+  // Trains `model` (its module() must have parameters). With resume, loads
+  // dir/last.pt first (model, optimizer, epoch, position in the epoch).
+  TrainResult fit(Model& model, BatchSource& train, BatchSource* val, bool resume);
+
+  // Loads a checkpoint's model parameters into `model`; checks the hash
+  // when `config_hash` is not empty.
+  static void load_model(Model& model, const std::filesystem::path& checkpoint,
+                         const std::string& config_hash = {});
+
+ private:
+  TrainOptions options_;
+  std::filesystem::path dir_;
+  std::string config_hash_;
+  std::ostream* progress_;
+  std::ostream* log_;
+};
+
+// Ctrl-C handling for long work: while a guard is alive, SIGINT sets a flag
+// (a second Ctrl-C restores the default and kills at once).
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  static bool requested();
+  static void request();  // for tests
+  static void clear();
+};
+
+}  // namespace zoo

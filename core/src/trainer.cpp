@@ -1,0 +1,343 @@
+#include "zoo/trainer.h"
+
+#include <fmt/format.h>
+#include <torch/torch.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <limits>
+
+#include "zoo/error.h"
+#include "zoo/progress.h"
+#include "zoo/text.h"
+
+namespace zoo {
+namespace fs = std::filesystem;
+
+BatchSource::~BatchSource() = default;
+
+// ---- Ctrl-C ---------------------------------------------------------------
+
+namespace {
+volatile std::sig_atomic_t g_interrupted = 0;
+std::atomic<int> g_guards{0};
+struct sigaction g_previous;
+
+void on_sigint(int) {
+  g_interrupted = 1;
+  ::sigaction(SIGINT, &g_previous, nullptr);  // a second Ctrl-C stops at once
+}
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+  if (g_guards++ == 0) {
+    struct sigaction action {};
+    action.sa_handler = on_sigint;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &g_previous);
+  }
+}
+InterruptGuard::~InterruptGuard() {
+  if (--g_guards == 0) ::sigaction(SIGINT, &g_previous, nullptr);
+}
+bool InterruptGuard::requested() {
+  return g_interrupted != 0;
+}
+void InterruptGuard::request() {
+  g_interrupted = 1;
+}
+void InterruptGuard::clear() {
+  g_interrupted = 0;
+}
+
+// ---- options --------------------------------------------------------------
+
+TrainOptions TrainOptions::from_config(const Config& c) {
+  TrainOptions o;
+  o.epochs = c.get_int("epochs", o.epochs);
+  o.lr = c.get_double("lr", o.lr);
+  o.lr_decay = c.get_double("lr_decay", o.lr_decay);
+  o.lr_step = c.get_int("lr_step", o.lr_step);
+  o.grad_clip = c.get_double("grad_clip", o.grad_clip);
+  o.weight_decay = c.get_double("weight_decay", o.weight_decay);
+  if (o.epochs < 1) c.fail("epochs", fmt::format("expected an integer >= 1, got {}", o.epochs));
+  if (!(o.lr > 0)) c.fail("lr", fmt::format("expected a number > 0, got {}", o.lr));
+  if (!(o.lr_decay > 0 && o.lr_decay <= 1)) {
+    c.fail("lr_decay", fmt::format("expected a number in (0, 1], got {}", o.lr_decay));
+  }
+  if (o.lr_step < 1) c.fail("lr_step", fmt::format("expected an integer >= 1, got {}", o.lr_step));
+  if (!(o.grad_clip >= 0)) {
+    c.fail("grad_clip", fmt::format("expected a number >= 0 (0 = off), got {}", o.grad_clip));
+  }
+  if (!(o.weight_decay >= 0)) {
+    c.fail("weight_decay", fmt::format("expected a number >= 0, got {}", o.weight_decay));
+  }
+  return o;
+}
+
+// ---- checkpoints ----------------------------------------------------------
+
+namespace {
+
+// Running sums of the loss terms within an epoch.
+struct TermSums {
+  std::map<std::string, double> sum;
+  int64_t batches = 0;
+  void add(const std::map<std::string, double>& terms) {
+    for (const auto& [k, v] : terms)
+      sum[k] += v;
+    ++batches;
+  }
+  std::map<std::string, double> mean() const {
+    std::map<std::string, double> out;
+    for (const auto& [k, v] : sum)
+      out[k] = v / static_cast<double>(std::max<int64_t>(1, batches));
+    return out;
+  }
+};
+
+struct TrainingState {
+  int64_t epoch = 0;  // epochs completed
+  int64_t batch = 0;  // batches of the current epoch completed
+  double best = std::numeric_limits<double>::infinity();
+  TermSums partial;
+};
+
+void save_checkpoint(const fs::path& file, Model& model, torch::optim::Optimizer& optimizer,
+                     const TrainingState& s, const std::string& hash) {
+  torch::serialize::OutputArchive archive, model_archive, optimizer_archive;
+  model.module()->save(model_archive);
+  optimizer.save(optimizer_archive);
+  archive.write("model", model_archive);
+  archive.write("optimizer", optimizer_archive);
+  archive.write("epoch", torch::tensor(s.epoch));
+  archive.write("batch", torch::tensor(s.batch));
+  archive.write("best", torch::tensor(s.best, torch::kDouble));
+  archive.write("config_hash", c10::IValue(hash));
+  std::vector<std::string> names;
+  std::vector<double> sums;
+  for (const auto& [k, v] : s.partial.sum)
+    names.push_back(k), sums.push_back(v);
+  archive.write("partial_names", c10::IValue(join(names, ",")));
+  archive.write("partial_sums", torch::tensor(sums, torch::kDouble));
+  archive.write("partial_batches", torch::tensor(s.partial.batches));
+  archive.write("rng", at::detail::getDefaultCPUGenerator().get_state());
+
+  std::error_code ec;
+  fs::create_directories(file.parent_path(), ec);
+  fs::path tmp =
+      file.parent_path() / fmt::format(".{}.tmp.{}", file.filename().string(), ::getpid());
+  try {
+    archive.save_to(tmp.string());
+  } catch (const std::exception& e) {
+    fs::remove(tmp, ec);
+    throw Error(fmt::format("{}: cannot write checkpoint: {}", file.string(),
+                            std::string(e.what()).substr(0, std::string(e.what()).find('\n'))));
+  }
+  fs::rename(tmp, file, ec);
+  if (ec) throw Error(fmt::format("{}: cannot write checkpoint: {}", file.string(), ec.message()));
+}
+
+torch::serialize::InputArchive open_checkpoint(const fs::path& file) {
+  if (!fs::exists(file)) throw Error(file.string() + ": checkpoint not found");
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(file.string());
+  } catch (const std::exception& e) {
+    throw Error(fmt::format("{}: not a zoo checkpoint ({})", file.string(),
+                            std::string(e.what()).substr(0, std::string(e.what()).find('\n'))));
+  }
+  return archive;
+}
+
+std::string read_hash(torch::serialize::InputArchive& archive) {
+  c10::IValue v;
+  archive.read("config_hash", v);
+  return v.toStringRef();
+}
+
+void check_hash(const fs::path& file, const std::string& stored, const std::string& expected) {
+  if (!expected.empty() && stored != expected) {
+    throw Error(
+        fmt::format("{}: trained with config hash {}, this config has {} (use another "
+                    "output folder, or the config it was trained with)",
+                    file.string(), stored, expected));
+  }
+}
+
+void load_model_archive(Model& model, torch::serialize::InputArchive& archive,
+                        const fs::path& file) {
+  torch::serialize::InputArchive model_archive;
+  archive.read("model", model_archive);
+  try {
+    model.module()->load(model_archive);
+  } catch (const std::exception& e) {
+    throw Error(fmt::format("{}: does not fit model '{}' ({})", file.string(), model.name(),
+                            std::string(e.what()).substr(0, std::string(e.what()).find('\n'))));
+  }
+}
+
+std::map<std::string, double> to_doubles(const LossTerms& terms, int64_t epoch, int64_t batch) {
+  std::map<std::string, double> out;
+  for (const auto& [k, v] : terms) {
+    double x = v.item<double>();
+    if (!std::isfinite(x)) {
+      throw Error(
+          fmt::format("epoch {} batch {}: loss term '{}' is {} (try a lower lr or "
+                      "grad_clip)",
+                      epoch + 1, batch, k, x));
+    }
+    out[k] = x;
+  }
+  return out;
+}
+
+std::string terms_string(const std::map<std::string, double>& terms) {
+  std::vector<std::string> parts;
+  for (const auto& [k, v] : terms)
+    parts.push_back(fmt::format("{}={:.6g}", k, v));
+  return join(parts, " ");
+}
+
+}  // namespace
+
+Trainer::Trainer(TrainOptions options, fs::path dir, std::string config_hash,
+                 std::ostream* progress, std::ostream* log)
+    : options_(options),
+      dir_(std::move(dir)),
+      config_hash_(std::move(config_hash)),
+      progress_(progress),
+      log_(log) {}
+
+void Trainer::load_model(Model& model, const fs::path& checkpoint, const std::string& hash) {
+  if (!model.module())
+    throw Error(fmt::format("model '{}' has no parameters to load", model.name()));
+  auto archive = open_checkpoint(checkpoint);
+  check_hash(checkpoint, read_hash(archive), hash);
+  load_model_archive(model, archive, checkpoint);
+}
+
+TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, bool resume) {
+  auto module = model.module();
+  if (!model.trainable() || !module || module->parameters().empty()) {
+    throw Error(fmt::format("model '{}' has no parameters to train", model.name()));
+  }
+  if (train.num_batches() == 0) throw Error("training split is empty: no windows to train on");
+  torch::optim::Adam optimizer(
+      module->parameters(),
+      torch::optim::AdamOptions(options_.lr).weight_decay(options_.weight_decay));
+  const fs::path last = dir_ / "last.pt", best_file = dir_ / "best.pt";
+  TrainingState state;
+  if (resume) {
+    auto archive = open_checkpoint(last);
+    check_hash(last, read_hash(archive), config_hash_);
+    load_model_archive(model, archive, last);
+    torch::serialize::InputArchive optimizer_archive;
+    archive.read("optimizer", optimizer_archive);
+    optimizer.load(optimizer_archive);
+    // read() into a defined tensor would set_() it in place: read fresh ones.
+    auto tensor = [&archive](const char* key) {
+      torch::Tensor t;
+      archive.read(key, t);
+      return t;
+    };
+    state.epoch = tensor("epoch").item<int64_t>();
+    state.batch = tensor("batch").item<int64_t>();
+    state.best = tensor("best").item<double>();
+    state.partial.batches = tensor("partial_batches").item<int64_t>();
+    torch::Tensor sums = tensor("partial_sums");
+    c10::IValue names;
+    archive.read("partial_names", names);
+    std::vector<std::string> keys;
+    std::stringstream in(names.toStringRef());
+    for (std::string k; std::getline(in, k, ',');)
+      keys.push_back(k);
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      state.partial.sum[keys[i]] = sums[static_cast<int64_t>(i)].item<double>();
+    }
+    torch::Tensor t = tensor("rng");
+    at::Generator generator = at::detail::getDefaultCPUGenerator();
+    generator.set_state(t.clone());
+  }
+
+  const torch::Device device = module->parameters().front().device();
+  TrainResult result;
+  InterruptGuard guard;
+  for (int64_t epoch = state.epoch; epoch < options_.epochs; ++epoch) {
+    const double lr =
+        options_.lr * std::pow(options_.lr_decay, static_cast<double>(epoch / options_.lr_step));
+    for (auto& group : optimizer.param_groups()) {
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    }
+    module->train();
+    Progress bar(progress_, fmt::format("epoch {}/{}", epoch + 1, options_.epochs),
+                 train.num_windows(), "windows");
+    const int64_t per_batch = train.num_windows() / std::max<int64_t>(1, train.num_batches());
+    for (int64_t b = state.batch; b < train.num_batches(); ++b) {
+      if (InterruptGuard::requested()) {
+        state.epoch = epoch, state.batch = b;
+        save_checkpoint(last, model, optimizer, state, config_hash_);
+        bar.finish("interrupted: saved " + last.string());
+        result.interrupted = true;
+        result.completed_epochs = epoch;
+        result.best_val = state.best;
+        return result;
+      }
+      Batch batch = train.batch(b, epoch);
+      if (device != torch::kCPU) batch = batch.to(device);
+      optimizer.zero_grad();
+      LossTerms terms = model.loss(batch);
+      auto total = terms.find("total");
+      if (total == terms.end())
+        throw Error(fmt::format("model '{}': loss has no 'total' term", model.name()));
+      total->second.backward();
+      if (options_.grad_clip > 0)
+        torch::nn::utils::clip_grad_norm_(module->parameters(), options_.grad_clip);
+      optimizer.step();
+      state.partial.add(to_doubles(terms, epoch, b));
+      bar.update((b + 1) * per_batch, fmt::format("loss {:.4f}", state.partial.mean()["total"]));
+    }
+    EpochLog entry;
+    entry.epoch = epoch + 1;
+    entry.train = state.partial.mean();
+    entry.lr = lr;
+    bar.finish(fmt::format("loss {:.4f}", entry.train["total"]));
+    entry.seconds = bar.elapsed_seconds();
+    entry.windows_per_second =
+        static_cast<double>(train.num_windows()) / std::max(1e-9, entry.seconds);
+
+    if (val && val->num_batches() > 0) {
+      module->eval();
+      torch::NoGradGuard no_grad;
+      TermSums sums;
+      for (int64_t b = 0; b < val->num_batches(); ++b) {
+        Batch batch = val->batch(b, 0);
+        if (device != torch::kCPU) batch = batch.to(device);
+        sums.add(to_doubles(model.loss(batch), epoch, b));
+      }
+      entry.val = sums.mean();
+    }
+    const double score = entry.val.empty() ? entry.train["total"] : entry.val["total"];
+    state.epoch = epoch + 1, state.batch = 0, state.partial = TermSums{};
+    if (score < state.best) {
+      state.best = score;
+      save_checkpoint(best_file, model, optimizer, state, config_hash_);
+    }
+    save_checkpoint(last, model, optimizer, state, config_hash_);
+    if (log_) {
+      *log_ << fmt::format("epoch {} lr={:.3g} train {} | val {} | {:.1f}s {:.0f} windows/s\n",
+                           entry.epoch, lr, terms_string(entry.train),
+                           entry.val.empty() ? "-" : terms_string(entry.val), entry.seconds,
+                           entry.windows_per_second)
+            << std::flush;
+    }
+    result.epochs.push_back(entry);
+  }
+  result.completed_epochs = state.epoch;
+  result.best_val = state.best;
+  return result;
+}
+
+}  // namespace zoo

@@ -1,0 +1,44 @@
+#pragma once
+// A dataset as a config names it: [dataset] with name, format, frame_rate,
+// and the tables [dataset.windows], [dataset.split] and, for the synthetic
+// format, [dataset.simulation]. open_dataset() loads its windows from the
+// cache or builds (and caches) them.
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+
+#include <zoo/config.h>
+
+#include "zoo/datasets/window_cache.h"
+
+namespace zoo::data {
+
+struct DatasetSpec {
+  std::string name;
+  std::string format;  // synthetic | ngsim | highd
+  double frame_rate = 10.0;
+  WindowOptions windows;
+  SplitOptions split;
+  std::string key;  // cache key: hash of the [dataset] table and the builder version
+
+  // Reads and checks every key of the [dataset] table except the
+  // format-specific ones (read when the dataset is built).
+  static DatasetSpec from_config(const Config& dataset);
+};
+
+struct OpenedDataset {
+  DatasetSpec spec;
+  WindowSet set;
+  bool from_cache = false;
+  double seconds = 0.0;  // time to load or build
+};
+
+// Where caches live: $ZOO_CACHE_DIR, else $XDG_CACHE_HOME/zoo, else ~/.cache/zoo.
+std::filesystem::path default_cache_dir();
+
+// Loads the windows of `dataset` (the [dataset] table) from `cache_dir`, or
+// builds them and writes the cache. Progress lines go to `log` (may be null).
+OpenedDataset open_dataset(const Config& dataset, const std::filesystem::path& cache_dir,
+                           std::ostream* log);
+
+}  // namespace zoo::data

@@ -1,0 +1,110 @@
+#include "zoo/datasets/dataset.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <ostream>
+
+#include <zoo/error.h>
+#include <zoo/text.h>
+
+#include "zoo/datasets/synthetic_source.h"
+
+namespace zoo::data {
+namespace fs = std::filesystem;
+
+DatasetSpec DatasetSpec::from_config(const Config& d) {
+  DatasetSpec s;
+  s.name = d.get_string("name");
+  s.format = d.get_string("format");
+  if (s.format != "synthetic" && s.format != "ngsim" && s.format != "highd") {
+    std::string hint = closest_match(s.format, {"synthetic", "ngsim", "highd"});
+    d.fail("format", fmt::format("expected synthetic, ngsim or highd, got '{}'{}", s.format,
+                                 hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+  }
+  s.frame_rate = d.get_double("frame_rate", 10.0);
+  if (!(s.frame_rate > 0))
+    d.fail("frame_rate", fmt::format("expected Hz > 0, got {}", s.frame_rate));
+
+  Config w = d.table("windows");
+  auto positive = [](const Config& c, const char* key, int64_t fallback) {
+    int64_t v = c.get_int(key, fallback);
+    if (v < 1) c.fail(key, fmt::format("expected an integer >= 1, got {}", v));
+    return static_cast<int>(v);
+  };
+  s.windows.history = positive(w, "history", 30);
+  s.windows.future = positive(w, "future", 50);
+  s.windows.stride = positive(w, "stride", 10);
+  s.windows.behind = w.get_double("behind", 100.0);
+  s.windows.ahead = w.get_double("ahead", 150.0);
+  s.windows.label_seconds = w.get_double("label_seconds", 4.0);
+  if (!(s.windows.behind >= 0)) w.fail("behind", "expected metres >= 0");
+  if (!(s.windows.ahead >= 0)) w.fail("ahead", "expected metres >= 0");
+  if (!(s.windows.label_seconds > 0)) w.fail("label_seconds", "expected seconds > 0");
+
+  Config sp = d.table("split");
+  std::string by = sp.get_string("by", "vehicle");
+  if (by != "vehicle" && by != "time")
+    sp.fail("by", "expected 'vehicle' or 'time', got '" + by + "'");
+  s.split.by_time = by == "time";
+  s.split.test_fraction = sp.get_double("test_fraction", 0.3);
+  s.split.val_fraction = sp.get_double("val_fraction", 0.1);
+  s.split.seed = static_cast<uint64_t>(sp.get_int("seed", 0));
+  for (const char* key : {"test_fraction", "val_fraction"}) {
+    double v = sp.get_double(key);
+    if (!(v >= 0 && v < 1)) sp.fail(key, fmt::format("expected a fraction in [0, 1), got {}", v));
+  }
+  return s;
+}
+
+fs::path default_cache_dir() {
+  if (const char* dir = std::getenv("ZOO_CACHE_DIR"); dir && *dir) return dir;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "zoo";
+  if (const char* home = std::getenv("HOME"); home && *home) return fs::path(home) / ".cache/zoo";
+  return fs::current_path() / ".zoo-cache";
+}
+
+OpenedDataset open_dataset(const Config& dataset, const fs::path& cache_dir, std::ostream* log) {
+  const auto start = std::chrono::steady_clock::now();
+  OpenedDataset out;
+  out.spec = DatasetSpec::from_config(dataset);
+  // Build the recordings' options first so every key is read (and checked)
+  // before the cache key is taken from the table.
+  std::vector<Recording> (*build)(const Config&, double) = nullptr;
+  if (out.spec.format == "synthetic") {
+    check_synthetic_config(dataset.table("simulation"));
+    build = &simulate_recordings;
+  } else {
+    dataset.fail("format",
+                 fmt::format("the {} reader is not part of this build yet", out.spec.format));
+  }
+  out.spec.key = fnv1a_hex(fmt::format("builder {}\n{}", kWindowBuilderVersion, dataset.to_toml()));
+  const fs::path file = cache_dir / fmt::format("{}-{}.windows", out.spec.name, out.spec.key);
+
+  std::string why;
+  if (auto cached = load_window_set(file, out.spec.key, &why)) {
+    out.set = std::move(*cached);
+    out.from_cache = true;
+  } else {
+    if (log)
+      *log << fmt::format("dataset {}: building windows ({}: {})\n", out.spec.name, file.string(),
+                          why);
+    out.set.recordings = build(dataset.table("simulation"), out.spec.frame_rate);
+    for (std::size_t i = 0; i < out.set.recordings.size(); ++i) {
+      auto w = build_windows(out.set.recordings[i], out.spec.windows, out.spec.split,
+                             static_cast<int32_t>(i));
+      out.set.windows.insert(out.set.windows.end(), w.begin(), w.end());
+    }
+    save_window_set(file, out.set, out.spec.key);
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (log) {
+    *log << fmt::format("dataset {}: {} windows {} in {:.2f} s\n", out.spec.name,
+                        out.set.windows.size(), out.from_cache ? "from cache" : "built",
+                        out.seconds);
+  }
+  return out;
+}
+
+}  // namespace zoo::data

@@ -1,0 +1,149 @@
+#include "zoo/datasets/window_cache.h"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <type_traits>
+
+#include <zoo/error.h>
+#include <zoo/runtime.h>
+
+namespace zoo::data {
+namespace {
+
+constexpr char kMagic[8] = {'Z', 'O', 'O', 'W', 'S', 'E', 'T', '1'};
+
+static_assert(std::is_trivially_copyable_v<Window>);
+static_assert(std::is_trivially_copyable_v<NeighbourIds>);
+
+class Writer {
+ public:
+  template <class T>
+  void pod(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    pod(static_cast<uint64_t>(v.size()));
+    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void str(const std::string& s) {
+    pod(static_cast<uint64_t>(s.size()));
+    out_ += s;
+  }
+  std::string& bytes() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+struct Truncated {};
+
+class Reader {
+ public:
+  Reader(const std::string& data, std::size_t start) : data_(data), pos_(start) {}
+  // An element count that the remaining bytes could hold (guards resize()).
+  uint64_t count() {
+    uint64_t n = pod<uint64_t>();
+    if (n > data_.size() - pos_) throw Truncated{};
+    return n;
+  }
+  template <class T>
+  T pod() {
+    T v;
+    take(&v, sizeof(T));
+    return v;
+  }
+  template <class T>
+  std::vector<T> vec() {
+    uint64_t n = pod<uint64_t>();
+    if (n > (data_.size() - pos_) / sizeof(T)) throw Truncated{};
+    std::vector<T> v(n);
+    take(v.data(), n * sizeof(T));
+    return v;
+  }
+  std::string str() {
+    uint64_t n = pod<uint64_t>();
+    if (n > data_.size() - pos_) throw Truncated{};
+    std::string s = data_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
+  bool done() const { return pos_ == data_.size(); }
+
+ private:
+  void take(void* dst, std::size_t n) {
+    if (n > data_.size() - pos_) throw Truncated{};
+    std::memcpy(dst, data_.data() + pos_, n);
+    pos_ += n;
+  }
+  const std::string& data_;
+  std::size_t pos_;
+};
+
+}  // namespace
+
+void save_window_set(const std::filesystem::path& file, const WindowSet& set,
+                     const std::string& key) {
+  Writer w;
+  w.bytes().append(kMagic, sizeof(kMagic));
+  w.str(key);
+  w.pod(static_cast<uint64_t>(set.recordings.size()));
+  for (const Recording& r : set.recordings) {
+    w.str(r.name);
+    w.pod(r.frame_rate);
+    w.pod(static_cast<int32_t>(r.num_lanes));
+    w.vec(r.lane_markings);
+    w.pod(static_cast<uint64_t>(r.tracks.size()));
+    for (const Track& t : r.tracks) {
+      w.pod(t.id), w.pod(t.length), w.pod(t.width);
+      w.vec(t.frame), w.vec(t.x), w.vec(t.y), w.vec(t.vx), w.vec(t.vy), w.vec(t.lane);
+      w.vec(t.neighbours);
+    }
+  }
+  w.vec(set.windows);
+  write_file_atomic(file, w.bytes());
+}
+
+std::optional<WindowSet> load_window_set(const std::filesystem::path& file, const std::string& key,
+                                         std::string* why) {
+  auto fail = [why](const std::string& reason) -> std::optional<WindowSet> {
+    if (why) *why = reason;
+    return std::nullopt;
+  };
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return fail("no cache file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string data = buffer.str();
+  if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
+    return fail("not a zoo window cache");
+  }
+  try {
+    Reader r(data, sizeof(kMagic));
+    if (r.str() != key) return fail("made from another dataset config or builder version");
+    WindowSet set;
+    set.recordings.resize(r.count());
+    for (Recording& rec : set.recordings) {
+      rec.name = r.str();
+      rec.frame_rate = r.pod<double>();
+      rec.num_lanes = r.pod<int32_t>();
+      rec.lane_markings = r.vec<double>();
+      rec.tracks.resize(r.count());
+      for (Track& t : rec.tracks) {
+        t.id = r.pod<int64_t>(), t.length = r.pod<double>(), t.width = r.pod<double>();
+        t.frame = r.vec<int64_t>(), t.x = r.vec<double>(), t.y = r.vec<double>();
+        t.vx = r.vec<double>(), t.vy = r.vec<double>(), t.lane = r.vec<int>();
+        t.neighbours = r.vec<NeighbourIds>();
+      }
+    }
+    set.windows = r.vec<Window>();
+    if (!r.done()) return fail("trailing bytes (damaged)");
+    return set;
+  } catch (const Truncated&) {
+    return fail("truncated (damaged)");
+  }
+}
+
+}  // namespace zoo::data

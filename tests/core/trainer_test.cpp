@@ -1,0 +1,241 @@
+// The trainer on a tiny linear model and an in-memory batch source.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include <zoo/trainer.h>
+
+#include "test_util.h"
+
+using zoo::test::error_of;
+
+namespace {
+
+// point = last position + w * last velocity * t (+ b): one learnable scale.
+struct TinyNet : torch::nn::Module {
+  torch::Tensor w, b;
+  TinyNet() {
+    w = register_parameter("w", torch::zeros({1}));
+    b = register_parameter("b", torch::zeros({2}));
+  }
+};
+
+class TinyModel : public zoo::Model {
+ public:
+  TinyModel() : net_(std::make_shared<TinyNet>()) {}
+  std::string name() const override { return "tiny"; }
+  bool trainable() const override { return true; }
+  std::shared_ptr<torch::nn::Module> module() override { return net_; }
+  torch::Tensor forward(const zoo::Batch& batch) {
+    auto last = batch.history.select(2, -1);  // [B, N, 4]
+    auto steps = torch::arange(1, batch.future_frames() + 1, torch::kFloat) * batch.dt;  // [F]
+    return last.slice(-1, 0, 2).unsqueeze(2) +
+           net_->w * last.slice(-1, 2, 4).unsqueeze(2) * steps.view({1, 1, -1, 1}) + net_->b;
+  }
+  zoo::Prediction predict(const zoo::Batch& batch, const zoo::PredictOptions&) override {
+    zoo::Prediction p;
+    p.point = forward(batch).detach();
+    return p;
+  }
+  zoo::LossTerms loss(const zoo::Batch& batch) override {
+    auto err = (forward(batch) - batch.future).pow(2).sum(-1).select(1, 0).mean();
+    if (poison_) err = err * std::numeric_limits<float>::quiet_NaN();
+    return {{"total", err}, {"mse", err}, {"w", net_->w.detach().sum()}};
+  }
+  bool poison_ = false;
+
+ private:
+  std::shared_ptr<TinyNet> net_;
+};
+
+// Batches of targets moving at 20 m/s; the future keeps that speed, so the
+// ideal w is 1 and b is 0. The order of batches is shuffled per epoch.
+class Source : public zoo::BatchSource {
+ public:
+  explicit Source(int64_t batches, uint64_t seed) : batches_(batches), seed_(seed) {
+    torch::manual_seed(static_cast<int64_t>(seed));
+    for (int64_t i = 0; i < batches; ++i) {
+      zoo::Batch b = zoo::Batch::empty(4, 3, 5);
+      auto v = 15 + 10 * torch::rand({4, 1});
+      for (int t = 0; t < 3; ++t) {
+        b.history.select(2, t).select(1, 0).slice(-1, 0, 1).copy_(v * 0.1 * (t - 2));
+        b.history.select(2, t).select(1, 0).slice(-1, 2, 3).copy_(v);
+      }
+      for (int f = 0; f < 5; ++f)
+        b.future.select(2, f).select(1, 0).slice(-1, 0, 1).copy_(v * 0.1 * (f + 1));
+      b.agent_mask.fill_(true);
+      store_.push_back(b);
+    }
+  }
+  int64_t num_batches() const override { return batches_; }
+  int64_t num_windows() const override { return batches_ * 4; }
+  zoo::Batch batch(int64_t index, int64_t epoch) override {
+    if (epoch == interrupt_epoch_ && index == interrupt_batch_) zoo::InterruptGuard::request();
+    std::vector<int64_t> order(static_cast<std::size_t>(batches_));
+    std::iota(order.begin(), order.end(), 0);
+    std::mt19937_64 rng(seed_ + static_cast<uint64_t>(epoch));
+    std::shuffle(order.begin(), order.end(), rng);
+    return store_[static_cast<std::size_t>(order[static_cast<std::size_t>(index)])];
+  }
+  int64_t interrupt_epoch_ = -1, interrupt_batch_ = -1;
+
+ private:
+  int64_t batches_;
+  uint64_t seed_;
+  std::vector<zoo::Batch> store_;
+};
+
+zoo::TrainOptions options(int64_t epochs) {
+  zoo::TrainOptions o;
+  o.epochs = epochs;
+  o.lr = 0.2;
+  o.lr_decay = 0.7;
+  return o;
+}
+
+std::vector<double> losses(const zoo::TrainResult& r) {
+  std::vector<double> out;
+  for (const auto& e : r.epochs)
+    out.push_back(e.train.at("total"));
+  return out;
+}
+
+}  // namespace
+
+TEST(Trainer, LearnsLogsEachTermAndWritesCheckpoints) {
+  at::set_num_threads(1);
+  zoo::test::TempDir dir;
+  torch::manual_seed(1);
+  TinyModel model;
+  Source train(6, 3), val(2, 4);
+  std::ostringstream log;
+  zoo::Trainer trainer(options(4), dir.path, "abc", nullptr, &log);
+  zoo::TrainResult r = trainer.fit(model, train, &val, false);
+  ASSERT_EQ(r.epochs.size(), 4u);
+  EXPECT_LT(r.epochs.back().train.at("total"), 0.1 * r.epochs.front().train.at("total"));
+  EXPECT_TRUE(r.epochs.back().val.count("mse"));
+  EXPECT_NEAR(r.epochs[2].lr, 0.2 * 0.7 * 0.7, 1e-12);  // step decay every epoch
+  EXPECT_TRUE(std::filesystem::exists(dir.path / "last.pt"));
+  EXPECT_TRUE(std::filesystem::exists(dir.path / "best.pt"));
+  std::string text = log.str();
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4);
+  EXPECT_NE(text.find("mse="), std::string::npos) << text;
+  EXPECT_NE(text.find("w="), std::string::npos) << text;
+
+  TinyModel fresh;
+  zoo::Trainer::load_model(fresh, dir.path / "last.pt", "abc");
+  EXPECT_TRUE(torch::equal(fresh.module()->parameters()[0], model.module()->parameters()[0]));
+  EXPECT_NE(error_of([&] {
+              zoo::Trainer::load_model(fresh, dir.path / "last.pt", "other");
+            }).find("trained with config hash abc, this config has other"),
+            std::string::npos);
+}
+
+TEST(Trainer, SameSeedGivesBitIdenticalLosses) {
+  at::set_num_threads(1);
+  auto run = [] {
+    zoo::test::TempDir dir;
+    torch::manual_seed(5);
+    TinyModel model;
+    Source train(5, 9);
+    return losses(zoo::Trainer(options(3), dir.path, "h", nullptr, nullptr)
+                      .fit(model, train, nullptr, false));
+  };
+  std::vector<double> a = run(), b = run();
+  ASSERT_EQ(a.size(), 3u);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(a[i], b[i]);  // bit-identical
+}
+
+TEST(Trainer, InterruptSavesAndResumeContinuesExactly) {
+  at::set_num_threads(1);
+  zoo::test::TempDir straight_dir, split_dir;
+  torch::manual_seed(2);
+  TinyModel straight;
+  Source s1(6, 1);
+  auto full = zoo::Trainer(options(3), straight_dir.path, "h", nullptr, nullptr)
+                  .fit(straight, s1, nullptr, false);
+
+  torch::manual_seed(2);
+  TinyModel model;
+  Source s2(6, 1);
+  s2.interrupt_epoch_ = 1, s2.interrupt_batch_ = 3;  // Ctrl-C in the middle of epoch 2
+  zoo::Trainer trainer(options(3), split_dir.path, "h", nullptr, nullptr);
+  auto first = trainer.fit(model, s2, nullptr, false);
+  zoo::InterruptGuard::clear();
+  EXPECT_TRUE(first.interrupted);
+  EXPECT_EQ(first.completed_epochs, 1);
+  s2.interrupt_epoch_ = -1;
+
+  torch::manual_seed(99);  // the checkpoint, not the seed, decides now
+  TinyModel resumed;
+  auto second = trainer.fit(resumed, s2, nullptr, true);
+  EXPECT_FALSE(second.interrupted);
+  EXPECT_EQ(second.completed_epochs, 3);
+  ASSERT_EQ(second.epochs.size(), 2u);
+  EXPECT_EQ(second.epochs[0].train.at("total"), full.epochs[1].train.at("total"));
+  EXPECT_EQ(second.epochs[1].train.at("total"), full.epochs[2].train.at("total"));
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_TRUE(
+        torch::equal(resumed.module()->parameters()[i], straight.module()->parameters()[i]));
+  }
+}
+
+TEST(Trainer, ResumeErrors) {
+  zoo::test::TempDir dir;
+  TinyModel model;
+  Source train(2, 1);
+  EXPECT_EQ(
+      error_of([&] {
+        zoo::Trainer(options(1), dir.path, "h", nullptr, nullptr).fit(model, train, nullptr, true);
+      }),
+      (dir.path / "last.pt").string() + ": checkpoint not found");
+  zoo::Trainer(options(1), dir.path, "h", nullptr, nullptr).fit(model, train, nullptr, false);
+  std::string e = error_of([&] {
+    zoo::Trainer(options(2), dir.path, "other", nullptr, nullptr).fit(model, train, nullptr, true);
+  });
+  EXPECT_NE(e.find("trained with config hash h, this config has other"), std::string::npos) << e;
+  auto junk = dir.write("junk.pt", "not a checkpoint");
+  e = error_of([&] { zoo::Trainer::load_model(model, junk); });
+  EXPECT_EQ(e.rfind(junk.string() + ": not a zoo checkpoint", 0), 0u) << e;
+}
+
+TEST(Trainer, NonFiniteLossIsAnErrorNamingTheBatch) {
+  zoo::test::TempDir dir;
+  TinyModel model;
+  model.poison_ = true;
+  Source train(2, 1);
+  EXPECT_EQ(
+      error_of([&] {
+        zoo::Trainer(options(1), dir.path, "h", nullptr, nullptr).fit(model, train, nullptr, false);
+      }),
+      "epoch 1 batch 0: loss term 'mse' is nan (try a lower lr or grad_clip)");
+}
+
+TEST(Trainer, OptionsFromConfigRejectBadValues) {
+  auto opts = zoo::TrainOptions::from_config(
+      zoo::Config::parse("[train]\nepochs = 3\nlr = 0.01\nlr_decay = 0.5\n", "t.toml")
+          .table("train"));
+  EXPECT_EQ(opts.epochs, 3);
+  EXPECT_DOUBLE_EQ(opts.lr, 0.01);
+  EXPECT_DOUBLE_EQ(opts.lr_decay, 0.5);
+  auto bad = [](const std::string& body) {
+    return error_of([&] {
+      zoo::TrainOptions::from_config(
+          zoo::Config::parse("[train]\n" + body, "t.toml").table("train"));
+    });
+  };
+  EXPECT_EQ(bad("epochs = 0\n"), "t.toml: train.epochs: expected an integer >= 1, got 0");
+  EXPECT_EQ(bad("lr = -1\n"), "t.toml: train.lr: expected a number > 0, got -1");
+  EXPECT_EQ(bad("lr_decay = 1.5\n"),
+            "t.toml: train.lr_decay: expected a number in (0, 1], got 1.5");
+  EXPECT_EQ(bad("lr_step = 0\n"), "t.toml: train.lr_step: expected an integer >= 1, got 0");
+  EXPECT_EQ(bad("grad_clip = -2\n"),
+            "t.toml: train.grad_clip: expected a number >= 0 (0 = off), got -2");
+  EXPECT_EQ(bad("weight_decay = -1\n"),
+            "t.toml: train.weight_decay: expected a number >= 0, got -1");
+  EXPECT_EQ(bad("epochs = 'ten'\n"), "t.toml: train.epochs: expected an integer, got a string");
+}
