@@ -216,7 +216,7 @@ TEST(Collate, TargetCentredTensorsMasksAndLabels) {
   std::size_t at3 = 0;
   while (windows[at3].sample != 3)
     ++at3;
-  zoo::Batch b = collate(r, windows, {at3}, small_windows());
+  zoo::Batch b = collate({r}, windows, {at3}, small_windows());
   EXPECT_NEAR(b.dt, 0.1, 1e-12);
   // Target: at the origin at t, 2 m per frame before and after.
   EXPECT_FLOAT_EQ(b.history[0][0][2][0].item<float>(), 0.0f);
