@@ -1,6 +1,7 @@
 configure_file(include/zoo/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/zoo/version.h @ONLY)
 
 add_library(zoo_core SHARED
+  src/atomic_file.cpp
   src/batch.cpp
   src/components.cpp
   src/config.cpp

@@ -2,14 +2,10 @@
 
 #include <ATen/Parallel.h>
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <thread>
 
+#include "zoo/atomic_file.h"
 #include "zoo/error.h"
 
 namespace zoo {
@@ -23,28 +19,10 @@ int set_threads(int threads) {
 }
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
-  namespace fs = std::filesystem;
-  fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(fmt::format("{}: cannot create folder: {}", dir.string(), ec.message()));
-  fs::path tmp = dir / fmt::format(".{}.tmp.{}", path.filename().string(), ::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(tmp, ec);
-      throw Error(fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::string reason = ec.message();
-    fs::remove(tmp, ec);
-    throw Error(fmt::format("{}: cannot replace: {}", path.string(), reason));
-  }
+  if (path.has_parent_path()) ensure_directory(path.parent_path());
+  AtomicFile file(path);
+  file.buffer() = content;
+  file.commit();
 }
 
 }  // namespace zoo

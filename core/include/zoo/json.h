@@ -1,6 +1,8 @@
 #pragma once
 // A small JSON writer for machine-readable output (--json, metrics.json).
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,5 +34,25 @@ class JsonWriter {
 };
 
 std::string json_quote(std::string_view s);
+
+// A parsed JSON document (what zoo report reads back from metrics.json).
+struct JsonValue {
+  enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject };
+  Kind kind = Kind::kNull;
+  bool boolean = false;
+  double number = 0.0;
+  std::string string;
+  std::vector<JsonValue> array;
+  std::map<std::string, JsonValue> object;
+
+  bool is_object() const { return kind == Kind::kObject; }
+  bool has(const std::string& key) const { return is_object() && object.count(key) > 0; }
+  // The member `key` of an object; throws zoo::Error naming `source` and the key.
+  const JsonValue& at(const std::string& key, const std::string& source) const;
+  double as_number(const std::string& source) const;
+};
+
+// Parses `text`; throws zoo::Error "SOURCE: offset N: what was expected".
+JsonValue parse_json(std::string_view text, const std::string& source);
 
 }  // namespace zoo

@@ -1,0 +1,71 @@
+#pragma once
+// Evaluation: every metric of DESIGN §7 at once, as used by `zoo eval` and
+// `zoo run`. Feed it (prediction, batch) pairs, then read scores() or write
+// the metrics.json object with to_json(). Definitions: eval/metrics/README.md.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "zoo/eval/displacement.h"
+#include "zoo/eval/horizons.h"
+#include "zoo/eval/nll.h"
+
+namespace zoo::eval {
+
+struct EvaluationInfo {
+  std::string model;
+  std::string dataset;
+  std::string split = "test";
+};
+
+// The numbers of one protocol; NaN where nothing was observed.
+struct ProtocolScores {
+  Protocol protocol = Protocol::kPoint;
+  int64_t k = 1;                                   // candidates per window (1 for point)
+  int64_t windows = 0;                             // windows with an observed future frame
+  std::map<int, double> rmse, rmse_lat, rmse_lon;  // horizon frame -> metres
+  double ade = 0, fde = 0, miss_rate = 0;          // (min)ADE, (min)FDE, fraction
+};
+
+struct NllScores {
+  std::map<int, double> per_horizon;  // horizon frame -> nats
+  double mean = 0;                    // over every observed frame
+};
+
+struct EvaluationScores {
+  int64_t windows = 0;  // windows scored (point protocol)
+  double miss_threshold = 2.0;
+  ProtocolScores point;
+  std::optional<ProtocolScores> best_of_k;  // when samples or modes were given
+  std::optional<ProtocolScores> mean_of_k;  // same
+  std::optional<NllScores> nll;             // when gaussian was given
+};
+
+class Evaluation {
+ public:
+  explicit Evaluation(Horizons horizons = default_horizons(), double miss_threshold = 2.0);
+
+  void reset();
+  // Throws zoo::Error for a prediction that does not fit the batch, a
+  // horizon beyond F, or invalid Gaussian parameters.
+  void add(const Prediction& prediction, const Batch& batch);
+
+  const Horizons& horizons() const { return horizons_; }
+  EvaluationScores scores() const;
+  // One JSON object: model, dataset, split, windows, protocol ("point"),
+  // miss_threshold, rmse/rmse_lat/rmse_lon {"h": m}, ade, fde, miss_rate,
+  // best_of_k / mean_of_k {k, rmse, rmse_lat, rmse_lon, ade, fde, miss_rate}
+  // when present, nll {"h": nats, "mean": nats} when present.
+  std::string to_json(const EvaluationInfo& info) const;
+
+ private:
+  Horizons horizons_;
+  DisplacementSums point_, best_, mean_;
+  NllSums nll_;
+};
+
+// The scores of one protocol at `horizons`.
+ProtocolScores protocol_scores(const DisplacementSums& sums, const Horizons& horizons);
+
+}  // namespace zoo::eval

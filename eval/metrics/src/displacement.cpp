@@ -1,0 +1,129 @@
+#include "zoo/eval/displacement.h"
+
+#include <ATen/ATen.h>
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "target.h"
+#include "zoo/error.h"
+#include "zoo/eval/horizons.h"
+
+namespace zoo::eval {
+namespace {
+
+// The futures scored under `protocol` for the target: [B, K', F, 2] double,
+// K' = 1 for point and mean-of-K, K for best-of-K.
+at::Tensor scored_futures(const Prediction& prediction, Protocol protocol) {
+  if (protocol == Protocol::kPoint) return detail::target_slot(prediction.point).unsqueeze(1);
+  const at::Tensor& candidates =
+      prediction.samples.defined() ? prediction.samples : prediction.modes;
+  if (!candidates.defined()) {
+    throw Error(
+        fmt::format("prediction: the {} protocol needs prediction.samples or "
+                    "prediction.modes, and both are undefined",
+                    protocol_name(protocol)));
+  }
+  at::Tensor c = detail::target_slot(candidates);  // [B, K, F, 2]
+  return protocol == Protocol::kMeanOfK ? c.mean(1, /*keepdim=*/true) : c;
+}
+
+}  // namespace
+
+DisplacementSums::DisplacementSums(Protocol protocol, double miss_threshold)
+    : protocol_(protocol), miss_threshold_(miss_threshold) {
+  if (!(miss_threshold > 0)) {
+    throw Error(fmt::format("miss_threshold: expected metres > 0, got {}", miss_threshold));
+  }
+}
+
+void DisplacementSums::reset() {
+  *this = DisplacementSums(protocol_, miss_threshold_);
+}
+
+void DisplacementSums::add(const Prediction& prediction, const Batch& batch) {
+  prediction.validate(batch);
+  const int64_t k = protocol_ == Protocol::kPoint ? 1 : candidate_count(prediction);
+  at::Tensor cand = scored_futures(prediction, protocol_);  // [B, K', F, 2]
+  if (k_ != 0 && k != k_) {
+    throw Error(
+        fmt::format("prediction: K = {} candidates, but earlier batches had K = {}", k, k_));
+  }
+  const int64_t B = cand.size(0), F = cand.size(2);
+  detail::fit_frames({&sq_, &sq_x_, &sq_y_, &count_}, F);
+  k_ = k;
+  if (B == 0 || F == 0) return;
+
+  const detail::Target target = detail::target_of(batch);
+  const at::Tensor observed = target.mask;                             // [B, F] bool
+  const at::Tensor m = observed.to(at::kDouble);                       // [B, F]
+  const at::Tensor sq = (cand - target.future.unsqueeze(1)).square();  // [B, K', F, 2]
+  const at::Tensor d2 = sq.sum(-1);                                    // [B, K', F]
+
+  // Per frame, the components of the closest candidate.
+  const at::Tensor best = d2.argmin(1, /*keepdim=*/true);                      // [B, 1, F]
+  at::Tensor sq_best = sq.gather(1, best.unsqueeze(-1).expand({B, 1, F, 2}));  // [B, 1, F, 2]
+  sq_best = sq_best.squeeze(1).masked_fill(observed.logical_not().unsqueeze(-1), 0);  // [B, F, 2]
+
+  // Per window: (min over candidates of) the mean error over observed
+  // frames, and the error at frame F.
+  const at::Tensor d = d2.sqrt().masked_fill(observed.logical_not().unsqueeze(1), 0);  // [B, K', F]
+  const at::Tensor frames = m.sum(1);                                                  // [B]
+  const at::Tensor has = frames > 0;                                                   // [B]
+  const at::Tensor ade = std::get<0>((d.sum(2) / frames.clamp_min(1).unsqueeze(1)).min(1));  // [B]
+  const at::Tensor last = observed.select(1, F - 1);                                         // [B]
+  const at::Tensor fde = std::get<0>(d.select(2, F - 1).min(1)).masked_fill(last.logical_not(), 0);
+
+  const at::Tensor per_frame = at::stack({sq_best.sum(-1).sum(0), sq_best.select(-1, 0).sum(0),
+                                          sq_best.select(-1, 1).sum(0), m.sum(0)});  // [4, F]
+  const at::Tensor scalars =
+      at::stack({ade.masked_fill(has.logical_not(), 0).sum(), has.sum().to(at::kDouble), fde.sum(),
+                 last.sum().to(at::kDouble),
+                 (fde > miss_threshold_).logical_and(last).sum().to(at::kDouble)});
+  const std::vector<double> v = detail::to_doubles(at::cat({per_frame.reshape({-1}), scalars}));
+
+  const auto Fu = static_cast<std::size_t>(F);
+  detail::accumulate(sq_, v, 0);
+  detail::accumulate(sq_x_, v, Fu);
+  detail::accumulate(sq_y_, v, 2 * Fu);
+  detail::accumulate(count_, v, 3 * Fu);
+  ade_sum_ += v[4 * Fu];
+  windows_ += v[4 * Fu + 1];
+  fde_sum_ += v[4 * Fu + 2];
+  fde_windows_ += v[4 * Fu + 3];
+  misses_ += v[4 * Fu + 4];
+}
+
+int64_t DisplacementSums::windows_at(int h) const {
+  if (count_.empty()) return 0;
+  return static_cast<int64_t>(count_[frame_index(h, future_frames())]);
+}
+
+namespace {
+double root_mean(const std::vector<double>& sums, const std::vector<double>& count, int h) {
+  if (count.empty()) return detail::ratio(0, 0);
+  const std::size_t i = frame_index(h, static_cast<int64_t>(count.size()));
+  return std::sqrt(detail::ratio(sums[i], count[i]));
+}
+}  // namespace
+
+double DisplacementSums::rmse(int h) const {
+  return root_mean(sq_, count_, h);
+}
+double DisplacementSums::rmse_lat(int h) const {
+  return root_mean(sq_y_, count_, h);
+}
+double DisplacementSums::rmse_lon(int h) const {
+  return root_mean(sq_x_, count_, h);
+}
+double DisplacementSums::ade() const {
+  return detail::ratio(ade_sum_, windows_);
+}
+double DisplacementSums::fde() const {
+  return detail::ratio(fde_sum_, fde_windows_);
+}
+double DisplacementSums::miss_rate() const {
+  return detail::ratio(misses_, fde_windows_);
+}
+
+}  // namespace zoo::eval

@@ -1,0 +1,117 @@
+#include "zoo/eval/evaluation.h"
+
+#include "zoo/json.h"
+
+namespace zoo::eval {
+
+ProtocolScores protocol_scores(const DisplacementSums& sums, const Horizons& horizons) {
+  ProtocolScores s;
+  s.protocol = sums.protocol();
+  s.k = sums.k();
+  s.windows = sums.windows();
+  for (int h : horizons) {
+    s.rmse[h] = sums.rmse(h);
+    s.rmse_lat[h] = sums.rmse_lat(h);
+    s.rmse_lon[h] = sums.rmse_lon(h);
+  }
+  s.ade = sums.ade();
+  s.fde = sums.fde();
+  s.miss_rate = sums.miss_rate();
+  return s;
+}
+
+Evaluation::Evaluation(Horizons horizons, double miss_threshold)
+    : horizons_(std::move(horizons)),
+      point_(Protocol::kPoint, miss_threshold),
+      best_(Protocol::kBestOfK, miss_threshold),
+      mean_(Protocol::kMeanOfK, miss_threshold) {
+  check_horizons(horizons_);
+}
+
+void Evaluation::reset() {
+  point_.reset(), best_.reset(), mean_.reset(), nll_.reset();
+}
+
+void Evaluation::add(const Prediction& prediction, const Batch& batch) {
+  check_horizons_fit(horizons_, batch.future_frames());
+  point_.add(prediction, batch);
+  if (candidate_count(prediction) > 0) {
+    best_.add(prediction, batch);
+    mean_.add(prediction, batch);
+  }
+  if (prediction.gaussian.defined()) nll_.add(prediction, batch);
+}
+
+EvaluationScores Evaluation::scores() const {
+  EvaluationScores s;
+  s.windows = point_.windows();
+  s.miss_threshold = point_.miss_threshold();
+  s.point = protocol_scores(point_, horizons_);
+  if (best_.k() > 0) {
+    s.best_of_k = protocol_scores(best_, horizons_);
+    s.mean_of_k = protocol_scores(mean_, horizons_);
+  }
+  if (nll_.future_frames() > 0) {
+    NllScores n;
+    for (int h : horizons_)
+      n.per_horizon[h] = nll_.nll(h);
+    n.mean = nll_.mean();
+    s.nll = n;
+  }
+  return s;
+}
+
+namespace {
+
+void write_horizons(JsonWriter& w, const char* key, const std::map<int, double>& values) {
+  w.key(key).begin_object();
+  for (const auto& [h, v] : values)
+    w.key(std::to_string(h)).value(v);
+  w.end_object();
+}
+
+// rmse, rmse_lat, rmse_lon, ade, fde, miss_rate of one protocol.
+void write_errors(JsonWriter& w, const ProtocolScores& s) {
+  write_horizons(w, "rmse", s.rmse);
+  write_horizons(w, "rmse_lat", s.rmse_lat);
+  write_horizons(w, "rmse_lon", s.rmse_lon);
+  w.key("ade").value(s.ade);
+  w.key("fde").value(s.fde);
+  w.key("miss_rate").value(s.miss_rate);
+}
+
+void write_candidates(JsonWriter& w, const char* key, const std::optional<ProtocolScores>& s) {
+  if (!s) return;
+  w.key(key).begin_object();
+  w.key("k").value(s->k);
+  write_errors(w, *s);
+  w.end_object();
+}
+
+}  // namespace
+
+std::string Evaluation::to_json(const EvaluationInfo& info) const {
+  const EvaluationScores s = scores();
+  JsonWriter w;
+  w.begin_object();
+  w.key("model").value(info.model);
+  w.key("dataset").value(info.dataset);
+  w.key("split").value(info.split);
+  w.key("windows").value(s.windows);
+  w.key("protocol").value(protocol_name(Protocol::kPoint));
+  w.key("miss_threshold").value(s.miss_threshold);
+  write_errors(w, s.point);
+  write_candidates(w, "best_of_k", s.best_of_k);
+  write_candidates(w, "mean_of_k", s.mean_of_k);
+  if (s.nll) {
+    w.key("nll").begin_object();
+    for (const auto& [h, v] : s.nll->per_horizon)
+      w.key(std::to_string(h)).value(v);
+    w.key("mean").value(s.nll->mean);
+    w.end_object();
+  }
+  w.end_object();
+  return w.str();
+}
+
+}  // namespace zoo::eval

@@ -1,0 +1,116 @@
+#include "zoo/eval/metrics.h"
+
+#include <fmt/format.h>
+
+#include "zoo/config.h"
+#include "zoo/registry.h"
+
+namespace zoo::eval {
+
+RmseMetric::RmseMetric(Protocol protocol, Horizons horizons)
+    : horizons_(std::move(horizons)), sums_(protocol) {
+  check_horizons(horizons_);
+}
+
+void RmseMetric::reset() {
+  sums_.reset();
+}
+
+void RmseMetric::add(const Prediction& prediction, const Batch& batch) {
+  check_horizons_fit(horizons_, batch.future_frames());
+  sums_.add(prediction, batch);
+}
+
+MetricResult RmseMetric::result() const {
+  MetricResult r;
+  for (int h : horizons_) {
+    r.per_horizon["rmse"][h] = sums_.rmse(h);
+    r.per_horizon["rmse_lat"][h] = sums_.rmse_lat(h);
+    r.per_horizon["rmse_lon"][h] = sums_.rmse_lon(h);
+  }
+  r.scalars["windows"] = static_cast<double>(sums_.windows());
+  r.scalars["k"] = static_cast<double>(sums_.k());
+  return r;
+}
+
+DisplacementMetric::DisplacementMetric(Protocol protocol, double miss_threshold)
+    : sums_(protocol, miss_threshold) {}
+
+void DisplacementMetric::reset() {
+  sums_.reset();
+}
+
+void DisplacementMetric::add(const Prediction& prediction, const Batch& batch) {
+  sums_.add(prediction, batch);
+}
+
+MetricResult DisplacementMetric::result() const {
+  MetricResult r;
+  r.scalars["ade"] = sums_.ade();
+  r.scalars["fde"] = sums_.fde();
+  r.scalars["miss_rate"] = sums_.miss_rate();
+  r.scalars["windows"] = static_cast<double>(sums_.windows());
+  r.scalars["k"] = static_cast<double>(sums_.k());
+  return r;
+}
+
+NllMetric::NllMetric(Horizons horizons) : horizons_(std::move(horizons)) {
+  check_horizons(horizons_);
+}
+
+void NllMetric::reset() {
+  sums_.reset();
+}
+
+void NllMetric::add(const Prediction& prediction, const Batch& batch) {
+  check_horizons_fit(horizons_, batch.future_frames());
+  sums_.add(prediction, batch);
+}
+
+MetricResult NllMetric::result() const {
+  MetricResult r;
+  for (int h : horizons_)
+    r.per_horizon["nll"][h] = sums_.nll(h);
+  r.scalars["nll_mean"] = sums_.mean();
+  return r;
+}
+
+namespace {
+
+Protocol protocol_from_config(const Config& config) {
+  const std::string name = config.get_string("protocol", "point");
+  if (auto p = parse_protocol(name)) return *p;
+  config.fail("protocol", fmt::format("expected {}, got \"{}\"", protocol_choices(), name));
+}
+
+double miss_threshold_from_config(const Config& config) {
+  const double t = config.get_double("miss_threshold", 2.0);
+  if (!(t > 0)) config.fail("miss_threshold", fmt::format("expected metres > 0, got {}", t));
+  return t;
+}
+
+}  // namespace
+
+void register_builtin_metrics(Registries& registries) {
+  registries.metrics.add(
+      "rmse",
+      [](const Config& c, Registries&) -> std::unique_ptr<Metric> {
+        return std::make_unique<RmseMetric>(protocol_from_config(c), horizons_from_config(c));
+      },
+      "RMSE of the target per horizon (rmse, rmse_lat, rmse_lon), metres");
+  registries.metrics.add(
+      "displacement",
+      [](const Config& c, Registries&) -> std::unique_ptr<Metric> {
+        return std::make_unique<DisplacementMetric>(protocol_from_config(c),
+                                                    miss_threshold_from_config(c));
+      },
+      "ADE, FDE and miss rate of the target (min over K for best-of-K), metres");
+  registries.metrics.add(
+      "nll",
+      [](const Config& c, Registries&) -> std::unique_ptr<Metric> {
+        return std::make_unique<NllMetric>(horizons_from_config(c));
+      },
+      "NLL of the target under the Gaussian mixture per horizon, nats");
+}
+
+}  // namespace zoo::eval

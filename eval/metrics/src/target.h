@@ -1,0 +1,38 @@
+#pragma once
+// Internal helpers shared by the accumulators: the target slot's tensors in
+// double, and moving small per-batch sums into C++ accumulators.
+#include <ATen/core/Tensor.h>
+
+#include <cstdint>
+#include <initializer_list>
+#include <vector>
+
+#include "zoo/batch.h"
+
+namespace zoo::eval::detail {
+
+struct Target {
+  at::Tensor future;  // [B, F, 2] double, x (longitudinal), y (lateral)
+  at::Tensor mask;    // [B, F] bool, frame observed
+};
+
+// The target agent (slot 0) of `batch`.
+Target target_of(const Batch& batch);
+
+// t[:, 0] (the target slot of a [B, N, ...] tensor) as double.
+at::Tensor target_slot(const at::Tensor& t);
+
+// All values of `t`, on the CPU, in double, flattened (one device sync).
+std::vector<double> to_doubles(const at::Tensor& t);
+
+// Sizes every accumulator to F on first use; throws zoo::Error when a
+// later batch has another F.
+void fit_frames(std::initializer_list<std::vector<double>*> sums, int64_t future_frames);
+
+// sums[i] += values[offset + i] for every i.
+void accumulate(std::vector<double>& sums, const std::vector<double>& values, std::size_t offset);
+
+// num / den, NaN when den == 0.
+double ratio(double num, double den);
+
+}  // namespace zoo::eval::detail

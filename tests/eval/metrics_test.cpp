@@ -1,0 +1,402 @@
+// zoo_metrics against numbers worked out by hand on tiny batches: the
+// target's errors are 3-4-5 triangles and the like, so every value is exact.
+#include <ATen/ATen.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <zoo/config.h>
+#include <zoo/eval/evaluation.h>
+#include <zoo/eval/metrics.h>
+#include <zoo/registry.h>
+
+#include "test_util.h"
+
+namespace {
+
+using zoo::eval::Protocol;
+using zoo::test::error_of;
+
+constexpr int64_t kF = 4;  // future frames; horizons {2, 4}
+const zoo::eval::Horizons kHorizons = {2, 4};
+const double kLog2Pi = std::log(2 * M_PI);
+
+// The view t[i0][i1]...
+at::Tensor view(at::Tensor t, std::initializer_list<int64_t> index) {
+  for (int64_t i : index)
+    t = t.select(0, i);
+  return t;
+}
+void put(const at::Tensor& t, std::initializer_list<int64_t> index, std::vector<float> values) {
+  at::Tensor v = view(t, index);
+  v.copy_(at::tensor(values).reshape(v.sizes()));
+}
+
+// Ground truth of the target at frame f (0-based): (2 (f+1), 0.5 (f+1)), observed.
+zoo::Batch make_batch(int64_t B) {
+  zoo::Batch batch = zoo::Batch::empty(B, 2, kF);
+  for (int64_t b = 0; b < B; ++b) {
+    batch.agent_mask[b][0] = true;
+    for (int64_t f = 0; f < kF; ++f) {
+      put(batch.future, {b, 0, f}, {2.0f * (f + 1), 0.5f * (f + 1)});
+      batch.future_mask[b][0][f] = true;
+    }
+  }
+  return batch;
+}
+
+using Errors = std::vector<std::pair<float, float>>;  // (dx, dy) per future frame
+
+// Writes ground truth + errors into the target's [.., F, 2] slice at `index`.
+void put_track(const at::Tensor& t, std::initializer_list<int64_t> index, const zoo::Batch& batch,
+               int64_t b, const Errors& errors) {
+  for (int64_t f = 0; f < kF; ++f)
+    view(t, index)[f].copy_(batch.future[b][0][f] +
+                            at::tensor({errors[f].first, errors[f].second}));
+}
+
+zoo::Prediction point_prediction(const zoo::Batch& batch, const std::vector<Errors>& errors) {
+  zoo::Prediction p;
+  p.point = at::zeros_like(batch.future);
+  for (std::size_t b = 0; b < errors.size(); ++b)
+    put_track(p.point, {static_cast<int64_t>(b), 0}, batch, b, errors[b]);
+  return p;
+}
+
+// Window 0 errors 0, 5, 1, 10 m; window 1 errors 0, 0, 0, 5 m.
+const std::vector<Errors> kTwoWindows = {{{0, 0}, {3, 4}, {0, 1}, {6, 8}},
+                                         {{0, 0}, {0, 0}, {0, 0}, {3, 4}}};
+
+TEST(Metrics, PointRmseLateralLongitudinalAdeFde) {
+  zoo::Batch batch = make_batch(2);
+  zoo::eval::DisplacementSums sums(Protocol::kPoint);
+  sums.add(point_prediction(batch, kTwoWindows), batch);
+  EXPECT_EQ(sums.windows(), 2);
+  EXPECT_EQ(sums.k(), 1);
+  EXPECT_NEAR(sums.rmse(2), std::sqrt((25.0 + 0) / 2), 1e-9);  // not an average up to h
+  EXPECT_NEAR(sums.rmse(4), std::sqrt((100.0 + 25) / 2), 1e-9);
+  EXPECT_NEAR(sums.rmse_lat(4), std::sqrt((64.0 + 16) / 2), 1e-9);  // y
+  EXPECT_NEAR(sums.rmse_lon(4), std::sqrt((36.0 + 9) / 2), 1e-9);   // x
+  EXPECT_NEAR(sums.rmse_lat(2), std::sqrt(16.0 / 2), 1e-9);
+  EXPECT_NEAR(sums.rmse_lon(2), std::sqrt(9.0 / 2), 1e-9);
+  EXPECT_NEAR(sums.ade(), ((0 + 5 + 1 + 10) / 4.0 + 5 / 4.0) / 2, 1e-9);
+  EXPECT_NEAR(sums.fde(), (10.0 + 5) / 2, 1e-9);
+  EXPECT_DOUBLE_EQ(sums.miss_rate(), 1.0);
+}
+
+TEST(Metrics, MaskedFutureFramesAreExcluded) {
+  zoo::Batch batch = make_batch(3);
+  batch.future_mask[1][0][3] = false;  // window 1: frame 4 unobserved
+  put(batch.future, {1, 0, 3}, {1000, -1000});
+  batch.future_mask[2][0].fill_(false);  // window 2: nothing observed
+  std::vector<Errors> errors = kTwoWindows;
+  errors.push_back({{7, 7}, {7, 7}, {7, 7}, {7, 7}});
+  zoo::Prediction p = point_prediction(batch, errors);
+  zoo::eval::DisplacementSums sums(Protocol::kPoint);
+  sums.add(p, batch);
+  EXPECT_EQ(sums.windows(), 2);
+  EXPECT_EQ(sums.windows_at(2), 2);
+  EXPECT_EQ(sums.windows_at(4), 1);
+  EXPECT_NEAR(sums.rmse(2), std::sqrt(25.0 / 2), 1e-9);
+  EXPECT_NEAR(sums.rmse(4), 10.0, 1e-9);
+  EXPECT_NEAR(sums.ade(), ((0 + 5 + 1 + 10) / 4.0 + 0.0 / 3) / 2, 1e-9);
+  EXPECT_NEAR(sums.fde(), 10.0, 1e-9);  // only window 0 observes frame F
+  EXPECT_DOUBLE_EQ(sums.miss_rate(), 1.0);
+}
+
+// One window, K = 2: sample 0 is closer at frame 4, sample 1 at frame 2.
+zoo::Prediction two_samples(const zoo::Batch& batch) {
+  zoo::Prediction p = point_prediction(batch, {{{9, 9}, {9, 9}, {9, 9}, {9, 9}}});
+  p.samples = at::zeros({1, zoo::kNumSlots, 2, kF, 2});
+  put_track(p.samples, {0, 0, 0}, batch, 0, {{0, 0}, {3, 4}, {0, 0}, {0, 1}});
+  put_track(p.samples, {0, 0, 1}, batch, 0, {{0, 0}, {0, 1}, {0, 0}, {6, 8}});
+  return p;
+}
+
+TEST(Metrics, BestOfKTakesTheMinimumPerHorizon) {
+  zoo::Batch batch = make_batch(1);
+  zoo::eval::DisplacementSums sums(Protocol::kBestOfK);
+  sums.add(two_samples(batch), batch);
+  EXPECT_EQ(sums.k(), 2);
+  EXPECT_NEAR(sums.rmse(2), 1.0, 1e-9);  // sample 1
+  EXPECT_NEAR(sums.rmse(4), 1.0, 1e-9);  // sample 0
+  EXPECT_NEAR(sums.rmse_lat(4), 1.0, 1e-9);
+  EXPECT_NEAR(sums.rmse_lon(4), 0.0, 1e-9);
+  EXPECT_NEAR(sums.ade(), (0 + 5 + 0 + 1) / 4.0, 1e-9);  // min(1.5, 2.75)
+  EXPECT_NEAR(sums.fde(), 1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(sums.miss_rate(), 0.0);
+  zoo::eval::DisplacementMetric tight(Protocol::kBestOfK, 0.5);  // min final error 1 > 0.5
+  tight.add(two_samples(batch), batch);
+  EXPECT_DOUBLE_EQ(tight.result().scalars.at("miss_rate"), 1.0);
+}
+
+TEST(Metrics, MeanOfKScoresTheMeanOfTheSamples) {
+  zoo::Batch batch = make_batch(1);
+  zoo::eval::DisplacementSums sums(Protocol::kMeanOfK);
+  sums.add(two_samples(batch), batch);
+  EXPECT_EQ(sums.k(), 2);
+  // frame 2: mean error (1.5, 2.5); frame 4: (3, 4.5)
+  EXPECT_NEAR(sums.rmse(2), std::sqrt(1.5 * 1.5 + 2.5 * 2.5), 1e-6);
+  EXPECT_NEAR(sums.rmse_lon(2), 1.5, 1e-6);
+  EXPECT_NEAR(sums.rmse_lat(2), 2.5, 1e-6);
+  EXPECT_NEAR(sums.fde(), std::sqrt(9 + 4.5 * 4.5), 1e-6);
+}
+
+TEST(Metrics, ModesStandInForSamplesAndSamplesWin) {
+  zoo::Batch batch = make_batch(1);
+  zoo::Prediction with_samples = two_samples(batch);
+  zoo::Prediction with_modes = with_samples;
+  with_modes.modes = with_samples.samples;
+  with_modes.mode_prob = at::full({1, zoo::kNumSlots, 2}, 0.5);
+  with_modes.samples = at::Tensor();
+  zoo::eval::DisplacementSums from_modes(Protocol::kBestOfK);
+  from_modes.add(with_modes, batch);
+  EXPECT_NEAR(from_modes.rmse(2), 1.0, 1e-9);
+  EXPECT_NEAR(from_modes.ade(), 1.5, 1e-9);
+
+  with_samples.modes = at::zeros({1, zoo::kNumSlots, 3, kF, 2});  // far off, ignored
+  with_samples.mode_prob = at::full({1, zoo::kNumSlots, 3}, 1.0 / 3);
+  zoo::eval::DisplacementSums from_samples(Protocol::kBestOfK);
+  from_samples.add(with_samples, batch);
+  EXPECT_EQ(from_samples.k(), 2);
+  EXPECT_NEAR(from_samples.ade(), 1.5, 1e-9);
+}
+
+TEST(Metrics, BestOfKWithoutCandidatesIsAnError) {
+  zoo::Batch batch = make_batch(2);
+  zoo::eval::DisplacementSums sums(Protocol::kBestOfK);
+  std::string e = error_of([&] { sums.add(point_prediction(batch, kTwoWindows), batch); });
+  EXPECT_NE(e.find("best-of-K"), std::string::npos) << e;
+  EXPECT_NE(e.find("prediction.samples"), std::string::npos) << e;
+}
+
+TEST(Metrics, MissRateThresholdIsExclusive) {
+  zoo::Batch batch = make_batch(3);
+  // final errors: exactly 2 m, 2.5 m, 2.5 m
+  zoo::Prediction p = point_prediction(batch, {{{0, 0}, {0, 0}, {0, 0}, {0, 2}},
+                                               {{0, 0}, {0, 0}, {0, 0}, {0, 2.5}},
+                                               {{0, 0}, {0, 0}, {0, 0}, {1.5, 2}}});
+  zoo::eval::DisplacementMetric at2(Protocol::kPoint, 2.0);
+  at2.add(p, batch);
+  EXPECT_NEAR(at2.result().scalars.at("miss_rate"), 2.0 / 3, 1e-12);
+  zoo::eval::DisplacementMetric at25(Protocol::kPoint, 2.5);
+  at25.add(p, batch);
+  EXPECT_NEAR(at25.result().scalars.at("miss_rate"), 0.0, 1e-12);
+}
+
+// A gaussian [B, N, M, F, 5]: window b, mode m at params[b M + m] = (mu
+// as an offset from the ground truth, sigma_x, sigma_y, rho) at every frame.
+at::Tensor gaussian(const zoo::Batch& batch, int64_t M,
+                    const std::vector<std::vector<float>>& params) {
+  std::vector<float> flat;
+  for (const auto& q : params)
+    flat.insert(flat.end(), q.begin(), q.end());
+  at::Tensor g = at::tensor(flat).reshape({-1, M, 1, 5}).repeat({1, 1, kF, 1});  // [B, M, F, 5]
+  g.slice(-1, 0, 2) += batch.future.select(1, 0).unsqueeze(1);
+  return g.unsqueeze(1).repeat({1, zoo::kNumSlots, 1, 1, 1});
+}
+
+TEST(Metrics, NllOfAUnitGaussian) {
+  zoo::Batch batch = make_batch(2);
+  batch.future_mask[1][0][3] = false;
+  zoo::Prediction p = point_prediction(batch, kTwoWindows);
+  p.gaussian = gaussian(batch, 1, {{3, 4, 1, 1, 0}, {0, 0, 1, 1, 0}});
+  zoo::eval::NllSums sums;
+  sums.add(p, batch);
+  EXPECT_NEAR(sums.nll(2), kLog2Pi + 0.5 * 25 / 2, 1e-6);      // windows at d = 5 and d = 0
+  EXPECT_NEAR(sums.nll(4), kLog2Pi + 0.5 * 25, 1e-6);          // window 1 masked at frame 4
+  EXPECT_NEAR(sums.mean(), kLog2Pi + 0.5 * 25 * 4 / 7, 1e-6);  // 7 observed frames
+}
+
+TEST(Metrics, NllOfACorrelatedGaussian) {
+  zoo::Batch batch = make_batch(1);
+  zoo::Prediction p = point_prediction(batch, {kTwoWindows[1]});
+  // gt - mu = (1, 0.5), sigma (2, 0.5), rho 0.5: z = 0.25 + 1 - 0.5 = 0.75, /(1 - rho^2) = 1
+  p.gaussian = gaussian(batch, 1, {{-1, -0.5, 2, 0.5, 0.5}});
+  zoo::eval::NllMetric metric(kHorizons);
+  metric.add(p, batch);
+  const double expected = kLog2Pi + std::log(2.0) + std::log(0.5) + 0.5 * std::log(0.75) + 0.5;
+  EXPECT_NEAR(metric.result().per_horizon.at("nll").at(4), expected, 1e-6);
+  EXPECT_NEAR(metric.result().scalars.at("nll_mean"), expected, 1e-6);
+}
+
+TEST(Metrics, NllOfATwoModeMixtureIsStable) {
+  zoo::Batch batch = make_batch(2);
+  zoo::Prediction p = point_prediction(batch, kTwoWindows);
+  // window 0: p = (0.25, 0.75), modes at d = 0 and d = 5; window 1: both far
+  p.gaussian =
+      gaussian(batch, 2, {{0, 0, 1, 1, 0}, {3, 4, 1, 1, 0}, {100, 0, 1, 1, 0}, {200, 0, 1, 1, 0}});
+  p.modes = p.gaussian.slice(-1, 0, 2).contiguous();
+  p.mode_prob = at::zeros({2, zoo::kNumSlots, 2});
+  put(p.mode_prob, {0, 0}, {0.25f, 0.75f});
+  put(p.mode_prob, {1, 0}, {0.5f, 0.5f});
+  zoo::eval::NllSums sums;
+  sums.add(p, batch);
+  const double w0 = kLog2Pi - std::log(0.25 + 0.75 * std::exp(-12.5));
+  const double w1 = kLog2Pi + 5000 + std::log(2.0);  // 0.5 e^-5000 + 0.5 e^-20000
+  EXPECT_NEAR(sums.nll(2), (w0 + w1) / 2, 1e-6);
+}
+
+TEST(Metrics, InvalidGaussianParametersAreOneLineErrors) {
+  zoo::Batch batch = make_batch(1);
+  zoo::Prediction p = point_prediction(batch, {kTwoWindows[1]});
+  zoo::eval::NllSums sums;
+  p.gaussian = gaussian(batch, 1, {{0, 0, 0, 1, 0}});
+  std::string e = error_of([&] { sums.add(p, batch); });
+  EXPECT_EQ(e.rfind("prediction.gaussian: expected sigma_x, sigma_y > 0", 0), 0u) << e;
+  p.gaussian = gaussian(batch, 1, {{0, 0, 1, 1, -1}});
+  e = error_of([&] { sums.add(p, batch); });
+  EXPECT_EQ(e.rfind("prediction.gaussian: expected |rho| < 1", 0), 0u) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos);
+  p.gaussian = gaussian(batch, 2, {{0, 0, 1, 1, 0}, {0, 0, 1, 1, 0}});
+  e = error_of([&] { sums.add(p, batch); });
+  EXPECT_EQ(e.rfind("prediction.mode_prob: undefined", 0), 0u) << e;
+  zoo::eval::NllMetric metric;
+  p.gaussian = at::Tensor();
+  e = error_of([&] { metric.add(p, zoo::Batch::empty(1, 2, 50)); });
+  EXPECT_EQ(e.rfind("prediction.gaussian: undefined", 0), 0u) << e;
+}
+
+// Windows [begin, end) of a batch or prediction.
+template <class T>
+T rows(T out, std::initializer_list<at::Tensor T::*> fields, int64_t begin, int64_t end) {
+  for (at::Tensor T::*t : fields)
+    if ((out.*t).defined()) out.*t = (out.*t).slice(0, begin, end);
+  return out;
+}
+zoo::Batch rows(const zoo::Batch& b, int64_t begin, int64_t end) {
+  using B = zoo::Batch;
+  return rows(b,
+              {&B::history, &B::history_mask, &B::future, &B::future_mask, &B::agent_mask,
+               &B::lane_feasible, &B::maneuver},
+              begin, end);
+}
+zoo::Prediction rows(const zoo::Prediction& p, int64_t begin, int64_t end) {
+  using P = zoo::Prediction;
+  return rows(p, {&P::modes, &P::mode_prob, &P::samples, &P::point, &P::gaussian}, begin, end);
+}
+
+void expect_same(const zoo::eval::ProtocolScores& a, const zoo::eval::ProtocolScores& b) {
+  using S = zoo::eval::ProtocolScores;
+  EXPECT_EQ(std::make_pair(a.windows, a.k), std::make_pair(b.windows, b.k));
+  for (auto m : {&S::rmse, &S::rmse_lat, &S::rmse_lon})
+    for (int h : kHorizons)
+      EXPECT_NEAR((a.*m).at(h), (b.*m).at(h), 1e-12);
+  for (auto x : {&S::ade, &S::fde, &S::miss_rate})
+    EXPECT_NEAR(a.*x, b.*x, 1e-12);
+}
+
+TEST(Metrics, TwoBatchesGiveTheSameNumbersAsOne) {
+  at::manual_seed(7);
+  zoo::Batch batch = make_batch(5);
+  batch.future += at::randn_like(batch.future);
+  batch.future_mask[3][0][3] = false, batch.future_mask[1][0][1] = false;
+  zoo::Prediction p;
+  p.point = batch.future + at::randn_like(batch.future);
+  p.samples = batch.future.unsqueeze(2) + 2 * at::randn({5, zoo::kNumSlots, 3, kF, 2});
+  p.gaussian = at::cat({p.samples.slice(2, 0, 1), at::rand({5, zoo::kNumSlots, 1, kF, 2}) + 0.5,
+                        at::rand({5, zoo::kNumSlots, 1, kF, 1}) - 0.5},
+                       -1);
+  zoo::eval::Evaluation whole(kHorizons), split(kHorizons);
+  whole.add(p, batch);
+  split.add(rows(p, 0, 2), rows(batch, 0, 2));
+  split.add(rows(p, 2, 5), rows(batch, 2, 5));
+  const auto a = whole.scores(), b = split.scores();
+  EXPECT_EQ(a.windows, 5);
+  expect_same(a.point, b.point);
+  ASSERT_TRUE(a.best_of_k && b.best_of_k && a.mean_of_k && b.mean_of_k && a.nll && b.nll);
+  expect_same(*a.best_of_k, *b.best_of_k);
+  expect_same(*a.mean_of_k, *b.mean_of_k);
+  for (int h : kHorizons)
+    EXPECT_NEAR(a.nll->per_horizon.at(h), b.nll->per_horizon.at(h), 1e-9);
+  EXPECT_NEAR(a.nll->mean, b.nll->mean, 1e-9);
+}
+
+TEST(Metrics, EvaluationJsonHasTheDesignFields) {
+  zoo::Batch batch = make_batch(1);
+  zoo::eval::Evaluation point_only(kHorizons);
+  point_only.add(point_prediction(batch, {kTwoWindows[0]}), batch);
+  std::string j = point_only.to_json({"rhino", "ngsim", "test"});
+  EXPECT_EQ(j.rfind("{\"model\":\"rhino\",\"dataset\":\"ngsim\",\"split\":\"test\",\"windows\":1,"
+                    "\"protocol\":\"point\",",
+                    0),
+            0u)
+      << j;
+  EXPECT_NE(j.find("\"rmse\":{\"2\":5,\"4\":10}"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"rmse_lat\":{\"2\":4,\"4\":8}"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"rmse_lon\":{\"2\":3,\"4\":6}"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"ade\":4,\"fde\":10,\"miss_rate\":1"), std::string::npos) << j;
+  EXPECT_EQ(j.find("best_of_k"), std::string::npos) << j;
+  EXPECT_EQ(j.find("nll"), std::string::npos) << j;
+
+  zoo::eval::Evaluation full(kHorizons);
+  zoo::Prediction p = two_samples(batch);
+  p.gaussian = gaussian(batch, 1, {{0, 0, 1, 1, 0}});
+  full.add(p, batch);
+  j = full.to_json({"rhino", "ngsim", "test"});
+  EXPECT_NE(j.find("\"best_of_k\":{\"k\":2,\"rmse\":{\"2\":1,\"4\":1},"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"mean_of_k\":{\"k\":2,"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"nll\":{\"2\":"), std::string::npos) << j;
+  EXPECT_NE(j.find(",\"mean\":"), std::string::npos) << j;
+  EXPECT_EQ(j.back(), '}');
+}
+
+TEST(Metrics, RegisteredMetricsReadTheirConfig) {
+  zoo::Registries registries;
+  zoo::eval::register_builtin_metrics(registries);
+  EXPECT_EQ(registries.metrics.names(), (std::vector<std::string>{"displacement", "nll", "rmse"}));
+  zoo::Config c = zoo::Config::parse("protocol = \"best-of-K\"\nhorizons = [2, 4]\n", "m.toml");
+  auto rmse = registries.metrics.create("rmse", c, registries);
+  EXPECT_TRUE(c.unused_keys().empty());
+  zoo::Batch batch = make_batch(1);
+  rmse->add(two_samples(batch), batch);
+  zoo::MetricResult r = rmse->result();
+  EXPECT_NEAR(r.per_horizon.at("rmse").at(2), 1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(r.scalars.at("k"), 2);
+  rmse->reset();
+  EXPECT_DOUBLE_EQ(rmse->result().scalars.at("windows"), 0);
+  EXPECT_TRUE(std::isnan(rmse->result().per_horizon.at("rmse").at(2)));
+
+  auto d = registries.metrics.create(
+      "displacement", zoo::Config::parse("miss_threshold = 20.0\n", "d.toml"), registries);
+  d->add(point_prediction(batch, {kTwoWindows[0]}), batch);
+  EXPECT_DOUBLE_EQ(d->result().scalars.at("miss_rate"), 0.0);
+  EXPECT_DOUBLE_EQ(d->result().scalars.at("fde"), 10.0);
+}
+
+TEST(Metrics, BadConfigValuesAreOneLineErrors) {
+  zoo::Registries registries;
+  zoo::eval::register_builtin_metrics(registries);
+  auto error_for = [&](const std::string& name, const std::string& toml) {
+    return error_of(
+        [&] { registries.metrics.create(name, zoo::Config::parse(toml, "m.toml"), registries); });
+  };
+  std::string e = error_for("rmse", "protocol = \"best-of-k\"\n");
+  EXPECT_EQ(
+      e, "m.toml: protocol: expected \"point\", \"best-of-K\" or \"mean-of-K\", got \"best-of-k\"");
+  e = error_for("rmse", "horizons = [0, 10]\n");
+  EXPECT_EQ(e, "m.toml: horizons: expected future frames >= 1, got 0");
+  e = error_for("nll", "horizons = [10, 10]\n");
+  EXPECT_EQ(e, "m.toml: horizons: horizon 10 is listed twice");
+  e = error_for("nll", "horizons = []\n");
+  EXPECT_NE(e.find("m.toml: horizons: expected at least one horizon"), std::string::npos) << e;
+  e = error_for("displacement", "miss_threshold = -1.0\n");
+  EXPECT_EQ(e, "m.toml: miss_threshold: expected metres > 0, got -1");
+  e = error_for("rmse", "horizons = \"ten\"\n");
+  EXPECT_NE(e.find("m.toml: horizons"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+}
+
+TEST(Metrics, HorizonsBeyondTheFutureAreErrors) {
+  zoo::Batch batch = make_batch(2);
+  zoo::eval::RmseMetric rmse(Protocol::kPoint, {2, 6});
+  std::string e = error_of([&] { rmse.add(point_prediction(batch, kTwoWindows), batch); });
+  EXPECT_EQ(e.rfind("horizon 6: beyond the F = 4 future frames", 0), 0u) << e;
+  zoo::eval::Evaluation evaluation;  // default horizons reach 50
+  e = error_of([&] { evaluation.add(point_prediction(batch, kTwoWindows), batch); });
+  EXPECT_EQ(e.rfind("horizon 10: beyond the F = 4", 0), 0u) << e;
+  EXPECT_EQ(error_of([] { zoo::eval::RmseMetric(Protocol::kPoint, {0}); }),
+            "horizons: expected future frames >= 1, got 0");
+}
+
+}  // namespace
