@@ -5,10 +5,17 @@ add_subdirectory(metrics)
 add_executable(zoo
   src/main.cpp
   src/cli.cpp
+  src/cmd_bench.cpp
   src/cmd_config.cpp
+  src/cmd_data.cpp
   src/cmd_demo.cpp
-  src/cmd_plugins.cpp)
-target_link_libraries(zoo PRIVATE zoo::core zoo_datasets zoo_metrics Boost::program_options fmt::fmt)
+  src/cmd_eval.cpp
+  src/cmd_plugins.cpp
+  src/cmd_run.cpp
+  src/cmd_train.cpp
+  src/pipeline.cpp
+  src/report.cpp)
+target_link_libraries(zoo PRIVATE zoo::core zoo_datasets zoo_synthetic zoo_metrics Boost::program_options fmt::fmt)
 set_target_properties(zoo PROPERTIES
   BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

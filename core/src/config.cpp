@@ -435,6 +435,37 @@ void Config::apply_profile(const std::string& name) {
     state_->origin[k] = o;
 }
 
+void Config::merge(const std::string& key, const Config& source) {
+  const toml::node* from = source.state_->find(source.prefix_);
+  if (!from) return;
+  if (!from->is_table()) source.fail("", "expected a table, got " + type_name(*from));
+  const std::string dotted = full(key);
+  toml::table* dst = &state_->root;
+  if (!dotted.empty()) {
+    std::string walked;
+    for (const std::string& part : split_key(dotted)) {
+      walked = child_key(walked, part);
+      toml::node* n = dst->get(part);
+      if (!n) n = &dst->insert_or_assign(part, toml::table{}).first->second;
+      if (!n->is_table()) fail(key, "expected a table, got " + type_name(*n));
+      dst = n->as_table();
+    }
+  }
+  const toml::table copy = *from->as_table();
+  state_->overlay(*dst, copy, dotted, source.state_->origin_of(source.prefix_));
+  // Keys keep their own origin (and path-ness) from the source config.
+  auto rebase = [&](const std::string& k) {
+    std::string rel = source.prefix_.empty() ? k : k.substr(source.prefix_.size() + 1);
+    return child_key(dotted, rel);
+  };
+  for (const auto& [k, o] : source.state_->origin) {
+    if (is_within(k, source.prefix_) && k != source.prefix_) state_->origin[rebase(k)] = o;
+  }
+  for (const std::string& k : source.state_->path_keys) {
+    if (is_within(k, source.prefix_) && k != source.prefix_) state_->path_keys.insert(rebase(k));
+  }
+}
+
 std::vector<std::string> Config::unused_keys() const {
   std::vector<std::string> out;
   const State& s = *state_;

@@ -219,6 +219,18 @@ void Trainer::load_model(Model& model, const fs::path& checkpoint, const std::st
   load_model_archive(model, archive, checkpoint);
 }
 
+Trainer::CheckpointInfo Trainer::inspect(const fs::path& checkpoint) {
+  auto archive = open_checkpoint(checkpoint);
+  CheckpointInfo info;
+  info.config_hash = read_hash(archive);
+  torch::Tensor epoch, batch;
+  archive.read("epoch", epoch);
+  archive.read("batch", batch);
+  info.epochs = epoch.item<int64_t>();
+  info.batch = batch.item<int64_t>();
+  return info;
+}
+
 TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, bool resume) {
   auto module = model.module();
   if (!model.trainable() || !module || module->parameters().empty()) {

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include <zoo/error.h>
+#include <zoo/eval/metrics.h>
 #include <zoo/runtime.h>
 
 namespace zoo::cli {

@@ -15,7 +15,10 @@ namespace {
 using zoo::cli::Command;
 
 std::vector<Command> all_commands() {
-  return {zoo::cli::plugins_command(), zoo::cli::config_check_command(), zoo::cli::demo_command()};
+  using namespace zoo::cli;
+  return {plugins_command(), config_check_command(), data_simulate_command(),
+          train_command(),   eval_command(),         run_command(),
+          report_command(),  bench_command(),        demo_command()};
 }
 
 void print_usage(std::ostream& out, const std::vector<Command>& commands) {

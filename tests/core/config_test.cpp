@@ -191,3 +191,19 @@ TEST(Config, ResolvedConfigRoundTripsToTheSameValues) {
   EXPECT_FALSE(back.has("profile"));
   EXPECT_EQ(back.to_toml(), text);
 }
+
+TEST(Config, MergeOverlaysAnotherConfigsTableKeepingItsOrigin) {
+  Config base = Config::parse("[dataset]\nname = 'sim'\n[dataset.simulation]\nminutes = 10\nlanes = 3\n",
+                              "d.toml");
+  Config exp = Config::parse("[experiment.dataset_overrides.simulation]\nminutes = 2\n", "e.toml");
+  base.merge("dataset", exp.table("experiment.dataset_overrides"));
+  Config d = base.table("dataset");
+  EXPECT_EQ(d.get_int("simulation.minutes"), 2);
+  EXPECT_EQ(d.get_int("simulation.lanes"), 3);
+  EXPECT_EQ(d.source_of("simulation.minutes"), "e.toml");
+  EXPECT_EQ(d.source_of("simulation.lanes"), "d.toml");
+  base.merge("fresh.table", exp.table("experiment"));  // creates tables on the way
+  EXPECT_EQ(base.table("fresh.table").get_int("dataset_overrides.simulation.minutes"), 2);
+  EXPECT_EQ(zoo::test::error_of([&] { base.merge("dataset.name", exp.table("experiment")); }),
+            "d.toml: dataset.name: expected a table, got a string");
+}

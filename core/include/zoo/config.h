@@ -75,6 +75,10 @@ class Config {
   // Parses "key=value" as given to --set.
   void set_assignment(const std::string& assignment);
   void apply_profile(const std::string& name);
+  // Deep-merges the table `source` views (of any config) over the table
+  // `key` of this view ("" = this table), creating it when missing; each
+  // merged key keeps the file it came from.
+  void merge(const std::string& key, const Config& source);
 
   // Dotted keys under this view that no getter read.
   std::vector<std::string> unused_keys() const;

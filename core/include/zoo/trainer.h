@@ -71,6 +71,14 @@ class Trainer {
   // dir/last.pt first (model, optimizer, epoch, position in the epoch).
   TrainResult fit(Model& model, BatchSource& train, BatchSource* val, bool resume);
 
+  struct CheckpointInfo {
+    int64_t epochs = 0;  // epochs completed
+    int64_t batch = 0;   // batches of the next epoch already done (interrupted)
+    std::string config_hash;
+  };
+  // Reads a checkpoint's bookkeeping; throws zoo::Error for a bad file.
+  static CheckpointInfo inspect(const std::filesystem::path& checkpoint);
+
   // Loads a checkpoint's model parameters into `model`; checks the hash
   // when `config_hash` is not empty.
   static void load_model(Model& model, const std::filesystem::path& checkpoint,

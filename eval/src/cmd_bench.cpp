@@ -1,0 +1,190 @@
+// zoo bench MODEL.toml [--batch 1,64] [--json]: inference and training-step
+// time per batch size (median after warm-up) and the peak resident memory.
+#include <fmt/format.h>
+#include <sys/resource.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <sstream>
+
+#include <zoo/error.h>
+#include <zoo/json.h>
+
+#include "commands.h"
+#include "pipeline.h"
+
+namespace zoo::cli {
+namespace {
+
+// B windows of nine vehicles on three lanes, driving at 20-30 m/s with
+// small lateral drift: plausible input without any dataset.
+Batch bench_batch(int64_t B, int64_t T, int64_t F) {
+  Batch b = Batch::empty(B, T, F);
+  auto speed = 20 + 10 * torch::rand({B, kNumSlots, 1});  // [B, N, 1]
+  auto start_x = torch::randn({B, kNumSlots, 1}) * 30;    // [B, N, 1]
+  auto lane_y = (torch::randint(-1, 2, {B, kNumSlots, 1})).to(torch::kFloat) * 3.66;
+  auto t = (torch::arange(T + F, torch::kFloat) - (T - 1)) * b.dt;  // [T+F]
+  auto x = start_x + speed * t;                                     // [B, N, T+F]
+  auto y = lane_y + 0.2 * torch::sin(t * 0.5);                      // [B, N, T+F]
+  b.history = torch::stack({x.slice(-1, 0, T), y.slice(-1, 0, T), speed.expand({B, kNumSlots, T}),
+                            torch::zeros({B, kNumSlots, T})},
+                           -1);
+  b.future = torch::stack({x.slice(-1, T), y.slice(-1, T)}, -1);
+  b.history_mask.fill_(true), b.future_mask.fill_(true), b.agent_mask.fill_(true);
+  return b;
+}
+
+template <class F>
+double median_ms(int warmup, int repeats, F&& step) {
+  for (int i = 0; i < warmup; ++i)
+    step();
+  std::vector<double> ms;
+  for (int i = 0; i < repeats; ++i) {
+    auto start = std::chrono::steady_clock::now();
+    step();
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                     .count());
+  }
+  std::sort(ms.begin(), ms.end());
+  return ms[ms.size() / 2];
+}
+
+struct Timing {
+  int64_t batch;
+  double inference_ms;
+  double train_ms = -1;  // < 0: the model does not train
+};
+
+int run(const Command& self, const std::vector<std::string>& args) {
+  CommonOptions common;
+  std::string file, batches = "1,64";
+  bool json = false;
+  int warmup = 3, repeats = 10;
+  int64_t history = 30, future = 50;
+  po::options_description desc("options");
+  desc.add_options()("model", po::value<std::string>(&file)->required(), "model config")(
+      "batch", po::value<std::string>(&batches)->default_value(batches),
+      "batch sizes, comma-separated")("warmup", po::value<int>(&warmup)->default_value(warmup),
+                                      "untimed runs first")(
+      "repeats", po::value<int>(&repeats)->default_value(repeats), "timed runs (median reported)")(
+      "history", po::value<int64_t>(&history)->default_value(history), "T frames")(
+      "future", po::value<int64_t>(&future)->default_value(future), "F frames")(
+      "json", po::bool_switch(&json), "print one JSON object on stdout");
+  add_common_options(desc, common);
+  po::positional_options_description positional;
+  positional.add("model", 1);
+  po::variables_map vm;
+  if (!parse(self, args, desc, positional, vm, common)) return kExitOk;
+  std::vector<int64_t> sizes;
+  std::stringstream in(batches);
+  for (std::string item; std::getline(in, item, ',');) {
+    try {
+      std::size_t used = 0;
+      long long v = std::stoll(item, &used);
+      if (used != item.size() || v < 1) throw std::invalid_argument(item);
+      sizes.push_back(v);
+    } catch (const std::exception&) {
+      throw UsageError(
+          fmt::format("--batch: expected positive integers like 1,64, got '{}'", item));
+    }
+  }
+  if (sizes.empty()) throw UsageError("--batch: expected at least one batch size");
+  if (warmup < 0 || repeats < 1 || history < 1 || future < 1) {
+    throw UsageError("--warmup >= 0, --repeats >= 1, --history >= 1 and --future >= 1");
+  }
+  apply_runtime(common);
+  Session session(common);
+  Config config = session.load_config(file, common);
+  auto model = build_model(session, config, common.seed, common.device);
+  config.mark_used("train"), config.mark_used("eval"), config.mark_used("dataset");
+  config.check_unused();
+  auto module = model->module();
+  const bool cuda = common.device == "cuda";
+
+  std::vector<Timing> timings;
+  for (int64_t B : sizes) {
+    Batch batch = bench_batch(B, history, future);
+    if (cuda) batch = batch.to(torch::kCUDA);
+    Timing t{B, 0.0};
+    if (module) module->eval();
+    t.inference_ms = median_ms(warmup, repeats, [&] {
+      torch::NoGradGuard no_grad;
+      Prediction p = model->predict(batch, {});
+      if (cuda) p.point.cpu();  // wait for the device
+    });
+    if (model->trainable() && module) {
+      module->train();
+      torch::optim::Adam optimizer(module->parameters(), torch::optim::AdamOptions(1e-3));
+      t.train_ms = median_ms(warmup, repeats, [&] {
+        optimizer.zero_grad();
+        LossTerms terms = model->loss(batch);
+        terms.at("total").backward();
+        optimizer.step();
+        if (cuda) terms.at("total").item<double>();
+      });
+    }
+    timings.push_back(t);
+  }
+  struct rusage usage {};
+  ::getrusage(RUSAGE_SELF, &usage);
+  const double peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+
+  auto figures = [](JsonWriter& w, double ms, int64_t B) {
+    w.begin_object()
+        .key("ms_per_batch")
+        .value(ms)
+        .key("ms_per_window")
+        .value(ms / static_cast<double>(B));
+    w.key("windows_per_s").value(1000.0 * static_cast<double>(B) / ms).end_object();
+  };
+  if (json) {
+    JsonWriter w;
+    w.begin_object().key("model").value(model->name()).key("device").value(common.device);
+    w.key("threads")
+        .value(at::get_num_threads())
+        .key("history")
+        .value(history)
+        .key("future")
+        .value(future);
+    w.key("warmup").value(warmup).key("repeats").value(repeats).key("batches").begin_array();
+    for (const Timing& t : timings) {
+      w.begin_object().key("batch").value(t.batch).key("inference");
+      figures(w, t.inference_ms, t.batch);
+      w.key("train_step");
+      if (t.train_ms >= 0)
+        figures(w, t.train_ms, t.batch);
+      else
+        w.null();
+      w.end_object();
+    }
+    w.end_array().key("peak_rss_mb").value(peak_mb).end_object();
+    std::cout << w.str() << "\n";
+    return kExitOk;
+  }
+  std::cout << fmt::format("{} on {} ({} threads), T={} F={}, median of {} after {} warm-up\n",
+                           model->name(), common.device, at::get_num_threads(), history, future,
+                           repeats, warmup);
+  std::cout
+      << "batch  inference ms/batch  ms/window  windows/s   train ms/batch  ms/window  windows/s\n";
+  for (const Timing& t : timings) {
+    const double B = static_cast<double>(t.batch);
+    std::string train = t.train_ms < 0 ? "   (no parameters)"
+                                       : fmt::format("{:15.3f} {:10.4f} {:10.0f}", t.train_ms,
+                                                     t.train_ms / B, 1000.0 * B / t.train_ms);
+    std::cout << fmt::format("{:5}  {:18.3f} {:10.4f} {:10.0f}  {}\n", t.batch, t.inference_ms,
+                             t.inference_ms / B, 1000.0 * B / t.inference_ms, train);
+  }
+  std::cout << fmt::format("peak resident memory: {:.1f} MB\n", peak_mb);
+  return kExitOk;
+}
+
+}  // namespace
+
+Command bench_command() {
+  return make_command("bench", "MODEL.toml [--batch 1,64] [--json]",
+                      "time inference and a training step per batch size; peak memory", run);
+}
+
+}  // namespace zoo::cli

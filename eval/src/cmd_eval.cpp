@@ -1,0 +1,63 @@
+// zoo eval MODEL.toml --data DATASET.toml [--checkpoint FILE] [--json] [--split test]
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include <zoo/error.h>
+
+#include "commands.h"
+#include "pipeline.h"
+#include "report.h"
+
+namespace zoo::cli {
+namespace {
+
+int run(const Command& self, const std::vector<std::string>& args) {
+  CommonOptions common;
+  std::string model_file, data_file, checkpoint, split = "test";
+  bool json = false;
+  po::options_description desc("options");
+  desc.add_options()("model", po::value<std::string>(&model_file)->required(), "model config")(
+      "data", po::value<std::string>(&data_file)->required(), "dataset config")(
+      "checkpoint", po::value<std::string>(&checkpoint), "trained parameters (best.pt)")(
+      "split", po::value<std::string>(&split), "train, val or test (default test)")(
+      "json", po::bool_switch(&json), "print one JSON object on stdout");
+  add_common_options(desc, common);
+  po::positional_options_description positional;
+  positional.add("model", 1);
+  po::variables_map vm;
+  if (!parse(self, args, desc, positional, vm, common)) return kExitOk;
+  const data::Split which = parse_split(split);
+  apply_runtime(common);
+  Session session(common);
+  RunConfigs configs = load_run_configs(session, model_file, data_file, common);
+  auto model = build_model(session, configs.model, common.seed, common.device);
+  if (model->trainable()) {
+    if (checkpoint.empty()) {
+      throw UsageError(
+          fmt::format("model '{}' has parameters: --checkpoint FILE is required", model->name()));
+    }
+    Trainer::load_model(*model, checkpoint);
+  }
+  data::OpenedDataset dataset = open_dataset(configs.dataset, common);
+  RunPlan plan = read_plan(configs.model, dataset, common.seed);
+  configs.model.check_unused();
+  configs.dataset.check_unused();
+  eval::Evaluation evaluation = evaluate_model(*model, plan, dataset, which, common);
+  const std::string metrics = evaluation.to_json({model->name(), dataset.spec.name, split});
+  if (json) {
+    std::cout << metrics << "\n";
+  } else {
+    std::cout << metrics_table(parse_json(metrics, "metrics"));
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command eval_command() {
+  return make_command("eval", "MODEL.toml --data DATASET.toml [--checkpoint FILE] [--json]",
+                      "score a model on a dataset split (default test)", run);
+}
+
+}  // namespace zoo::cli

@@ -1,0 +1,143 @@
+// zoo run EXPERIMENT.toml [--profile P] [--out DIR]: train (unless done) and
+// evaluate every run of an experiment on its dataset, then write the report.
+//
+//   [experiment]
+//   name = "quick"
+//   dataset = "../datasets/synthetic.toml"
+//   runs = ["cv", "vlstm"]            # report columns, in this order
+//   [experiment.dataset_overrides]    # merged over the dataset's [dataset]
+//   [runs.vlstm]
+//   model = "../models/vlstm.toml"
+//   profile = "quick"                 # the model config's [profile.quick]
+//   [runs.vlstm.overrides.train]      # merged over the model config
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include <zoo/error.h>
+#include <zoo/runtime.h>
+
+#include "commands.h"
+#include "pipeline.h"
+#include "report.h"
+
+namespace zoo::cli {
+namespace fs = std::filesystem;
+namespace {
+
+struct RunSpec {
+  std::string name;
+  Config model;
+};
+
+int run(const Command& self, const std::vector<std::string>& args) {
+  CommonOptions common;
+  std::string file, out;
+  po::options_description desc("options");
+  desc.add_options()("experiment", po::value<std::string>(&file)->required(), "experiment config")(
+      "out", po::value<std::string>(&out), "output folder (default runs/EXPERIMENT)");
+  add_common_options(desc, common);
+  po::positional_options_description positional;
+  positional.add("experiment", 1);
+  po::variables_map vm;
+  if (!parse(self, args, desc, positional, vm, common)) return kExitOk;
+  apply_runtime(common);
+  Session session(common);
+  Config experiment = session.load_config(file, common);
+  Config e = experiment.table("experiment");
+  const std::string name = e.get_string("name");
+  const uint64_t seed =
+      vm["seed"].defaulted() ? static_cast<uint64_t>(e.get_int("seed", 0)) : common.seed;
+  e.mark_used("seed");
+  Config dataset_config = Config::load(e.get_path("dataset"));
+  if (e.has("dataset_overrides")) dataset_config.merge("dataset", e.table("dataset_overrides"));
+  e.mark_used("dataset_overrides");
+  for (const char* k : {"model", "train", "eval"})
+    dataset_config.mark_used(k);
+
+  std::vector<RunSpec> runs;
+  for (const std::string& run_name : e.get_string_list("runs")) {
+    Config r = experiment.table("runs." + run_name);
+    if (r.empty()) e.fail("runs", fmt::format("'{}' has no [runs.{}] table", run_name, run_name));
+    Config model = Config::load(r.get_path("model"));
+    if (std::string p = r.get_string("profile", ""); !p.empty()) model.apply_profile(p);
+    if (r.has("overrides")) model.merge("", r.table("overrides"));
+    r.mark_used("overrides");
+    model.mark_used("dataset");
+    runs.push_back({run_name, model});
+  }
+  if (runs.empty()) e.fail("runs", "expected at least one run");
+  for (const std::string& k : experiment.table("runs").keys()) {
+    bool listed = false;
+    for (const RunSpec& r : runs)
+      listed = listed || r.name == k;
+    if (!listed) experiment.table("runs").fail(k, "a run not listed in experiment.runs");
+  }
+  experiment.check_unused();
+
+  const fs::path dir = out.empty() ? fs::path("runs") / name : fs::path(out);
+  data::OpenedDataset dataset = open_dataset(dataset_config, common);
+  dataset_config.check_unused();
+  // Build every model and read every plan before training anything, so a
+  // bad key in the last run stops the experiment at once.
+  std::vector<std::shared_ptr<Model>> models;
+  std::vector<RunPlan> plans;
+  for (RunSpec& r : runs) {
+    models.push_back(build_model(session, r.model, seed, common.device));
+    plans.push_back(read_plan(r.model, dataset, seed));
+    r.model.check_unused();
+  }
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RunSpec& r = runs[i];
+    Model& model = *models[i];
+    const fs::path run_dir = dir / r.name;
+    info(common, fmt::format("run {} ({}/{}): model {}", r.name, i + 1, runs.size(), model.name()));
+    RunConfigs configs{r.model, dataset_config};
+    write_file_atomic(run_dir / "config.toml", resolved_run_config(configs));
+    if (model.trainable()) {
+      const std::string hash = training_hash(r.model, dataset, seed);
+      TrainOutcome outcome = train_model(model, plans[i], hash, dataset, run_dir, false, common);
+      Trainer::load_model(model, outcome.best, hash);
+    }
+    eval::Evaluation evaluation =
+        evaluate_model(model, plans[i], dataset, data::Split::kTest, common);
+    write_file_atomic(run_dir / "metrics.json",
+                      evaluation.to_json({model.name(), dataset.spec.name, "test"}) + "\n");
+  }
+  Manifest manifest{name, common.profile, seed, dataset.spec.name, dataset.spec.frame_rate, {}};
+  for (const RunSpec& r : runs)
+    manifest.runs.push_back(r.name);
+  write_manifest(dir, manifest);
+  std::cout << write_report(dir);
+  info(common, fmt::format("report: {}", (dir / "report.md").string()));
+  return kExitOk;
+}
+
+int report(const Command& self, const std::vector<std::string>& args) {
+  CommonOptions common;
+  std::string dir;
+  po::options_description desc("options");
+  desc.add_options()("dir", po::value<std::string>(&dir)->required(), "an experiment's run folder");
+  add_common_options(desc, common);
+  po::positional_options_description positional;
+  positional.add("dir", 1);
+  po::variables_map vm;
+  if (!parse(self, args, desc, positional, vm, common)) return kExitOk;
+  std::cout << write_report(dir);
+  info(common, fmt::format("report: {}", (fs::path(dir) / "report.md").string()));
+  return kExitOk;
+}
+
+}  // namespace
+
+Command run_command() {
+  return make_command("run", "EXPERIMENT.toml [--profile P] [--out DIR]",
+                      "train and evaluate every run of an experiment, write the report", run);
+}
+
+Command report_command() {
+  return make_command("report", "RUN_DIR", "rebuild report.md and results.csv from finished runs",
+                      report);
+}
+
+}  // namespace zoo::cli

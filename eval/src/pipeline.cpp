@@ -1,0 +1,202 @@
+#include "pipeline.h"
+
+#include <fmt/format.h>
+#include <torch/torch.h>
+
+#include <fstream>
+#include <iostream>
+
+#include <zoo/datasets/loader.h>
+#include <zoo/error.h>
+#include <zoo/progress.h>
+#include <zoo/text.h>
+
+namespace zoo::cli {
+namespace fs = std::filesystem;
+
+RunConfigs load_run_configs(const Session& session, const std::string& model_file,
+                            const std::string& dataset_file, const CommonOptions& common) {
+  CommonOptions model_side = common, dataset_side = common;
+  model_side.sets.clear(), dataset_side.sets.clear();
+  for (const std::string& s : common.sets) {
+    (s.rfind("dataset.", 0) == 0 ? dataset_side : model_side).sets.push_back(s);
+  }
+  dataset_side.profile.clear();  // --profile is the model's
+  RunConfigs c{session.load_config(model_file, model_side),
+               session.load_config(dataset_file, dataset_side)};
+  // A run's config.toml holds both: each side ignores the other's tables.
+  c.model.mark_used("dataset");
+  for (const char* k : {"model", "train", "eval"})
+    c.dataset.mark_used(k);
+  return c;
+}
+
+std::shared_ptr<Model> build_model(Session& session, const Config& config, uint64_t seed,
+                                   const std::string& device) {
+  torch::manual_seed(seed);
+  auto model = session.registries.create_model(config);
+  if (auto m = model->module(); m && device == "cuda") m->to(torch::kCUDA);
+  return model;
+}
+
+data::OpenedDataset open_dataset(const Config& dataset, const CommonOptions& common) {
+  return data::open_dataset(dataset.table("dataset"), data::default_cache_dir(),
+                            common.quiet ? nullptr : &std::cerr);
+}
+
+std::string training_hash(const Config& c, const data::OpenedDataset& dataset, uint64_t seed) {
+  return fnv1a_hex(fmt::format("{}\n{}\n{}\nseed {}", c.table("model").to_toml(),
+                               c.table("train").to_toml(), dataset.spec.key, seed));
+}
+
+namespace {
+
+data::LoaderOptions loader_options(const Config& table, int64_t default_batch, uint64_t seed,
+                                   bool shuffle) {
+  data::LoaderOptions o;
+  o.batch_size = table.get_int("batch_size", default_batch);
+  o.max_windows = table.get_int("max_windows", 0);
+  o.shuffle = shuffle;
+  o.seed = seed;
+  if (o.batch_size < 1)
+    table.fail("batch_size", fmt::format("expected an integer >= 1, got {}", o.batch_size));
+  if (o.max_windows < 0) {
+    table.fail("max_windows", fmt::format("expected 0 (all) or more, got {}", o.max_windows));
+  }
+  return o;
+}
+
+}  // namespace
+
+RunPlan read_plan(const Config& c, const data::OpenedDataset& dataset, uint64_t seed) {
+  RunPlan plan;
+  Config train = c.table("train");
+  plan.train = TrainOptions::from_config(train);
+  plan.train_loader = loader_options(train, 64, seed, true);
+  plan.val_max_windows = train.get_int("val_max_windows", 0);
+  if (plan.val_max_windows < 0) train.fail("val_max_windows", "expected 0 (all) or more");
+  Config e = c.table("eval");
+  plan.eval_loader = loader_options(e, 256, 0, false);
+  plan.horizons = e.has("horizons") ? eval::horizons_from_config(e) : eval::default_horizons();
+  plan.miss_threshold = e.get_double("miss_threshold", 2.0);
+  if (!(plan.miss_threshold > 0)) {
+    e.fail("miss_threshold", fmt::format("expected metres > 0, got {}", plan.miss_threshold));
+  }
+  plan.predict.samples = e.get_int("samples", 0);
+  if (plan.predict.samples < 0) e.fail("samples", "expected 0 (the model's default) or more");
+  try {
+    eval::check_horizons_fit(plan.horizons, dataset.spec.windows.future);
+  } catch (const Error& err) {
+    e.fail("horizons", err.what());
+  }
+  return plan;
+}
+
+TrainOutcome train_model(Model& model, const RunPlan& plan, const std::string& hash,
+                         const data::OpenedDataset& dataset, const fs::path& dir, bool resume,
+                         const CommonOptions& common) {
+  const fs::path checkpoints = dir / "checkpoint";
+  TrainOutcome out;
+  out.best = checkpoints / "best.pt";
+  std::error_code ec;
+  if (!resume && fs::exists(checkpoints / "last.pt", ec)) {
+    Trainer::CheckpointInfo found = Trainer::inspect(checkpoints / "last.pt");
+    if (found.config_hash == hash && found.epochs >= plan.train.epochs &&
+        fs::exists(out.best, ec)) {
+      info(common,
+           fmt::format("{}: reusing the trained checkpoint of this config", checkpoints.string()));
+      return out;
+    }
+    resume = found.config_hash == hash;  // an interrupted run of this config: go on
+    if (resume) {
+      info(common, fmt::format("{}: resuming at epoch {}", checkpoints.string(), found.epochs + 1));
+    }
+  }
+  const auto& set = dataset.set;
+  const uint64_t seed = plan.train_loader.seed;
+  data::WindowLoader train_source(
+      set, data::split_indices(set, data::Split::kTrain, plan.train_loader.max_windows, seed),
+      dataset.spec.windows, plan.train_loader);
+  data::LoaderOptions val_loader = plan.train_loader;
+  val_loader.shuffle = false, val_loader.max_windows = plan.val_max_windows;
+  data::WindowLoader val_source(
+      set, data::split_indices(set, data::Split::kVal, plan.val_max_windows, seed),
+      dataset.spec.windows, val_loader);
+  fs::create_directories(dir, ec);
+  std::ofstream log(dir / "train.log", std::ios::app);
+  log << fmt::format("# {} on {}: {} train / {} val windows, seed {}, config hash {}\n",
+                     model.name(), dataset.spec.name, train_source.num_windows(),
+                     val_source.num_windows(), seed, hash);
+  Trainer trainer(plan.train, checkpoints, hash, common.quiet ? nullptr : &std::cerr, &log);
+  out.result = trainer.fit(model, train_source, &val_source, resume);
+  out.trained = true;
+  if (out.result.interrupted) {
+    throw Error(fmt::format("interrupted: saved {}; run the same command again to continue",
+                            (checkpoints / "last.pt").string()));
+  }
+  return out;
+}
+
+eval::Evaluation evaluate_model(Model& model, const RunPlan& plan,
+                                const data::OpenedDataset& dataset, data::Split split,
+                                const CommonOptions& common) {
+  data::WindowLoader source(
+      dataset.set, data::split_indices(dataset.set, split, plan.eval_loader.max_windows, 0),
+      dataset.spec.windows, plan.eval_loader);
+  if (source.num_windows() == 0) {
+    throw Error(fmt::format("dataset {}: the {} split has no windows", dataset.spec.name,
+                            split_name(split)));
+  }
+  eval::Evaluation evaluation(plan.horizons, plan.miss_threshold);
+  auto module = model.module();
+  if (module) module->eval();
+  const bool cuda =
+      module && !module->parameters().empty() && module->parameters().front().is_cuda();
+  torch::NoGradGuard no_grad;
+  Progress bar(common.quiet ? nullptr : &std::cerr, "eval " + model.name(), source.num_windows(),
+               "windows");
+  int64_t done = 0;
+  for (int64_t b = 0; b < source.num_batches(); ++b) {
+    Batch batch = source.batch(b, 0);
+    Prediction p = model.predict(cuda ? batch.to(torch::kCUDA) : batch, plan.predict);
+    if (cuda) {
+      for (at::Tensor* t : {&p.point, &p.modes, &p.mode_prob, &p.samples, &p.gaussian}) {
+        if (t->defined()) *t = t->to(torch::kCPU);
+      }
+    }
+    evaluation.add(p, batch);
+    done += batch.batch_size();
+    bar.update(done);
+  }
+  bar.finish();
+  return evaluation;
+}
+
+std::string split_name(data::Split split) {
+  switch (split) {
+    case data::Split::kTrain:
+      return "train";
+    case data::Split::kVal:
+      return "val";
+    default:
+      return "test";
+  }
+}
+
+data::Split parse_split(const std::string& name) {
+  if (name == "train") return data::Split::kTrain;
+  if (name == "val") return data::Split::kVal;
+  if (name == "test") return data::Split::kTest;
+  throw UsageError("--split: expected train, val or test, got '" + name + "'");
+}
+
+std::string resolved_run_config(const RunConfigs& configs) {
+  Config both;
+  for (const char* table : {"model", "train", "eval"}) {
+    if (configs.model.has(table)) both.merge(table, configs.model.table(table));
+  }
+  both.merge("dataset", configs.dataset.table("dataset"));
+  return "# resolved by zoo: the model and the dataset config of this run\n" + both.to_toml();
+}
+
+}  // namespace zoo::cli

@@ -1,0 +1,81 @@
+#pragma once
+// The steps shared by zoo train, eval, run and bench: open a dataset from
+// its config, build a seeded model, train it, evaluate it. Each writes what
+// it makes atomically and reports progress on stderr.
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <zoo/config.h>
+#include <zoo/datasets/dataset.h>
+#include <zoo/datasets/loader.h>
+#include <zoo/eval/evaluation.h>
+#include <zoo/model.h>
+#include <zoo/trainer.h>
+
+#include "cli.h"
+
+namespace zoo::cli {
+
+// A model config and a dataset config, resolved (--profile, --set) and read.
+struct RunConfigs {
+  Config model;    // [model], [train], [eval]
+  Config dataset;  // [dataset]
+};
+
+// Loads both files; each --set goes to the dataset config when its key
+// starts with "dataset.", to the model config otherwise.
+RunConfigs load_run_configs(const Session& session, const std::string& model_file,
+                            const std::string& dataset_file, const CommonOptions& common);
+
+// The [model] table of `config` built with torch seeded by `seed`, on `device`.
+std::shared_ptr<Model> build_model(Session& session, const Config& config, uint64_t seed,
+                                   const std::string& device);
+
+// Opens the dataset (cache or build), logging to stderr unless quiet.
+data::OpenedDataset open_dataset(const Config& dataset, const CommonOptions& common);
+
+// What identifies a trained model: the model and train tables, the
+// dataset's cache key and the seed.
+std::string training_hash(const Config& model_config, const data::OpenedDataset& dataset,
+                          uint64_t seed);
+
+// Everything a run reads from the [train] and [eval] tables, read up front
+// so that a bad or unknown key stops the run before any training.
+struct RunPlan {
+  TrainOptions train;
+  data::LoaderOptions train_loader;  // batch_size, max_windows
+  int64_t val_max_windows = 0;
+  data::LoaderOptions eval_loader;  // [eval] batch_size, max_windows
+  eval::Horizons horizons;
+  double miss_threshold = 2.0;
+  PredictOptions predict;  // [eval] samples
+};
+RunPlan read_plan(const Config& model_config, const data::OpenedDataset& dataset, uint64_t seed);
+
+struct TrainOutcome {
+  bool trained = false;  // false: an existing complete checkpoint was reused
+  TrainResult result;
+  std::filesystem::path best;  // checkpoint to evaluate
+};
+
+// Trains into dir/checkpoint (best.pt, last.pt), appending to dir/train.log.
+// An existing complete checkpoint with the same hash is reused; an
+// incomplete one (interrupted) is resumed; `resume` demands one.
+TrainOutcome train_model(Model& model, const RunPlan& plan, const std::string& hash,
+                         const data::OpenedDataset& dataset, const std::filesystem::path& dir,
+                         bool resume, const CommonOptions& common);
+
+// Scores `model` on `split`.
+eval::Evaluation evaluate_model(Model& model, const RunPlan& plan,
+                                const data::OpenedDataset& dataset, data::Split split,
+                                const CommonOptions& common);
+
+std::string split_name(data::Split split);
+data::Split parse_split(const std::string& name);
+
+// config.toml of a run: both configs, resolved, in one file that
+// `zoo train config.toml --data config.toml` reads back.
+std::string resolved_run_config(const RunConfigs& configs);
+
+}  // namespace zoo::cli

@@ -1,0 +1,32 @@
+#pragma once
+// Reports of an experiment: report.md and results.csv built from the
+// runs' metrics.json files and the experiment's manifest.json, so `zoo
+// report RUN_DIR` rebuilds them from finished results alone.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <zoo/json.h>
+
+namespace zoo::cli {
+
+struct Manifest {
+  std::string experiment;
+  std::string profile;  // "" = none
+  uint64_t seed = 0;
+  std::string dataset;
+  double frame_rate = 10.0;
+  std::vector<std::string> runs;  // column order
+};
+
+void write_manifest(const std::filesystem::path& dir, const Manifest& manifest);
+Manifest read_manifest(const std::filesystem::path& dir);
+
+// Writes dir/report.md and dir/results.csv from dir/RUN/metrics.json;
+// returns the report's text.
+std::string write_report(const std::filesystem::path& dir);
+
+// A plain table of one metrics.json for the terminal (zoo eval).
+std::string metrics_table(const JsonValue& metrics);
+
+}  // namespace zoo::cli

@@ -1,0 +1,217 @@
+#include "vlstm.h"
+
+#include <cmath>
+#include <tuple>
+
+#include <fmt/format.h>
+#include <torch/torch.h>
+
+#include "last_observed.h"
+
+namespace zoo::baselines {
+
+namespace {
+
+constexpr int64_t kFeatures = 5;  // x, y, vx, vy (relative, scaled) and the observed flag
+
+struct VanillaLstmOptions {
+  int64_t embedding = 32;
+  int64_t encoder_hidden = 64;
+  int64_t decoder_hidden = 128;
+  int64_t layers = 1;
+  double dropout = 0.0;
+  int64_t outputs = 2;  // per future step: dx, dy (+ log sigma_x, log sigma_y, rho)
+};
+
+torch::nn::LSTMOptions lstm_options(int64_t in, int64_t hidden, const VanillaLstmOptions& o) {
+  // LSTM's own dropout acts between stacked layers only; one layer takes none.
+  return torch::nn::LSTMOptions(in, hidden)
+      .num_layers(o.layers)
+      .batch_first(true)
+      .dropout(o.layers > 1 ? o.dropout : 0.0);
+}
+
+// Sets a module to eval mode for a scope and restores its mode after.
+class EvalScope {
+ public:
+  explicit EvalScope(torch::nn::Module& m) : module_(m), was_training_(m.is_training()) {
+    module_.eval();
+  }
+  ~EvalScope() { module_.train(was_training_); }
+  EvalScope(const EvalScope&) = delete;
+  EvalScope& operator=(const EvalScope&) = delete;
+
+ private:
+  torch::nn::Module& module_;
+  bool was_training_;
+};
+
+// Rows `index` of `selected` ([S, ...]) put back into zeros of [B, N, ...].
+at::Tensor scatter_rows(const at::Tensor& selected, const at::Tensor& index, int64_t B, int64_t N) {
+  std::vector<int64_t> flat{B * N}, shape{B, N};
+  for (int64_t d = 1; d < selected.dim(); ++d) {
+    flat.push_back(selected.size(d));
+    shape.push_back(selected.size(d));
+  }
+  return torch::zeros(flat, selected.options()).index_copy(0, index, selected).view(shape);
+}
+
+}  // namespace
+
+// Embedding (linear + leaky ReLU) -> LSTM encoder -> its last hidden state,
+// fed to the LSTM decoder at each of the F future steps -> linear head.
+struct VanillaLstmImpl : torch::nn::Module {
+  explicit VanillaLstmImpl(const VanillaLstmOptions& o)
+      : embed(register_module("embed", torch::nn::Linear(kFeatures, o.embedding))),
+        drop(register_module("drop", torch::nn::Dropout(o.dropout))),
+        encoder(register_module("encoder",
+                                torch::nn::LSTM(lstm_options(o.embedding, o.encoder_hidden, o)))),
+        decoder(register_module(
+            "decoder", torch::nn::LSTM(lstm_options(o.encoder_hidden, o.decoder_hidden, o)))),
+        head(register_module("head", torch::nn::Linear(o.decoder_hidden, o.outputs))) {}
+
+  // features [S, T, 5] -> per-step outputs [S, F, outputs]
+  torch::Tensor forward(const torch::Tensor& features, int64_t future_frames) {
+    const int64_t S = features.size(0);
+    auto e = drop(torch::leaky_relu(embed(features), 0.1));  // [S, T, E]
+    auto encoded = std::get<0>(std::get<1>(encoder(e)));     // h_n [layers, S, He]
+    auto context = drop(encoded[-1]);                        // [S, He]
+    auto repeated = context.unsqueeze(1).expand({S, future_frames, context.size(-1)}).contiguous();
+    auto decoded = std::get<0>(decoder(repeated));  // [S, F, Hd]
+    return head(decoded);                           // [S, F, outputs]
+  }
+
+  torch::nn::Linear embed;
+  torch::nn::Dropout drop;
+  torch::nn::LSTM encoder, decoder;
+  torch::nn::Linear head;
+};
+TORCH_MODULE(VanillaLstm);
+
+VanillaLstmModel::VanillaLstmModel(const Config& config) {
+  VanillaLstmOptions o;
+  auto positive_int = [&](const char* key, int64_t fallback) {
+    const int64_t v = config.get_int(key, fallback);
+    if (v < 1) config.fail(key, fmt::format("expected an integer >= 1, got {}", v));
+    return v;
+  };
+  auto positive_number = [&](const char* key, double fallback) {
+    const double v = config.get_double(key, fallback);
+    if (!(v > 0.0) || !std::isfinite(v))
+      config.fail(key, fmt::format("expected a number > 0, got {}", v));
+    return v;
+  };
+  auto choice = [&](const char* key, const char* first, const char* second) {
+    const std::string v = config.get_string(key, first);
+    if (v != first && v != second)
+      config.fail(key, fmt::format("expected '{}' or '{}', got '{}'", first, second, v));
+    return v == second;
+  };
+  o.embedding = positive_int("embedding", o.embedding);
+  o.encoder_hidden = positive_int("encoder_hidden", o.encoder_hidden);
+  o.decoder_hidden = positive_int("decoder_hidden", o.decoder_hidden);
+  o.layers = positive_int("layers", o.layers);
+  o.dropout = config.get_double("dropout", o.dropout);
+  if (!(o.dropout >= 0.0 && o.dropout < 1.0))
+    config.fail("dropout", fmt::format("expected a number in [0, 1), got {}", o.dropout));
+  gaussian_ = choice("output", "mse", "gaussian");
+  all_agents_ = choice("loss_agents", "target", "all");
+  position_scale_ = positive_number("position_scale", 10.0);
+  velocity_scale_ = positive_number("velocity_scale", 10.0);
+  o.outputs = gaussian_ ? 5 : 2;
+  net_ = VanillaLstm(o).ptr();
+}
+
+VanillaLstmModel::~VanillaLstmModel() = default;
+
+std::shared_ptr<torch::nn::Module> VanillaLstmModel::module() {
+  return net_;
+}
+
+// Inputs per agent and frame: (x, y) minus the agent's last observed
+// position, over position_scale; (vx, vy) over velocity_scale; frames not
+// observed are zeros; a fifth channel is 1 where observed. Every selected
+// agent's sequence runs through the network in one batch of S rows, each
+// row independent of the others.
+VanillaLstmModel::Rollout VanillaLstmModel::forward(const Batch& batch, const at::Tensor& rows) {
+  const auto& h = batch.history;  // [B, N, T, 4]
+  const int64_t B = h.size(0), N = h.size(1), T = h.size(2), F = batch.future_frames();
+  const LastObserved lo = last_observed(batch);
+  auto observed = batch.history_mask.unsqueeze(-1).to(h.scalar_type());              // [B, N, T, 1]
+  auto relative = (h.slice(-1, 0, 2) - lo.position.unsqueeze(2)) / position_scale_;  // [B, N, T, 2]
+  auto velocity = h.slice(-1, 2, 4) / velocity_scale_;                               // [B, N, T, 2]
+  auto features = torch::cat({torch::cat({relative, velocity}, -1) * observed, observed},
+                             -1);  // [B, N, T, 5]
+
+  Rollout out;
+  out.seen = lo.seen;
+  out.index = rows.flatten().nonzero().squeeze(-1);  // [S]
+  if (out.index.numel() == 0) return out;
+  auto selected = features.reshape({B * N, T, kFeatures}).index_select(0, out.index);  // [S, T, 5]
+  auto raw = net_->forward(selected, F);                                    // [S, F, outputs]
+  auto start = lo.position.reshape({B * N, 2}).index_select(0, out.index);  // [S, 2]
+  // Per-step displacements, summed: the position after f + 1 steps.
+  out.mean = start.unsqueeze(1) + (raw.slice(-1, 0, 2) * position_scale_).cumsum(1);  // [S, F, 2]
+  if (gaussian_) {
+    out.sigma = raw.slice(-1, 2, 4).clamp(-10.0, 10.0).exp() * position_scale_;  // [S, F, 2]
+    out.rho = 0.999 * torch::tanh(raw.select(-1, 4));                            // [S, F]
+  }
+  return out;
+}
+
+Prediction VanillaLstmModel::predict(const Batch& batch, const PredictOptions&) {
+  torch::NoGradGuard no_grad;
+  EvalScope eval(*net_);
+  const int64_t B = batch.batch_size(), N = batch.history.size(1);
+  // Every slot runs, so that the rows (and the floating-point results of
+  // each) do not depend on which other slots hold agents; the slots without
+  // an observed agent are zeroed after.
+  Rollout r = forward(batch, torch::ones_like(batch.agent_mask));
+  auto keep = (batch.agent_mask & r.seen).to(batch.history.scalar_type());  // [B, N]
+  Prediction p;
+  p.point = scatter_rows(r.mean, r.index, B, N) * keep.view({B, N, 1, 1});  // [B, N, F, 2]
+  if (gaussian_) {
+    p.modes = p.point.unsqueeze(2);                                   // [B, N, 1, F, 2]
+    p.mode_prob = keep.unsqueeze(-1);                                 // [B, N, 1]
+    auto g = torch::cat({r.mean, r.sigma, r.rho.unsqueeze(-1)}, -1);  // [S, F, 5]
+    p.gaussian = scatter_rows(g, r.index, B, N).unsqueeze(2) *
+                 keep.view({B, N, 1, 1, 1});  // [B, N, 1, F, 5]
+  }
+  return p;
+}
+
+// Mean over the selected agents' observed future frames. "mse" is the
+// squared distance in m^2; "nll" the bivariate Gaussian negative log
+// likelihood in position_scale units (gaussian output only).
+LossTerms VanillaLstmModel::loss(const Batch& batch) {
+  const int64_t B = batch.batch_size(), N = batch.history.size(1), F = batch.future_frames();
+  // The agents the loss covers: only those, observed at least once, run.
+  auto rows = batch.agent_mask & last_observed(batch).seen;  // [B, N]
+  if (!all_agents_) rows = rows & (torch::arange(N, rows.options().dtype(torch::kLong)) == 0);
+  Rollout r = forward(batch, rows);
+  if (r.index.numel() == 0) {
+    auto zero = net_->head->bias.sum() * 0.0;  // keeps the graph: backward() still works
+    LossTerms none{{"total", zero}, {"mse", zero}};
+    if (gaussian_) none["nll"] = zero;
+    return none;
+  }
+  auto future = batch.future.reshape({B * N, F, 2}).index_select(0, r.index);  // [S, F, 2]
+  auto mask = batch.future_mask.reshape({B * N, F}).index_select(0, r.index);  // [S, F]
+  auto count = mask.sum().clamp_min(1).to(future.scalar_type());
+  auto zeros = torch::zeros({}, future.options());
+  auto error = future - r.mean;  // [S, F, 2]
+  auto mse = torch::where(mask, error.pow(2).sum(-1), zeros).sum() / count;
+  if (!gaussian_) return {{"total", mse}, {"mse", mse}};
+
+  auto d = error / position_scale_;          // [S, F, 2]
+  auto s = r.sigma / position_scale_;        // [S, F, 2]
+  auto one_minus_rho2 = 1.0 - r.rho.pow(2);  // [S, F]
+  auto zx = d.select(-1, 0) / s.select(-1, 0), zy = d.select(-1, 1) / s.select(-1, 1);
+  auto z = zx.pow(2) + zy.pow(2) - 2.0 * r.rho * zx * zy;  // [S, F]
+  auto nll = std::log(2.0 * M_PI) + s.log().sum(-1) + 0.5 * one_minus_rho2.log() +
+             z / (2.0 * one_minus_rho2);  // [S, F]
+  auto mean_nll = torch::where(mask, nll, zeros).sum() / count;
+  return {{"total", mean_nll}, {"nll", mean_nll}, {"mse", mse.detach()}};
+}
+
+}  // namespace zoo::baselines
