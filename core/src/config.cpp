@@ -78,6 +78,7 @@ struct Config::State {
   std::map<std::string, Origin> origin;  // dotted key -> where it was set
   std::set<std::string> used;            // dotted keys read (a table: all of it)
   std::set<std::string> path_keys;       // dotted keys read with get_path
+  std::set<std::string> tables_seen;     // tables opened with table(): known even when empty
   Origin top;
 
   const toml::node* find(const std::string& dotted) const {
@@ -200,6 +201,7 @@ std::string Config::full(const std::string& key) const {
 Config Config::table(const std::string& key) const {
   const toml::node* n = state_->find(full(key));
   if (n && !n->is_table()) fail(key, "expected a table, got " + type_name(*n));
+  state_->tables_seen.insert(full(key));
   return Config(state_, full(key));
 }
 
@@ -485,7 +487,7 @@ std::vector<std::string> Config::unused_keys() const {
           const toml::table* sub = v.as_table();
           if (sub && !sub->empty()) {
             walk(*sub, key);
-          } else {
+          } else if (!(sub && s.tables_seen.count(key))) {
             out.push_back(key);
           }
         }

@@ -51,8 +51,8 @@ DatasetSpec DatasetSpec::from_config(const Config& d) {
   s.split.test_fraction = sp.get_double("test_fraction", 0.3);
   s.split.val_fraction = sp.get_double("val_fraction", 0.1);
   s.split.seed = static_cast<uint64_t>(sp.get_int("seed", 0));
-  for (const char* key : {"test_fraction", "val_fraction"}) {
-    double v = sp.get_double(key);
+  for (auto [key, v] : {std::pair{"test_fraction", s.split.test_fraction},
+                        std::pair{"val_fraction", s.split.val_fraction}}) {
     if (!(v >= 0 && v < 1)) sp.fail(key, fmt::format("expected a fraction in [0, 1), got {}", v));
   }
   return s;

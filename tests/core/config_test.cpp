@@ -207,3 +207,10 @@ TEST(Config, MergeOverlaysAnotherConfigsTableKeepingItsOrigin) {
   EXPECT_EQ(zoo::test::error_of([&] { base.merge("dataset.name", exp.table("experiment")); }),
             "d.toml: dataset.name: expected a table, got a string");
 }
+
+TEST(Config, AnEmptyTableIsKnownWhenOpenedAndUnknownOtherwise) {
+  Config c = Config::parse("[model]\nname = 'cv'\n[model.encoder]\n[model.extra]\n", "m.toml");
+  c.table("model").get_string("name");
+  c.table("model.encoder").get_int("dim", 8);
+  EXPECT_EQ(c.unused_keys(), std::vector<std::string>{"model.extra"});
+}

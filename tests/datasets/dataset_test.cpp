@@ -1,0 +1,168 @@
+// Dataset configs, the window cache and the loader.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <fstream>
+#include <set>
+
+#include <zoo/datasets/dataset.h>
+#include <zoo/datasets/loader.h>
+#include <zoo/datasets/window_cache.h>
+
+#include "test_util.h"
+
+using namespace zoo::data;
+using zoo::test::error_of;
+
+namespace {
+
+const char* kSmall = R"(
+[dataset]
+name = "tiny"
+format = "synthetic"
+[dataset.simulation]
+minutes = 1.5
+lanes = 3
+[dataset.windows]
+)";
+
+zoo::Config small(const std::string& extra = "") {
+  return zoo::Config::parse(std::string(kSmall) + extra, "tiny.toml");
+}
+
+}  // namespace
+
+TEST(Dataset, BuildsOnceThenLoadsFromTheCache) {
+  zoo::test::TempDir cache;
+  zoo::Config c = small();
+  OpenedDataset first = open_dataset(c.table("dataset"), cache.path, nullptr);
+  EXPECT_FALSE(first.from_cache);
+  ASSERT_GT(first.set.windows.size(), 100u);
+  EXPECT_NO_THROW(c.check_unused());
+
+  OpenedDataset second = open_dataset(small().table("dataset"), cache.path, nullptr);
+  EXPECT_TRUE(second.from_cache);
+  EXPECT_EQ(second.spec.key, first.spec.key);
+  ASSERT_EQ(second.set.windows.size(), first.set.windows.size());
+  for (std::size_t i = 0; i < first.set.windows.size(); i += 37) {
+    EXPECT_EQ(second.set.windows[i].target, first.set.windows[i].target);
+    EXPECT_EQ(second.set.windows[i].neighbours, first.set.windows[i].neighbours);
+    EXPECT_EQ(second.set.windows[i].split, first.set.windows[i].split);
+  }
+  const Track& a = first.set.recordings[0].tracks[3];
+  const Track& b = second.set.recordings[0].tracks[3];
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.lane, b.lane);
+
+  // A changed config is another key: rebuilt, not loaded.
+  OpenedDataset changed = open_dataset(small("stride = 5\n").table("dataset"), cache.path, nullptr);
+  // (the default stride is 10 frames)
+  EXPECT_FALSE(changed.from_cache);
+  EXPECT_NE(changed.spec.key, first.spec.key);
+  EXPECT_GT(changed.set.windows.size(), first.set.windows.size());
+}
+
+TEST(Dataset, DamagedOrForeignCacheIsRebuilt) {
+  zoo::test::TempDir cache;
+  OpenedDataset first = open_dataset(small().table("dataset"), cache.path, nullptr);
+  std::filesystem::path file;
+  for (const auto& e : std::filesystem::directory_iterator(cache.path))
+    file = e.path();
+  ASSERT_FALSE(file.empty());
+  std::string why;
+  EXPECT_FALSE(load_window_set(file, "another key", &why));
+  EXPECT_EQ(why, "made from another dataset config or builder version");
+  // Truncate the file: the next open rebuilds it (and leaves no temporary file).
+  std::filesystem::resize_file(file, std::filesystem::file_size(file) / 2);
+  EXPECT_FALSE(load_window_set(file, first.spec.key, &why));
+  EXPECT_EQ(why, "truncated (damaged)");
+  OpenedDataset again = open_dataset(small().table("dataset"), cache.path, nullptr);
+  EXPECT_FALSE(again.from_cache);
+  EXPECT_EQ(again.set.windows.size(), first.set.windows.size());
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(cache.path))
+    files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+  std::ofstream(file) << "garbage";
+  EXPECT_FALSE(load_window_set(file, first.spec.key, &why));
+  EXPECT_EQ(why, "not a zoo window cache");
+}
+
+TEST(Dataset, EveryKeyHasItsCheck) {
+  zoo::test::TempDir cache;
+  auto bad = [&](const std::string& extra) {
+    return error_of([&] { open_dataset(small(extra).table("dataset"), cache.path, nullptr); });
+  };
+  EXPECT_EQ(bad("history = 0\n"),
+            "tiny.toml: dataset.windows.history: expected an integer >= 1, got 0");
+  EXPECT_EQ(bad("future = -3\n"),
+            "tiny.toml: dataset.windows.future: expected an integer >= 1, got -3");
+  EXPECT_EQ(bad("behind = -1.0\n"), "tiny.toml: dataset.windows.behind: expected metres >= 0");
+  EXPECT_EQ(bad("ahead = -1.0\n"), "tiny.toml: dataset.windows.ahead: expected metres >= 0");
+  EXPECT_EQ(bad("label_seconds = 0.0\n"),
+            "tiny.toml: dataset.windows.label_seconds: expected seconds > 0");
+  EXPECT_EQ(bad("[dataset.split]\nby = 'lane'\n"),
+            "tiny.toml: dataset.split.by: expected 'vehicle' or 'time', got 'lane'");
+  EXPECT_EQ(bad("[dataset.split]\ntest_fraction = 1.0\n"),
+            "tiny.toml: dataset.split.test_fraction: expected a fraction in [0, 1), got 1");
+  EXPECT_EQ(bad("[dataset.split]\nval_fraction = -0.1\n"),
+            "tiny.toml: dataset.split.val_fraction: expected a fraction in [0, 1), got -0.1");
+  zoo::Config no_lanes = zoo::Config::parse(
+      std::string(kSmall).replace(std::string(kSmall).find("lanes = 3"), 9, "lanes = 0"),
+      "tiny.toml");
+  std::string lanes =
+      error_of([&] { open_dataset(no_lanes.table("dataset"), cache.path, nullptr); });
+  EXPECT_EQ(lanes.rfind("tiny.toml: dataset.simulation: ", 0), 0u) << lanes;
+  EXPECT_NE(lanes.find("lanes"), std::string::npos) << lanes;
+
+  auto with_format = [&](const std::string& format) {
+    zoo::Config c =
+        zoo::Config::parse("[dataset]\nname = 'x'\nformat = '" + format + "'\n", "f.toml");
+    return error_of([&] { open_dataset(c.table("dataset"), cache.path, nullptr); });
+  };
+  EXPECT_EQ(with_format("synthtic"),
+            "f.toml: dataset.format: expected synthetic, ngsim or highd, got 'synthtic' (did you "
+            "mean 'synthetic'?)");
+  zoo::Config no_name = zoo::Config::parse("[dataset]\nformat = 'synthetic'\n", "n.toml");
+  EXPECT_EQ(error_of([&] { open_dataset(no_name.table("dataset"), cache.path, nullptr); }),
+            "n.toml: dataset.name: missing, expected a string");
+  zoo::Config typo = small("strid = 3\n");
+  open_dataset(typo.table("dataset"), cache.path, nullptr);
+  EXPECT_EQ(
+      error_of([&] { typo.check_unused(); }),
+      "tiny.toml: dataset.windows.strid: unknown key (did you mean 'dataset.windows.stride'?)");
+}
+
+TEST(Loader, BatchesCoverTheSplitShuffledBySeedAndEpoch) {
+  zoo::test::TempDir cache;
+  OpenedDataset d = open_dataset(small().table("dataset"), cache.path, nullptr);
+  auto train = split_indices(d.set, Split::kTrain, 0, 0);
+  auto test = split_indices(d.set, Split::kTest, 0, 0);
+  ASSERT_FALSE(train.empty());
+  ASSERT_FALSE(test.empty());
+  for (std::size_t i : test)
+    EXPECT_EQ(d.set.windows[i].split, Split::kTest);
+
+  LoaderOptions o;
+  o.batch_size = 16;
+  o.seed = 3;
+  WindowLoader loader(d.set, train, d.spec.windows, o);
+  EXPECT_EQ(loader.num_batches(), (static_cast<int64_t>(train.size()) + 15) / 16);
+  int64_t seen = 0;
+  for (int64_t b = 0; b < loader.num_batches(); ++b) {
+    zoo::Batch batch = loader.batch(b, 0);
+    seen += batch.batch_size();
+    EXPECT_TRUE(batch.agent_mask.select(1, 0).all().item<bool>());  // every target present
+  }
+  EXPECT_EQ(seen, static_cast<int64_t>(train.size()));
+  zoo::Batch e0 = loader.batch(0, 0), e1 = loader.batch(0, 1), again = loader.batch(0, 0);
+  EXPECT_TRUE(torch::equal(e0.history, again.history));  // same seed and epoch
+  EXPECT_FALSE(torch::equal(e0.history, e1.history));    // another epoch, another order
+  EXPECT_DOUBLE_EQ(e0.dt, 0.1);
+
+  auto capped = split_indices(d.set, Split::kTrain, 25, 1);
+  EXPECT_EQ(capped.size(), 25u);
+  EXPECT_TRUE(std::is_sorted(capped.begin(), capped.end()));
+  EXPECT_NE(capped, split_indices(d.set, Split::kTrain, 25, 2));  // a seeded subset
+  EXPECT_EQ(capped, split_indices(d.set, Split::kTrain, 25, 1));
+}
