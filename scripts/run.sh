@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# The main job: set up and build, list the plugins, and run the constant-
-# velocity model on the built-in demo scene. (The pipeline issue replaces
-# the demo with the quick experiment on the simulated highway.)
+# The main job: set up and build, then simulate the synthetic highway (or
+# reuse its cache), train and evaluate constant velocity and V-LSTM on it,
+# and write the report to runs/quick/report.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh zoo baselines
 build/bin/zoo plugins
 echo
-build/bin/zoo demo configs/models/cv.toml
+build/bin/zoo run configs/experiments/quick.toml "$@"
+echo
+echo "report: $(pwd)/runs/quick/report.md (and results.csv, per-run metrics.json beside it)"

@@ -286,7 +286,7 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     module->train();
     Progress bar(progress_, fmt::format("epoch {}/{}", epoch + 1, options_.epochs),
                  train.num_windows(), "windows");
-    const int64_t per_batch = train.num_windows() / std::max<int64_t>(1, train.num_batches());
+    int64_t windows_done = 0;
     for (int64_t b = state.batch; b < train.num_batches(); ++b) {
       if (InterruptGuard::requested()) {
         state.epoch = epoch, state.batch = b;
@@ -309,7 +309,8 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
         torch::nn::utils::clip_grad_norm_(module->parameters(), options_.grad_clip);
       optimizer.step();
       state.partial.add(to_doubles(terms, epoch, b));
-      bar.update((b + 1) * per_batch, fmt::format("loss {:.4f}", state.partial.mean()["total"]));
+      windows_done += batch.batch_size();
+      bar.update(windows_done, fmt::format("loss {:.4f}", state.partial.mean()["total"]));
     }
     EpochLog entry;
     entry.epoch = epoch + 1;

@@ -65,20 +65,22 @@ fs::path default_cache_dir() {
   return fs::current_path() / ".zoo-cache";
 }
 
+DatasetSpec check_dataset_config(const Config& dataset) {
+  DatasetSpec spec = DatasetSpec::from_config(dataset);
+  if (spec.format == "synthetic") {
+    check_synthetic_config(dataset.table("simulation"));
+  } else {
+    dataset.fail("format", fmt::format("the {} reader is not part of this build yet", spec.format));
+  }
+  return spec;
+}
+
 OpenedDataset open_dataset(const Config& dataset, const fs::path& cache_dir, std::ostream* log) {
   const auto start = std::chrono::steady_clock::now();
   OpenedDataset out;
-  out.spec = DatasetSpec::from_config(dataset);
-  // Build the recordings' options first so every key is read (and checked)
-  // before the cache key is taken from the table.
-  std::vector<Recording> (*build)(const Config&, double) = nullptr;
-  if (out.spec.format == "synthetic") {
-    check_synthetic_config(dataset.table("simulation"));
-    build = &simulate_recordings;
-  } else {
-    dataset.fail("format",
-                 fmt::format("the {} reader is not part of this build yet", out.spec.format));
-  }
+  // Every key is read (and checked) before the cache key is taken from the table.
+  out.spec = check_dataset_config(dataset);
+  std::vector<Recording> (*build)(const Config&, double) = &simulate_recordings;
   out.spec.key = fnv1a_hex(fmt::format("builder {}\n{}", kWindowBuilderVersion, dataset.to_toml()));
   const fs::path file = cache_dir / fmt::format("{}-{}.windows", out.spec.name, out.spec.key);
 

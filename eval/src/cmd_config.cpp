@@ -5,7 +5,10 @@
 
 #include <zoo/error.h>
 
+#include <zoo/datasets/dataset.h>
+
 #include "commands.h"
+#include "pipeline.h"
 
 namespace zoo::cli {
 namespace {
@@ -23,10 +26,17 @@ int run(const Command& self, const std::vector<std::string>& args) {
   apply_runtime(common);
   Session session(common);
   Config config = session.load_config(file, common);
-  if (!config.has("model")) {
-    throw Error(file + ": expected a [model] table (zoo config check reads model configs)");
+  if (!config.has("model") && !config.has("dataset")) {
+    throw Error(file + ": expected a [model] or a [dataset] table");
   }
-  session.registries.create_model(config);
+  int64_t future = 50;
+  if (config.has("dataset")) {
+    future = data::check_dataset_config(config.table("dataset")).windows.future;
+  }
+  if (config.has("model")) {
+    session.registries.create_model(config);
+    read_plan(config, future, common.seed);  // [train] and [eval]
+  }
   config.check_unused();
   std::cout << config.to_toml();
   info(common, file + ": OK");

@@ -40,7 +40,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
     Trainer::load_model(*model, checkpoint);
   }
   data::OpenedDataset dataset = open_dataset(configs.dataset, common);
-  RunPlan plan = read_plan(configs.model, dataset, common.seed);
+  RunPlan plan = read_plan(configs.model, dataset.spec.windows.future, common.seed);
   configs.model.check_unused();
   configs.dataset.check_unused();
   eval::Evaluation evaluation = evaluate_model(*model, plan, dataset, which, common);

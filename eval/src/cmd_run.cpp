@@ -84,7 +84,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
   std::vector<RunPlan> plans;
   for (RunSpec& r : runs) {
     models.push_back(build_model(session, r.model, seed, common.device));
-    plans.push_back(read_plan(r.model, dataset, seed));
+    plans.push_back(read_plan(r.model, dataset.spec.windows.future, seed));
     r.model.check_unused();
   }
   for (std::size_t i = 0; i < runs.size(); ++i) {

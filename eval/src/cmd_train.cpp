@@ -34,7 +34,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
                                         ? std::filesystem::path("runs/train") /
                                               fmt::format("{}-{}", model->name(), dataset.spec.name)
                                         : std::filesystem::path(out);
-  RunPlan plan = read_plan(configs.model, dataset, common.seed);
+  RunPlan plan = read_plan(configs.model, dataset.spec.windows.future, common.seed);
   configs.model.check_unused();
   configs.dataset.check_unused();
   TrainOutcome outcome =

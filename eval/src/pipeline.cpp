@@ -68,7 +68,7 @@ data::LoaderOptions loader_options(const Config& table, int64_t default_batch, u
 
 }  // namespace
 
-RunPlan read_plan(const Config& c, const data::OpenedDataset& dataset, uint64_t seed) {
+RunPlan read_plan(const Config& c, int64_t future_frames, uint64_t seed) {
   RunPlan plan;
   Config train = c.table("train");
   plan.train = TrainOptions::from_config(train);
@@ -85,7 +85,7 @@ RunPlan read_plan(const Config& c, const data::OpenedDataset& dataset, uint64_t 
   plan.predict.samples = e.get_int("samples", 0);
   if (plan.predict.samples < 0) e.fail("samples", "expected 0 (the model's default) or more");
   try {
-    eval::check_horizons_fit(plan.horizons, dataset.spec.windows.future);
+    eval::check_horizons_fit(plan.horizons, future_frames);
   } catch (const Error& err) {
     e.fail("horizons", err.what());
   }

@@ -51,7 +51,7 @@ struct RunPlan {
   double miss_threshold = 2.0;
   PredictOptions predict;  // [eval] samples
 };
-RunPlan read_plan(const Config& model_config, const data::OpenedDataset& dataset, uint64_t seed);
+RunPlan read_plan(const Config& model_config, int64_t future_frames, uint64_t seed);
 
 struct TrainOutcome {
   bool trained = false;  // false: an existing complete checkpoint was reused

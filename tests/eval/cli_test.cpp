@@ -5,40 +5,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_runner.h"
 #include "test_util.h"
 
+using zoo::test::Result;
+using zoo::test::run_zoo;
+
 namespace {
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-  int err_lines() const {
-    int n = 0;
-    for (char c : err)
-      n += c == '\n';
-    return n;
-  }
-};
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Runs `zoo ARGS` with stdin closed; `env` is prepended (VAR=value ...).
-Result run_zoo(const std::string& args, const std::string& env = "") {
-  zoo::test::TempDir dir;
-  std::string cmd = env + " " + ZOO_BINARY + " " + args + " > " + (dir.path / "out").string() +
-                    " 2> " + (dir.path / "err").string() + " < /dev/null";
-  int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(dir.path / "out");
-  r.err = slurp(dir.path / "err");
-  return r;
-}
 
 const std::string kSource = ZOO_TEST_SOURCE_DIR;
 
@@ -133,6 +106,24 @@ TEST(Cli, ConfigCheckPrintsTheResolvedConfig) {
   Result profile = run_zoo("config check " + kSource + "/configs/models/cv.toml --profile nope");
   EXPECT_EQ(profile.code, 1);
   EXPECT_NE(profile.err.find("profile 'nope' not found"), std::string::npos) << profile.err;
+}
+
+TEST(Cli, EveryShippedConfigPassesConfigCheck) {
+  int checked = 0;
+  for (const char* folder : {"/configs/models", "/configs/datasets"}) {
+    for (const auto& e : std::filesystem::directory_iterator(kSource + folder)) {
+      if (e.path().extension() != ".toml") continue;
+      for (const char* profile : {"", " --profile quick"}) {
+        std::string cmd = "config check " + e.path().string() + " --quiet";
+        bool has_quick = zoo::test::slurp(e.path()).find("[profile.quick") != std::string::npos;
+        if (*profile && !has_quick) continue;
+        Result r = run_zoo(cmd + profile);
+        EXPECT_EQ(r.code, 0) << e.path() << profile << ": " << r.err;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 4);
 }
 
 TEST(Cli, DemoPredictsTheHandMadeScene) {

@@ -33,6 +33,10 @@ struct OpenedDataset {
   double seconds = 0.0;  // time to load or build
 };
 
+// Reads and checks every key of a [dataset] table, the format-specific ones
+// included, without reading or simulating anything (zoo config check).
+DatasetSpec check_dataset_config(const Config& dataset);
+
 // Where caches live: $ZOO_CACHE_DIR, else $XDG_CACHE_HOME/zoo, else ~/.cache/zoo.
 std::filesystem::path default_cache_dir();
 

@@ -1,0 +1,221 @@
+// zoo data simulate, train, eval, run, report and bench end to end on a
+// tiny synthetic dataset that the tests configure themselves.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <zoo/json.h>
+
+#include "cli_runner.h"
+#include "test_util.h"
+
+namespace fs = std::filesystem;
+using zoo::test::Result;
+using zoo::test::run_zoo;
+using zoo::test::slurp;
+
+namespace {
+
+const std::string kSource = ZOO_TEST_SOURCE_DIR;
+
+// A folder with a 1.5-minute dataset, a one-epoch V-LSTM and an experiment
+// running it beside constant velocity; caches stay inside the folder.
+struct Tiny {
+  zoo::test::TempDir dir;
+  std::string env;
+  fs::path dataset, vlstm, experiment;
+  Tiny() {
+    env = "ZOO_CACHE_DIR=" + (dir.path / "cache").string();
+    dataset = dir.write("tiny-data.toml", R"([dataset]
+name = "tiny"
+format = "synthetic"
+[dataset.simulation]
+minutes = 1.5
+[dataset.windows]
+stride = 20
+)");
+    vlstm = dir.write("tiny-vlstm.toml", "extends = '" + kSource + R"(/configs/models/vlstm.toml'
+[model]
+embedding = 8
+encoder_hidden = 8
+decoder_hidden = 8
+[train]
+epochs = 1
+max_windows = 128
+batch_size = 32
+[eval]
+batch_size = 64
+)");
+    experiment = dir.write("tiny-exp.toml", R"([experiment]
+name = "tiny"
+dataset = "tiny-data.toml"
+runs = ["cv", "vlstm"]
+[runs.cv]
+model = ")" + kSource + R"(/configs/models/cv.toml"
+[runs.vlstm]
+model = "tiny-vlstm.toml"
+)");
+  }
+  Result zoo(const std::string& args) const { return run_zoo(args + " --threads 1 --quiet", env); }
+};
+
+}  // namespace
+
+TEST(Pipeline, RunTrainsEvaluatesReportsAndIsRepeatable) {
+  Tiny t;
+  const fs::path out = t.dir.path / "runs";
+  Result r = t.zoo("run " + t.experiment.string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f :
+       {"report.md", "results.csv", "manifest.json", "cv/metrics.json", "cv/config.toml",
+        "vlstm/metrics.json", "vlstm/config.toml", "vlstm/train.log", "vlstm/checkpoint/best.pt",
+        "vlstm/checkpoint/last.pt"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const std::string cv = slurp(out / "cv/metrics.json"), vl = slurp(out / "vlstm/metrics.json");
+  zoo::JsonValue m = zoo::parse_json(cv, "cv");
+  EXPECT_EQ(m.at("model", "cv").string, "cv");
+  EXPECT_EQ(m.at("protocol", "cv").string, "point");
+  EXPECT_EQ(m.at("split", "cv").string, "test");
+  EXPECT_GT(m.at("windows", "cv").number, 10);
+  for (const char* h : {"10", "20", "30", "40", "50"}) {
+    EXPECT_GT(m.at("rmse", "cv").at(h, "cv").number, 0) << h;
+  }
+  EXPECT_EQ(slurp(out / "results.csv").substr(0, 28), "metric,protocol,horizon,cv,v");
+  EXPECT_NE(r.out.find("| 5.0 s (50) |"), std::string::npos) << r.out;
+
+  // Again: the checkpoint is reused and the metrics are the same bytes.
+  Result again = t.zoo("run " + t.experiment.string() + " --out " + out.string());
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(slurp(out / "cv/metrics.json"), cv);
+  EXPECT_EQ(slurp(out / "vlstm/metrics.json"), vl);
+
+  // From scratch in another folder, same seed: the same numbers too.
+  const fs::path fresh = t.dir.path / "fresh";
+  ASSERT_EQ(t.zoo("run " + t.experiment.string() + " --out " + fresh.string()).code, 0);
+  EXPECT_EQ(slurp(fresh / "vlstm/metrics.json"), vl);
+
+  // zoo report rebuilds the report from the finished runs alone.
+  const std::string report = slurp(out / "report.md");
+  fs::remove(out / "report.md");
+  fs::remove(out / "results.csv");
+  Result rebuilt = t.zoo("report " + out.string());
+  ASSERT_EQ(rebuilt.code, 0) << rebuilt.err;
+  EXPECT_EQ(slurp(out / "report.md"), report);
+  EXPECT_TRUE(fs::exists(out / "results.csv"));
+}
+
+TEST(Pipeline, TrainThenEvalJson) {
+  Tiny t;
+  const fs::path out = t.dir.path / "train";
+  Result train = t.zoo("train " + t.vlstm.string() + " --data " + t.dataset.string() + " --out " +
+                       out.string());
+  ASSERT_EQ(train.code, 0) << train.err;
+  EXPECT_TRUE(fs::exists(out / "checkpoint/best.pt"));
+  EXPECT_NE(slurp(out / "train.log").find("epoch 1 "), std::string::npos);
+  // The run's config.toml reads back as both configs.
+  Result check = t.zoo("config check " + (out / "config.toml").string());
+  EXPECT_EQ(check.code, 0) << check.err;
+
+  Result eval = t.zoo("eval " + t.vlstm.string() + " --data " + t.dataset.string() +
+                      " --checkpoint " + (out / "checkpoint/best.pt").string() + " --json");
+  ASSERT_EQ(eval.code, 0) << eval.err;
+  zoo::JsonValue m = zoo::parse_json(eval.out, "stdout");
+  EXPECT_EQ(m.at("model", "stdout").string, "vlstm");
+  EXPECT_EQ(m.at("dataset", "stdout").string, "tiny");
+  EXPECT_TRUE(m.at("rmse_lat", "stdout").has("50"));
+  EXPECT_TRUE(m.has("ade") && m.has("fde"));
+
+  Result no_checkpoint = t.zoo("eval " + t.vlstm.string() + " --data " + t.dataset.string());
+  EXPECT_EQ(no_checkpoint.code, 2);
+  EXPECT_NE(no_checkpoint.err.find("--checkpoint FILE is required"), std::string::npos);
+  Result wrong = t.zoo("eval " + t.vlstm.string() + " --data " + t.dataset.string() +
+                       " --checkpoint " + t.dataset.string());
+  EXPECT_EQ(wrong.code, 1);
+  EXPECT_EQ(wrong.err_lines(), 1) << wrong.err;
+  EXPECT_EQ(t.zoo("eval " + t.vlstm.string() + " --data " + t.dataset.string() + " --split x").code,
+            2);
+}
+
+TEST(Pipeline, BenchJsonHasTheFiguresPerBatchSize) {
+  Result r = run_zoo("bench " + kSource +
+                     "/configs/models/vlstm.toml --profile quick --batch 1,4 "
+                     "--warmup 1 --repeats 2 --json --threads 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  zoo::JsonValue v = zoo::parse_json(r.out, "stdout");
+  ASSERT_EQ(v.at("batches", "stdout").array.size(), 2u);
+  for (const zoo::JsonValue& b : v.at("batches", "stdout").array) {
+    for (const char* phase : {"inference", "train_step"}) {
+      const zoo::JsonValue& p = b.at(phase, "stdout");
+      EXPECT_GT(p.at("ms_per_batch", "stdout").number, 0) << phase;
+      EXPECT_NEAR(p.at("ms_per_window", "stdout").number * b.at("batch", "stdout").number,
+                  p.at("ms_per_batch", "stdout").number, 1e-6);
+      EXPECT_GT(p.at("windows_per_s", "stdout").number, 0);
+    }
+  }
+  EXPECT_GT(v.at("peak_rss_mb", "stdout").number, 10);
+  Result cv = run_zoo("bench " + kSource + "/configs/models/cv.toml --batch 2 --repeats 1 --json");
+  ASSERT_EQ(cv.code, 0) << cv.err;
+  EXPECT_NE(cv.out.find("\"train_step\":null"), std::string::npos) << cv.out;
+  EXPECT_EQ(run_zoo("bench " + kSource + "/configs/models/cv.toml --batch 0").code, 2);
+  EXPECT_EQ(run_zoo("bench " + kSource + "/configs/models/cv.toml --batch 1,x").code, 2);
+}
+
+TEST(Pipeline, SimulateWritesHighDAndNgsimLayouts) {
+  zoo::test::TempDir dir;
+  Result highd = run_zoo("data simulate --out " + (dir.path / "h").string() + " --minutes 0.5");
+  ASSERT_EQ(highd.code, 0) << highd.err;
+  for (const char* f : {"01_tracks.csv", "01_tracksMeta.csv", "01_recordingMeta.csv"}) {
+    EXPECT_TRUE(fs::exists(dir.path / "h" / f)) << f;
+  }
+  Result ngsim = run_zoo("data simulate --out " + (dir.path / "n").string() +
+                         " --minutes 0.5 --format ngsim --seed 4");
+  ASSERT_EQ(ngsim.code, 0) << ngsim.err;
+  EXPECT_EQ(slurp(dir.path / "n/synthetic_ngsim.csv").substr(0, 20), "Vehicle_ID,Frame_ID,");
+  EXPECT_EQ(run_zoo("data simulate --out x --format csv").code, 2);
+  Result lanes = run_zoo("data simulate --out " + (dir.path / "z").string() + " --lanes 0");
+  EXPECT_EQ(lanes.code, 1);
+  EXPECT_EQ(lanes.err_lines(), 1) << lanes.err;
+  EXPECT_FALSE(fs::exists(dir.path / "z"));
+}
+
+TEST(Pipeline, BadExperimentsAreOneLineErrors) {
+  Tiny t;
+  auto run_with = [&](const std::string& text) {
+    fs::path f = t.dir.write("bad.toml", text);
+    return t.zoo("run " + f.string() + " --out " + (t.dir.path / "bad-out").string());
+  };
+  const std::string head = "[experiment]\nname = 'b'\ndataset = 'tiny-data.toml'\n";
+  Result typo = run_with(head + "runs = ['cv']\nsede = 1\n[runs.cv]\nmodel = '" + kSource +
+                         "/configs/models/cv.toml'\n");
+  EXPECT_EQ(typo.code, 1);
+  EXPECT_NE(typo.err.find("experiment.sede: unknown key (did you mean 'experiment.seed'?)"),
+            std::string::npos)
+      << typo.err;
+  Result missing_table = run_with(head + "runs = ['cv', 'gone']\n[runs.cv]\nmodel = '" + kSource +
+                                  "/configs/models/cv.toml'\n");
+  EXPECT_EQ(missing_table.code, 1);
+  EXPECT_NE(missing_table.err.find("'gone' has no [runs.gone] table"), std::string::npos)
+      << missing_table.err;
+  Result unlisted = run_with(head + "runs = ['cv']\n[runs.cv]\nmodel = '" + kSource +
+                             "/configs/models/cv.toml'\n[runs.other]\nmodel = 'x.toml'\n");
+  EXPECT_NE(unlisted.err.find("runs.other: a run not listed in experiment.runs"), std::string::npos)
+      << unlisted.err;
+  Result no_data = run_with("[experiment]\nname = 'b'\ndataset = 'none.toml'\nruns = ['cv']\n");
+  EXPECT_EQ(no_data.code, 1);
+  EXPECT_NE(no_data.err.find("none.toml: cannot open config file"), std::string::npos)
+      << no_data.err;
+  Result bad_train = run_with(head +
+                              "runs = ['v']\n[runs.v]\nmodel = 'tiny-vlstm.toml'\n"
+                              "[runs.v.overrides.train]\nepochs = 0\n");
+  EXPECT_EQ(bad_train.code, 1);
+  EXPECT_NE(bad_train.err.find("train.epochs: expected an integer >= 1, got 0"), std::string::npos)
+      << bad_train.err;
+  EXPECT_FALSE(fs::exists(t.dir.path / "bad-out" / "v" / "metrics.json"));
+  for (const Result& r : {typo, missing_table, unlisted, no_data, bad_train}) {
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+  }
+  Result report = t.zoo("report " + (t.dir.path / "nothing").string());
+  EXPECT_EQ(report.code, 1);
+  EXPECT_NE(report.err.find("manifest.json: not found"), std::string::npos) << report.err;
+}
