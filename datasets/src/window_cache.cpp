@@ -112,11 +112,12 @@ std::optional<WindowSet> load_window_set(const std::filesystem::path& file, cons
     if (why) *why = reason;
     return std::nullopt;
   };
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) return fail("no cache file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string data = buffer.str();
+  std::string data(static_cast<std::size_t>(in.tellg()), '\0');
+  in.seekg(0);
+  in.read(data.data(), static_cast<std::streamsize>(data.size()));
+  if (!in) return fail("unreadable");
   if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
     return fail("not a zoo window cache");
   }
