@@ -5,6 +5,7 @@ add_subdirectory(synthetic)
 
 add_library(zoo_datasets SHARED
   src/collate.cpp
+  src/csv.cpp
   src/dataset.cpp
   src/labels.cpp
   src/loader.cpp
@@ -13,7 +14,8 @@ add_library(zoo_datasets SHARED
   src/window_builder.cpp
   src/window_cache.cpp)
 target_include_directories(zoo_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(zoo_datasets PUBLIC zoo::core fmt::fmt PRIVATE zoo_synthetic)
+find_package(ZLIB REQUIRED)
+target_link_libraries(zoo_datasets PUBLIC zoo::core fmt::fmt PRIVATE zoo_synthetic ZLIB::ZLIB)
 target_link_options(zoo_datasets PRIVATE -Wl,--no-undefined)
 set_target_properties(zoo_datasets PROPERTIES BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
 install(TARGETS zoo_datasets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -10,6 +10,7 @@ packages=(
   libtorch-dev libopenblas0-openmp   # without OpenBLAS libtorch uses the ~20x slower reference BLAS
   libeigen3-dev libboost-dev libboost-program-options-dev
   libtomlplusplus-dev libfmt-dev libgtest-dev libbenchmark-dev
+  zlib1g-dev                         # reads the shipped .csv.gz samples
 )
 missing=()
 for p in "${packages[@]}"; do

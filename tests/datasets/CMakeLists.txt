@@ -8,7 +8,8 @@ if(ZOO_DATASETS_TEST_SOURCES)
       target_link_libraries(zoo_datasets_tests PRIVATE ${lib})
     endif()
   endforeach()
-  target_link_libraries(zoo_datasets_tests PRIVATE zoo::core GTest::gtest_main)
+  find_package(ZLIB REQUIRED)
+  target_link_libraries(zoo_datasets_tests PRIVATE zoo::core GTest::gtest_main ZLIB::ZLIB)
   set_target_properties(zoo_datasets_tests PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests
     BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
