@@ -7,9 +7,14 @@ add_library(zoo_datasets SHARED
   src/collate.cpp
   src/csv.cpp
   src/dataset.cpp
+  src/highd_reader.cpp
+  src/highd_resample.cpp
   src/labels.cpp
   src/loader.cpp
   src/neighbours.cpp
+  src/ngsim_reader.cpp
+  src/ngsim_tracks.cpp
+  src/stats.cpp
   src/synthetic_source.cpp
   src/window_builder.cpp
   src/window_cache.cpp)

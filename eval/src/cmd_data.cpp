@@ -6,7 +6,11 @@
 #include <zoo/datasets/synthetic/simulator.h>
 #include <zoo/datasets/synthetic/writers.h>
 
+#include <zoo/datasets/stats.h>
+#include <zoo/json.h>
+
 #include "commands.h"
+#include "pipeline.h"
 
 namespace zoo::cli {
 namespace {
@@ -47,7 +51,109 @@ int simulate(const Command& self, const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+int stats(const Command& self, const std::vector<std::string>& args) {
+  CommonOptions common;
+  std::string file;
+  bool json = false;
+  po::options_description desc("options");
+  desc.add_options()("dataset", po::value<std::string>(&file)->required(), "dataset config")(
+      "json", po::bool_switch(&json), "print one JSON object on stdout");
+  add_common_options(desc, common);
+  po::positional_options_description positional;
+  positional.add("dataset", 1);
+  po::variables_map vm;
+  if (!parse(self, args, desc, positional, vm, common)) return kExitOk;
+  apply_runtime(common);
+  Session session(common);
+  Config config = session.load_config(file, common);
+  for (const char* k : {"model", "train", "eval"})
+    config.mark_used(k);
+  data::OpenedDataset dataset = open_dataset(config, common);
+  config.check_unused();
+  const data::DatasetStats s = data::dataset_stats(dataset.set);
+  if (json) {
+    JsonWriter w;
+    w.begin_object()
+        .key("dataset")
+        .value(dataset.spec.name)
+        .key("format")
+        .value(dataset.spec.format);
+    w.key("frame_rate").value(dataset.spec.frame_rate).key("recordings").value(s.recordings);
+    w.key("vehicles").value(s.vehicles).key("rows").value(s.rows).key("frames").value(s.frames);
+    w.key("windows").begin_object();
+    int64_t total = 0;
+    for (const auto& [split, n] : s.windows)
+      w.key(split).value(n), total += n;
+    w.key("total").value(total).end_object();
+    w.key("maneuvers").begin_object();
+    for (int m = 0; m < kNumManeuvers; ++m) {
+      w.key(kManeuverNames[static_cast<std::size_t>(m)])
+          .value(s.maneuvers[static_cast<std::size_t>(m)]);
+    }
+    w.end_object().key("maneuvers_by_split").begin_object();
+    for (const auto& [split, counts] : s.maneuvers_by_split) {
+      w.key(split).begin_object();
+      for (int m = 0; m < kNumManeuvers; ++m) {
+        w.key(kManeuverNames[static_cast<std::size_t>(m)])
+            .value(counts[static_cast<std::size_t>(m)]);
+      }
+      w.end_object();
+    }
+    w.end_object()
+        .key("neighbours_mean")
+        .value(s.neighbours_mean)
+        .key("neighbours_histogram")
+        .begin_array();
+    for (int64_t n : s.neighbour_histogram)
+      w.value(n);
+    w.end_array().key("lane_changes").begin_object().key("left").value(s.lane_changes_left);
+    w.key("right").value(s.lane_changes_right).end_object();
+    w.key("speed")
+        .begin_object()
+        .key("min")
+        .value(s.speed_min)
+        .key("max")
+        .value(s.speed_max)
+        .end_object();
+    w.key("cache")
+        .value(dataset.from_cache ? "hit" : "built")
+        .key("seconds")
+        .value(dataset.seconds);
+    w.end_object();
+    std::cout << w.str() << "\n";
+    return kExitOk;
+  }
+  int64_t total = 0;
+  for (const auto& [split, n] : s.windows)
+    total += n;
+  std::cout << fmt::format(
+      "dataset {} ({}, {:g} Hz): {} recording(s), {} vehicles, {} rows, {} frames\n",
+      dataset.spec.name, dataset.spec.format, dataset.spec.frame_rate, s.recordings, s.vehicles,
+      s.rows, s.frames);
+  std::cout << fmt::format("windows: {} (train {}, val {}, test {})\n", total,
+                           s.windows.at("train"), s.windows.at("val"), s.windows.at("test"));
+  auto pct = [total](int64_t n) {
+    return total ? 100.0 * static_cast<double>(n) / static_cast<double>(total) : 0.0;
+  };
+  std::cout << fmt::format("maneuvers: L {} ({:.1f} %), K {} ({:.1f} %), R {} ({:.1f} %)\n",
+                           s.maneuvers[0], pct(s.maneuvers[0]), s.maneuvers[1], pct(s.maneuvers[1]),
+                           s.maneuvers[2], pct(s.maneuvers[2]));
+  std::cout << fmt::format("neighbours per window: mean {:.2f}; histogram 0..8:",
+                           s.neighbours_mean);
+  for (int64_t n : s.neighbour_histogram)
+    std::cout << " " << n;
+  std::cout << fmt::format("\nlane changes: {} left, {} right; speed {:.1f} to {:.1f} m/s\n",
+                           s.lane_changes_left, s.lane_changes_right, s.speed_min, s.speed_max);
+  return kExitOk;
+}
+
 }  // namespace
+
+Command data_stats_command() {
+  return make_command("data stats", "DATASET.toml [--json]",
+                      "vehicles, windows per split, L/K/R, neighbours, lane changes, speeds",
+                      stats);
+}
 
 Command data_simulate_command() {
   return make_command(

@@ -12,5 +12,6 @@ Command run_command();
 Command report_command();
 Command bench_command();
 Command data_simulate_command();
+Command data_stats_command();
 
 }  // namespace zoo::cli

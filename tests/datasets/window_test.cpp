@@ -8,6 +8,7 @@
 
 #include <zoo/datasets/collate.h>
 #include <zoo/datasets/labels.h>
+#include <zoo/datasets/stats.h>
 #include <zoo/datasets/window.h>
 
 #include "test_util.h"
@@ -240,4 +241,31 @@ TEST(Collate, TargetCentredTensorsMasksAndLabels) {
   // Empty slots stay empty.
   EXPECT_FALSE(b.agent_mask[0][2].item<bool>());
   EXPECT_FALSE(b.history_mask[0][2].any().item<bool>());
+}
+
+TEST(Stats, CountsVehiclesWindowsLabelsNeighboursAndLaneChanges) {
+  std::vector<Track> t = {track(1, 0, 12, 0.0, 20, 1, 3.6, {{6, 0}}),  // one change left
+                          track(2, 0, 12, 30.0, 10, 1),                // preceding it
+                          track(3, 5, 3, 500.0, 30, 2)};               // far away, short
+  Recording r = road(t);
+  WindowSet set;
+  set.recordings = {r};
+  set.windows = build_windows(r, small_windows(), SplitOptions{false, 0.0, 0.0, 1});
+  DatasetStats s = dataset_stats(set);
+  EXPECT_EQ(s.vehicles, 3);
+  EXPECT_EQ(s.rows, 27);
+  EXPECT_EQ(s.frames, 12);
+  EXPECT_EQ(s.windows.at("train"), static_cast<int64_t>(set.windows.size()));
+  EXPECT_EQ(s.windows.at("test"), 0);
+  EXPECT_EQ(s.lane_changes_left, 1);
+  EXPECT_EQ(s.lane_changes_right, 0);
+  EXPECT_DOUBLE_EQ(s.speed_min, 10.0);
+  EXPECT_DOUBLE_EQ(s.speed_max, 30.0);
+  // Track 1 has 6 windows (samples 2..7), 3 of them L (lane 0 at frame 6
+  // within 3 frames); track 2 has 6, all K. Each window's one neighbour is
+  // the other of the two (track 1 changes lane: still within one lane).
+  EXPECT_EQ(s.maneuvers[0], 3);
+  EXPECT_EQ(s.maneuvers[1], 9);
+  EXPECT_EQ(s.neighbour_histogram[1], 12);
+  EXPECT_DOUBLE_EQ(s.neighbours_mean, 1.0);
 }

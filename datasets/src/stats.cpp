@@ -1,0 +1,55 @@
+#include "zoo/datasets/stats.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace zoo::data {
+
+DatasetStats dataset_stats(const WindowSet& set) {
+  DatasetStats s;
+  s.recordings = static_cast<int64_t>(set.recordings.size());
+  s.speed_min = std::numeric_limits<double>::infinity();
+  s.speed_max = 0.0;
+  for (const Recording& r : set.recordings) {
+    int64_t first = std::numeric_limits<int64_t>::max(), last = std::numeric_limits<int64_t>::min();
+    for (const Track& t : r.tracks) {
+      if (t.size() == 0) continue;
+      ++s.vehicles;
+      s.rows += static_cast<int64_t>(t.size());
+      first = std::min(first, t.frame.front());
+      last = std::max(last, t.frame.back());
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const double v = std::hypot(t.vx[i], t.vy[i]);
+        s.speed_min = std::min(s.speed_min, v);
+        s.speed_max = std::max(s.speed_max, v);
+        if (i > 0 && t.lane[i] >= 0 && t.lane[i - 1] >= 0 && t.lane[i] != t.lane[i - 1]) {
+          (t.lane[i] < t.lane[i - 1] ? s.lane_changes_left : s.lane_changes_right)++;
+        }
+      }
+    }
+    if (first <= last) s.frames += last - first + 1;
+  }
+  if (s.rows == 0) s.speed_min = 0.0;
+  static const char* kSplits[] = {"train", "val", "test"};
+  for (const char* name : kSplits)
+    s.windows[name] = 0, s.maneuvers_by_split[name] = {0, 0, 0};
+  int64_t neighbours = 0;
+  for (const Window& w : set.windows) {
+    const char* split = kSplits[static_cast<int>(w.split)];
+    ++s.windows[split];
+    const auto m = static_cast<std::size_t>(w.maneuver);
+    ++s.maneuvers[m];
+    ++s.maneuvers_by_split[split][m];
+    int n = static_cast<int>(
+        std::count_if(w.neighbours.begin(), w.neighbours.end(), [](int32_t k) { return k >= 0; }));
+    ++s.neighbour_histogram[static_cast<std::size_t>(n)];
+    neighbours += n;
+  }
+  if (!set.windows.empty()) {
+    s.neighbours_mean = static_cast<double>(neighbours) / static_cast<double>(set.windows.size());
+  }
+  return s;
+}
+
+}  // namespace zoo::data
