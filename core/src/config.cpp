@@ -372,6 +372,21 @@ fs::path Config::get_path(const std::string& key, const fs::path& fallback) cons
   return get_path(key);
 }
 
+std::vector<fs::path> Config::get_path_list(const std::string& key) const {
+  const toml::node* n = state_->find(full(key));
+  std::vector<std::string> names =
+      n && n->is_string() ? std::vector<std::string>{get_string(key)} : get_string_list(key);
+  state_->path_keys.insert(full(key));
+  const fs::path dir = state_->origin_of(full(key)).dir;
+  std::vector<fs::path> out;
+  for (const std::string& name : names) {
+    if (name.empty()) fail(key, "expected paths, got an empty string");
+    fs::path p(name);
+    out.push_back(p.is_absolute() ? p : (dir / p).lexically_normal());
+  }
+  return out;
+}
+
 void Config::set(const std::string& key, const std::string& toml_value) {
   const std::string dotted = full(key);
   const std::string where = fmt::format("--set {}={}", dotted, toml_value);
@@ -518,13 +533,19 @@ std::string Config::to_toml() const {
     if (!is_within(key, prefix_) || key == prefix_) continue;
     std::string rel = prefix_.empty() ? key : key.substr(prefix_.size() + 1);
     Config view(state_, prefix_);
-    fs::path resolved = view.get_path(rel);
     std::vector<std::string> parts = split_key(rel);
     toml::table* t = &out;
     for (std::size_t i = 0; t && i + 1 < parts.size(); ++i)
       t = t->get_as<toml::table>(parts[i]);
-    if (t && t->get_as<std::string>(parts.back()))
-      t->insert_or_assign(parts.back(), resolved.string());
+    if (!t) continue;
+    if (t->get_as<std::string>(parts.back())) {
+      t->insert_or_assign(parts.back(), view.get_path(rel).string());
+    } else if (t->get_as<toml::array>(parts.back())) {
+      toml::array resolved;
+      for (const fs::path& p : view.get_path_list(rel))
+        resolved.push_back(p.string());
+      t->insert_or_assign(parts.back(), resolved);
+    }
   }
   std::ostringstream os;
   os << toml::toml_formatter(out) << "\n";

@@ -214,3 +214,18 @@ TEST(Config, AnEmptyTableIsKnownWhenOpenedAndUnknownOtherwise) {
   c.table("model.encoder").get_int("dim", 8);
   EXPECT_EQ(c.unused_keys(), std::vector<std::string>{"model.extra"});
 }
+
+TEST(Config, PathListsResolveAgainstTheirFileAndRoundTripAbsolute) {
+  TempDir dir;
+  auto file = dir.write("sub/d.toml", "[dataset]\nfiles = ['a.csv', '/abs/b.csv']\none = 'c.csv'\n");
+  Config c = Config::load(file);
+  Config d = c.table("dataset");
+  EXPECT_EQ(d.get_path_list("files"),
+            (std::vector<std::filesystem::path>{dir.path / "sub/a.csv", "/abs/b.csv"}));
+  EXPECT_EQ(d.get_path_list("one"), std::vector<std::filesystem::path>{dir.path / "sub/c.csv"});
+  Config back = Config::parse(c.to_toml(), "resolved.toml", "/elsewhere");
+  EXPECT_EQ(back.table("dataset").get_path_list("files"), d.get_path_list("files"));
+  Config bad = Config::parse("[dataset]\nfiles = [1]\n", "b.toml");
+  EXPECT_EQ(zoo::test::error_of([&] { bad.table("dataset").get_path_list("files"); }),
+            "b.toml: dataset.files: expected an array of strings, got an integer at index 0");
+}

@@ -63,6 +63,8 @@ class Config {
   std::filesystem::path get_path(const std::string& key) const;
   std::filesystem::path get_path(const std::string& key,
                                  const std::filesystem::path& fallback) const;
+  // A string or an array of strings, each resolved like get_path.
+  std::vector<std::filesystem::path> get_path_list(const std::string& key) const;
 
   // Marks `key` (a value or a whole table) as read without reading it.
   void mark_used(const std::string& key) const;
