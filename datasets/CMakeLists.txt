@@ -14,6 +14,7 @@ add_library(zoo_datasets SHARED
   src/neighbours.cpp
   src/ngsim_reader.cpp
   src/ngsim_tracks.cpp
+  src/sources.cpp
   src/stats.cpp
   src/synthetic_source.cpp
   src/window_builder.cpp

@@ -9,7 +9,7 @@
 #include <zoo/error.h>
 #include <zoo/text.h>
 
-#include "zoo/datasets/synthetic_source.h"
+#include "zoo/datasets/sources.h"
 
 namespace zoo::data {
 namespace fs = std::filesystem;
@@ -67,21 +67,19 @@ fs::path default_cache_dir() {
 
 DatasetSpec check_dataset_config(const Config& dataset) {
   DatasetSpec spec = DatasetSpec::from_config(dataset);
-  if (spec.format == "synthetic") {
-    check_synthetic_config(dataset.table("simulation"));
-  } else {
-    dataset.fail("format", fmt::format("the {} reader is not part of this build yet", spec.format));
-  }
+  recording_source(dataset, spec.format, spec.frame_rate);
   return spec;
 }
 
 OpenedDataset open_dataset(const Config& dataset, const fs::path& cache_dir, std::ostream* log) {
   const auto start = std::chrono::steady_clock::now();
   OpenedDataset out;
-  // Every key is read (and checked) before the cache key is taken from the table.
-  out.spec = check_dataset_config(dataset);
-  std::vector<Recording> (*build)(const Config&, double) = &simulate_recordings;
-  out.spec.key = fnv1a_hex(fmt::format("builder {}\n{}", kWindowBuilderVersion, dataset.to_toml()));
+  // Every key is read (and checked) before the cache key is taken from the
+  // table and the input files' names, sizes and times.
+  out.spec = DatasetSpec::from_config(dataset);
+  RecordingSource source = recording_source(dataset, out.spec.format, out.spec.frame_rate);
+  out.spec.key = fnv1a_hex(fmt::format("builder {}\n{}\n{}", kWindowBuilderVersion,
+                                       dataset.to_toml(), source.fingerprint));
   const fs::path file = cache_dir / fmt::format("{}-{}.windows", out.spec.name, out.spec.key);
 
   std::string why;
@@ -92,7 +90,7 @@ OpenedDataset open_dataset(const Config& dataset, const fs::path& cache_dir, std
     if (log)
       *log << fmt::format("dataset {}: building windows ({}: {})\n", out.spec.name, file.string(),
                           why);
-    out.set.recordings = build(dataset.table("simulation"), out.spec.frame_rate);
+    out.set.recordings = source.build();
     for (std::size_t i = 0; i < out.set.recordings.size(); ++i) {
       auto w = build_windows(out.set.recordings[i], out.spec.windows, out.spec.split,
                              static_cast<int32_t>(i));

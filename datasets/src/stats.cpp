@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 
 namespace zoo::data {
 
@@ -13,9 +14,11 @@ DatasetStats dataset_stats(const WindowSet& set) {
   s.speed_max = 0.0;
   for (const Recording& r : set.recordings) {
     int64_t first = std::numeric_limits<int64_t>::max(), last = std::numeric_limits<int64_t>::min();
+    std::set<int64_t> vehicles;
     for (const Track& t : r.tracks) {
       if (t.size() == 0) continue;
-      ++s.vehicles;
+      ++s.tracks;
+      vehicles.insert(t.vehicle != 0 ? t.vehicle : t.id);
       s.rows += static_cast<int64_t>(t.size());
       first = std::min(first, t.frame.front());
       last = std::max(last, t.frame.back());
@@ -29,6 +32,7 @@ DatasetStats dataset_stats(const WindowSet& set) {
       }
     }
     if (first <= last) s.frames += last - first + 1;
+    s.vehicles += static_cast<int64_t>(vehicles.size());
   }
   if (s.rows == 0) s.speed_min = 0.0;
   static const char* kSplits[] = {"train", "val", "test"};

@@ -71,7 +71,8 @@ std::vector<Window> build_windows(const Recording& recording, const WindowOption
   std::vector<Window> out;
   for (std::size_t k = 0; k < recording.tracks.size(); ++k) {
     const Track& t = recording.tracks[k];
-    const double vehicle_u = unit_hash(split.seed, t.id);
+    // The runs of one vehicle (NGSIM splits tracks at long gaps) share a split.
+    const double vehicle_u = unit_hash(split.seed, t.vehicle != 0 ? t.vehicle : t.id);
     for (std::size_t i = 0; i < t.size(); ++i) {
       if ((t.frame[i] - t.frame.front()) % options.stride != 0) continue;
       if (t.lane[i] < 0 || t.lane[i] >= recording.num_lanes || !complete(t, i, options)) continue;

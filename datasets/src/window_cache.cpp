@@ -97,7 +97,7 @@ void save_window_set(const std::filesystem::path& file, const WindowSet& set,
     w.vec(r.lane_markings);
     w.pod(static_cast<uint64_t>(r.tracks.size()));
     for (const Track& t : r.tracks) {
-      w.pod(t.id), w.pod(t.length), w.pod(t.width);
+      w.pod(t.id), w.pod(t.vehicle), w.pod(t.length), w.pod(t.width);
       w.vec(t.frame), w.vec(t.x), w.vec(t.y), w.vec(t.vx), w.vec(t.vy), w.vec(t.lane);
       w.vec(t.neighbours);
     }
@@ -133,7 +133,8 @@ std::optional<WindowSet> load_window_set(const std::filesystem::path& file, cons
       rec.lane_markings = r.vec<double>();
       rec.tracks.resize(r.count());
       for (Track& t : rec.tracks) {
-        t.id = r.pod<int64_t>(), t.length = r.pod<double>(), t.width = r.pod<double>();
+        t.id = r.pod<int64_t>(), t.vehicle = r.pod<int64_t>();
+        t.length = r.pod<double>(), t.width = r.pod<double>();
         t.frame = r.vec<int64_t>(), t.x = r.vec<double>(), t.y = r.vec<double>();
         t.vx = r.vec<double>(), t.vy = r.vec<double>(), t.lane = r.vec<int>();
         t.neighbours = r.vec<NeighbourIds>();

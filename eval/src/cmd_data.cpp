@@ -79,7 +79,14 @@ int stats(const Command& self, const std::vector<std::string>& args) {
         .key("format")
         .value(dataset.spec.format);
     w.key("frame_rate").value(dataset.spec.frame_rate).key("recordings").value(s.recordings);
-    w.key("vehicles").value(s.vehicles).key("rows").value(s.rows).key("frames").value(s.frames);
+    w.key("vehicles")
+        .value(s.vehicles)
+        .key("tracks")
+        .value(s.tracks)
+        .key("rows")
+        .value(s.rows)
+        .key("frames")
+        .value(s.frames);
     w.key("windows").begin_object();
     int64_t total = 0;
     for (const auto& [split, n] : s.windows)
@@ -127,9 +134,9 @@ int stats(const Command& self, const std::vector<std::string>& args) {
   for (const auto& [split, n] : s.windows)
     total += n;
   std::cout << fmt::format(
-      "dataset {} ({}, {:g} Hz): {} recording(s), {} vehicles, {} rows, {} frames\n",
+      "dataset {} ({}, {:g} Hz): {} recording(s), {} vehicles ({} tracks), {} rows, {} frames\n",
       dataset.spec.name, dataset.spec.format, dataset.spec.frame_rate, s.recordings, s.vehicles,
-      s.rows, s.frames);
+      s.tracks, s.rows, s.frames);
   std::cout << fmt::format("windows: {} (train {}, val {}, test {})\n", total,
                            s.windows.at("train"), s.windows.at("val"), s.windows.at("test"));
   auto pct = [total](int64_t n) {

@@ -244,6 +244,7 @@ class Simulator {
         c.track = static_cast<std::int64_t>(rec_.tracks.size());
         Track t;
         t.id = c.track + 1;
+        t.vehicle = t.id;
         t.length = c.length;
         t.width = c.width;
         rec_.tracks.push_back(std::move(t));

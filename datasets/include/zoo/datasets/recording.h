@@ -25,7 +25,8 @@ namespace zoo::data {
 using NeighbourIds = std::array<int64_t, 8>;
 
 struct Track {
-  int64_t id = 0;
+  int64_t id = 0;       // unique in the recording
+  int64_t vehicle = 0;  // the dataset's vehicle id (a vehicle split into runs has one per run)
   double length = 0.0;  // m, along x
   double width = 0.0;   // m, along y
   std::vector<int64_t> frame;

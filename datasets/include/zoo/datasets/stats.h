@@ -10,7 +10,7 @@
 namespace zoo::data {
 
 struct DatasetStats {
-  int64_t recordings = 0, vehicles = 0, rows = 0, frames = 0;
+  int64_t recordings = 0, vehicles = 0, tracks = 0, rows = 0, frames = 0;  // vehicles: distinct ids
   std::map<std::string, int64_t> windows;          // split -> count ("train", "val", "test")
   std::array<int64_t, kNumManeuvers> maneuvers{};  // L, K, R over all windows
   std::map<std::string, std::array<int64_t, 3>> maneuvers_by_split;
