@@ -42,6 +42,10 @@ add_subdirectory(datasets)
 add_subdirectory(eval)
 add_subdirectory(plugins)
 
+if(ZOO_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
 if(ZOO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -166,3 +166,55 @@ TEST(Loader, BatchesCoverTheSplitShuffledBySeedAndEpoch) {
   EXPECT_NE(capped, split_indices(d.set, Split::kTrain, 25, 2));  // a seeded subset
   EXPECT_EQ(capped, split_indices(d.set, Split::kTrain, 25, 1));
 }
+
+TEST(Dataset, AReaderErrorLeavesNothingInTheCache) {
+  zoo::test::TempDir dir;
+  auto csv =
+      dir.write("bad.csv",
+                "Vehicle_ID,Frame_ID,Total_Frames,Global_Time,local_x(m),local_y(m),v_Vel(m)\n"
+                "1,1,2,1000,1.0,2.0,10\n1,2,2,1100,abc,3.0,10\n");
+  zoo::Config c = zoo::Config::parse(
+      "[dataset]\nname = 'bad'\nformat = 'ngsim'\nfiles = ['" + csv.string() + "']\n", "bad.toml");
+  const auto cache = dir.path / "cache";
+  EXPECT_EQ(error_of([&] { open_dataset(c.table("dataset"), cache, nullptr); }),
+            csv.string() + ":3: column 'local_x(m)': expected a number, got 'abc'");
+  EXPECT_TRUE(!std::filesystem::exists(cache) || std::filesystem::is_empty(cache));
+  zoo::Config missing = zoo::Config::parse(
+      "[dataset]\nname = 'm'\nformat = 'ngsim'\nfiles = ['nope.csv']\n", "m.toml", dir.path);
+  std::string e = error_of([&] { open_dataset(missing.table("dataset"), cache, nullptr); });
+  EXPECT_EQ(
+      e.rfind("m.toml: dataset.files: '" + (dir.path / "nope.csv").string() + "' does not exist",
+              0),
+      0u)
+      << e;
+  zoo::Config rate =
+      zoo::Config::parse("[dataset]\nname = 'r'\nformat = 'ngsim'\nframe_rate = 25.0\nfiles = ['" +
+                             csv.string() + "']\n",
+                         "r.toml");
+  EXPECT_EQ(
+      error_of([&] { open_dataset(rate.table("dataset"), cache, nullptr); }),
+      "r.toml: dataset.frame_rate: NGSIM is recorded at 10 Hz and read as is; expected 10, got 25");
+  zoo::Config aux =
+      zoo::Config::parse("[dataset]\nname = 'a'\nformat = 'ngsim'\nauxiliary = 'keep'\nfiles = ['" +
+                             csv.string() + "']\n",
+                         "a.toml");
+  EXPECT_EQ(error_of([&] { open_dataset(aux.table("dataset"), cache, nullptr); }),
+            "a.toml: dataset.auxiliary: expected 'drop' or 'clip', got 'keep'");
+  auto ngsim_key = [&](const std::string& line) {
+    zoo::Config k = zoo::Config::parse(
+        "[dataset]\nname = 'k'\nformat = 'ngsim'\n" + line + "\nfiles = ['" + csv.string() + "']\n",
+        "k.toml");
+    return error_of([&] { open_dataset(k.table("dataset"), cache, nullptr); });
+  };
+  EXPECT_EQ(ngsim_key("lane_width = 0.0"),
+            "k.toml: dataset.lane_width: expected metres > 0, got 0");
+  EXPECT_EQ(ngsim_key("main_lanes = 0"),
+            "k.toml: dataset.main_lanes: expected an integer >= 1, got 0");
+  EXPECT_NE(ngsim_key("location = 'i-80'").find("location"), std::string::npos);
+  zoo::Config seg = zoo::Config::parse(
+      "[dataset]\nname = 's'\nformat = 'highd'\nsegment = [5.0, 1.0]\nfiles = ['" + csv.string() +
+          "']\n",
+      "s.toml");
+  EXPECT_EQ(error_of([&] { open_dataset(seg.table("dataset"), cache, nullptr); }),
+            "s.toml: dataset.segment: expected [min_x, max_x] in metres with min_x < max_x");
+}

@@ -1,0 +1,10 @@
+# Google Benchmark binaries (ZOO_BUILD_BENCH=ON): figures to report, never
+# asserted. Run: build/bench/zoo_datasets_bench
+find_package(benchmark REQUIRED)
+find_package(ZLIB REQUIRED)
+add_executable(zoo_datasets_bench datasets_bench.cpp)
+target_link_libraries(zoo_datasets_bench PRIVATE zoo_datasets zoo_synthetic benchmark::benchmark ZLIB::ZLIB)
+target_compile_definitions(zoo_datasets_bench PRIVATE ZOO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(zoo_datasets_bench PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench
+  BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
