@@ -215,7 +215,7 @@ void read_tracks(const fs::path& file, const std::string& meta_name,
       t.vehicle = id;
       t.length = vehicle->length;
       t.width = vehicle->width;
-      highd::reserve_all(t, vehicle->frames);
+      t.reserve(vehicle->frames, true);
     }
     Track& t = side.tracks[static_cast<std::size_t>(vehicle->track)];
     const int64_t frame = csv.integer(col.frame);

@@ -29,16 +29,6 @@ void append(Track& out, const Track& in, std::size_t i, std::size_t j, double w,
 
 }  // namespace
 
-void reserve_all(Track& t, std::size_t n) {
-  t.frame.reserve(n);
-  t.x.reserve(n);
-  t.y.reserve(n);
-  t.vx.reserve(n);
-  t.vy.reserve(n);
-  t.lane.reserve(n);
-  t.neighbours.reserve(n);
-}
-
 void fill_isolated_frames(Track& track) {
   const std::size_t n = track.size();
   std::size_t holes = 0;
@@ -49,7 +39,7 @@ void fill_isolated_frames(Track& track) {
   out.id = track.id;
   out.length = track.length;
   out.width = track.width;
-  reserve_all(out, n + holes);
+  out.reserve(n + holes, true);
   for (std::size_t i = 0; i < n; ++i) {
     if (i > 0 && track.frame[i] - track.frame[i - 1] == 2)
       append(out, track, i - 1, i, 0.5, i - 1, track.frame[i] - 1);
@@ -72,7 +62,7 @@ Track resample(const Track& in, double in_rate, double out_rate, double min_x, d
   const double last = static_cast<double>(in.frame.back() - 1);
   const auto k0 = static_cast<int64_t>(std::ceil(first / step - kSnap));
   const auto k1 = static_cast<int64_t>(std::floor(last / step + kSnap));
-  reserve_all(out, static_cast<std::size_t>(k1 - k0 + 1));
+  out.reserve(static_cast<std::size_t>(k1 - k0 + 1), true);
   std::size_t i = 0;
   for (int64_t k = k0; k <= k1; ++k) {
     double u = static_cast<double>(k) * step + 1.0;  // as a recorded frame number

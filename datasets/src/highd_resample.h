@@ -5,9 +5,6 @@
 
 namespace zoo::data::highd {
 
-// Reserves room for n samples in every per-sample vector of `track`.
-void reserve_all(Track& track, std::size_t n);
-
 // Fills every isolated missing frame (exactly one frame missing between two
 // recorded ones) in place: positions and velocities halfway, lane and
 // neighbours of the frame before.

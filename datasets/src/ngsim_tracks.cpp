@@ -36,15 +36,6 @@ bool same_values(const Row& a, const Row& b) {
          a.length == b.length && a.width == b.width && a.dropped == b.dropped;
 }
 
-void reserve(Track& t, std::size_t n) {
-  t.frame.reserve(n);
-  t.x.reserve(n);
-  t.y.reserve(n);
-  t.vx.reserve(n);
-  t.vy.reserve(n);
-  t.lane.reserve(n);
-}
-
 void append(Track& t, const Row& r) {
   t.frame.push_back(r.frame);
   t.x.push_back(r.x);
@@ -139,7 +130,7 @@ std::vector<Recording> build_recordings(Rows& in, const NgsimOptions& options, N
     t.vehicle = first.vehicle;
     t.length = first.length;
     t.width = first.width;
-    reserve(t, run.end - run.begin);
+    t.reserve(run.end - run.begin, false);
     for (std::size_t i = run.begin; i < run.end; ++i)
       append(t, rows[order[i]]);
   }

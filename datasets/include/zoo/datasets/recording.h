@@ -36,6 +36,11 @@ struct Track {
   std::vector<NeighbourIds> neighbours;  // empty when the dataset gives none
 
   std::size_t size() const { return frame.size(); }
+  // Room for n samples in every per-sample array (neighbours too when asked).
+  void reserve(std::size_t n, bool with_neighbours) {
+    frame.reserve(n), x.reserve(n), y.reserve(n), vx.reserve(n), vy.reserve(n), lane.reserve(n);
+    if (with_neighbours) neighbours.reserve(n);
+  }
 };
 
 struct Recording {
