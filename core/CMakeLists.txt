@@ -5,6 +5,7 @@ add_library(zoo_core SHARED
   src/batch.cpp
   src/components.cpp
   src/config.cpp
+  src/config_edit.cpp
   src/error.cpp
   src/json.cpp
   src/plugin_loader.cpp
