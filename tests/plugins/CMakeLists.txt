@@ -11,3 +11,6 @@ set_target_properties(zoo_plugins_tests PROPERTIES
   BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 add_dependencies(zoo_plugins_tests baselines)
 gtest_discover_tests(zoo_plugins_tests TEST_PREFIX "plugins." DISCOVERY_TIMEOUT 60)
+if(TARGET giraffe)
+  add_dependencies(zoo_plugins_tests giraffe)
+endif()

@@ -98,7 +98,7 @@ TEST(ConstantVelocity, BadConfigValuesAreOneLineErrors) {
   EXPECT_EQ(error_of([&] { p.cv("[model]\nname = 'cv'\nframe = 2\n"); }),
             "cv.toml: model.frame: unknown key (did you mean 'model.frames'?)");
   EXPECT_EQ(error_of([&] { p.cv("[model]\nname = 'vc'\n"); }),
-            "unknown model 'vc' (did you mean 'cv'? known: cv, vlstm)");
+            "unknown model 'vc' (did you mean 'cv'? known: cv, giraffe, vlstm)");
 }
 
 TEST(ConstantVelocity, ShippedConfigBuildsTheModel) {

@@ -1,0 +1,94 @@
+#pragma once
+// GIRAFFE's registered components (torch-free header; the modules live in
+// nets.h). Every constructor reads its keys from the table it is given with
+// parse_options (README.md lists the keys).
+#include <memory>
+#include <string>
+
+#include <zoo/config.h>
+#include <zoo/encoder.h>
+#include <zoo/generator.h>
+#include <zoo/graph_builder.h>
+#include <zoo/model.h>
+
+namespace zoo::giraffe {
+
+struct GiraffeOptions;
+struct DiffusionConvImpl;
+struct DgcnEncoderNetImpl;
+struct MultiModalDecoderImpl;
+struct GiraffeNetImpl;
+
+// "giraffe_agent_graph": the agent graph of a window. adjacency [B, N, N]
+// distance-based among present agents, node_mask [B, N], extras "forward"
+// and "backward" (the DGCN transition matrices).
+class AgentGraphBuilder : public GraphBuilder {
+ public:
+  explicit AgentGraphBuilder(const Config& config);
+  ~AgentGraphBuilder() override;
+  Graph build(const Batch& batch, const at::Tensor& node_embeddings) override;
+
+ private:
+  double radius_, scale_;
+};
+
+// "giraffe_diffusion_conv": one DGCN layer over any pairwise graph, reading
+// the node features from graph->extras["features"] [B, V, in_features].
+class DiffusionConvEncoder : public Encoder {
+ public:
+  explicit DiffusionConvEncoder(const Config& config);
+  ~DiffusionConvEncoder() override;
+  at::Tensor encode(const Batch& batch, const Graph* graph) override;
+  std::shared_ptr<torch::nn::Module> module() override;
+
+ private:
+  std::shared_ptr<DiffusionConvImpl> net_;
+};
+
+// "giraffe_dgcn": the DGCN interaction encoder, batch (+ agent graph; built
+// here when null) -> H~ [B, N, 2 * hidden].
+class DgcnEncoder : public Encoder {
+ public:
+  explicit DgcnEncoder(const Config& config);
+  ~DgcnEncoder() override;
+  at::Tensor encode(const Batch& batch, const Graph* graph) override;
+  std::shared_ptr<torch::nn::Module> module() override;
+
+ private:
+  std::unique_ptr<GiraffeOptions> options_;
+  std::shared_ptr<DgcnEncoderNetImpl> net_;
+};
+
+// "giraffe_decoder": intention predictor + multi-modal decoder, embeddings
+// [B, N, in_features] -> modes, mode_prob, gaussian, point; loss L_pred + L_int.
+class GiraffeGenerator : public Generator {
+ public:
+  explicit GiraffeGenerator(const Config& config);
+  ~GiraffeGenerator() override;
+  Prediction generate(const at::Tensor& embeddings, const Batch& batch) override;
+  LossTerms loss(const Prediction& prediction, const Batch& batch) override;
+  std::shared_ptr<torch::nn::Module> module() override;
+
+ private:
+  std::unique_ptr<GiraffeOptions> options_;
+  std::shared_ptr<MultiModalDecoderImpl> net_;
+};
+
+// "giraffe": agent graph -> DGCN encoder -> intention predictor and decoder;
+// loss w_pred L_pred + w_int L_int + w_fut L_fut.
+class GiraffeModel : public Model {
+ public:
+  explicit GiraffeModel(const Config& config);
+  ~GiraffeModel() override;
+  std::string name() const override { return "giraffe"; }
+  Prediction predict(const Batch& batch, const PredictOptions& options) override;
+  LossTerms loss(const Batch& batch) override;
+  bool trainable() const override { return true; }
+  std::shared_ptr<torch::nn::Module> module() override;
+
+ private:
+  std::unique_ptr<GiraffeOptions> options_;
+  std::shared_ptr<GiraffeNetImpl> net_;
+};
+
+}  // namespace zoo::giraffe

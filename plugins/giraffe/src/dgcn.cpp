@@ -1,0 +1,130 @@
+// The DGCN interaction encoder: a GRU over each agent's history, then two
+// diffusion-convolution branches (observed graph -> H~_T, predicted future
+// graph -> H~_F), concatenated into H~.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include <zoo/error.h>
+
+#include "components.h"
+#include "nets.h"
+
+namespace zoo::giraffe {
+
+namespace {
+constexpr int64_t kFeatures = 7;  // rel x, y; vx, vy; observed; x, y in the window frame
+}
+
+DiffusionConvImpl::DiffusionConvImpl(int64_t in, int64_t out, int64_t order_, bool chebyshev_)
+    : order(order_), chebyshev(chebyshev_) {
+  const double bound = 1.0 / std::sqrt(static_cast<double>(in * 2 * (order + 1)));
+  for (int64_t k = 0; k <= order; ++k) {
+    w_forward.push_back(register_parameter(fmt::format("forward_{}", k),
+                                           torch::empty({in, out}).uniform_(-bound, bound)));
+    w_backward.push_back(register_parameter(fmt::format("backward_{}", k),
+                                            torch::empty({in, out}).uniform_(-bound, bound)));
+  }
+  bias = register_parameter("bias", torch::zeros({out}));
+}
+
+// eq. DGCN: Z = sum_k T_k(P_f) X W_f,k + T_k(P_b) X W_b,k + b
+torch::Tensor DiffusionConvImpl::forward(const torch::Tensor& x, const torch::Tensor& p_forward,
+                                         const torch::Tensor& p_backward) {
+  auto tf = diffusion_terms(x, p_forward, order, chebyshev);   // K + 1 x [B, V, C_in]
+  auto tb = diffusion_terms(x, p_backward, order, chebyshev);  // K + 1 x [B, V, C_in]
+  auto z = bias.expand({x.size(0), x.size(1), bias.size(0)});  // [B, V, C_out]
+  for (int64_t k = 0; k <= order; ++k)
+    z = z + torch::matmul(tf[k], w_forward[k]) + torch::matmul(tb[k], w_backward[k]);
+  return z;
+}
+
+DgcnEncoderNetImpl::DgcnEncoderNetImpl(const GiraffeOptions& options) : o(options) {
+  embed = register_module("embed", torch::nn::Linear(kFeatures, o.embedding));
+  gru = register_module(
+      "gru", torch::nn::GRU(torch::nn::GRUOptions(o.embedding, o.hidden).batch_first(true)));
+  pair1 = register_module("pair1", torch::nn::Linear(2 * o.hidden, o.hidden));
+  pair2 = register_module("pair2", torch::nn::Linear(o.hidden, 1));
+  history_conv =
+      register_module("history_conv", DiffusionConv(o.hidden, o.hidden, o.order, o.chebyshev));
+  future_conv =
+      register_module("future_conv", DiffusionConv(o.hidden, o.hidden, o.order, o.chebyshev));
+}
+
+Encoding DgcnEncoderNetImpl::forward(const Batch& batch, const torch::Tensor& adjacency) {
+  const auto& h = batch.history;  // [B, N, T, 4]
+  const int64_t B = h.size(0), N = h.size(1), T = h.size(2);
+  auto [last, seen] = last_positions(batch);                             // [B, N, 2], [B, N]
+  auto present = (batch.agent_mask & seen).to(h.scalar_type());          // [B, N]
+  auto observed = batch.history_mask.unsqueeze(-1).to(h.scalar_type());  // [B, N, T, 1]
+  auto xy = h.slice(-1, 0, 2) / o.position_scale;                        // [B, N, T, 2]
+  auto relative = xy - last.unsqueeze(2) / o.position_scale;             // [B, N, T, 2]
+  auto velocity = h.slice(-1, 2, 4) / o.velocity_scale;                  // [B, N, T, 2]
+  auto features =
+      torch::cat({torch::cat({relative, velocity}, -1) * observed, observed, xy * observed},
+                 -1);  // [B, N, T, 7]
+
+  // History encoding: every slot runs, absent ones are zeroed after.
+  auto e = torch::leaky_relu(embed(features.view({B * N, T, kFeatures})), 0.1);  // [BN, T, E]
+  auto h_last = std::get<1>(gru(e))[-1].view({B, N, o.hidden}) *
+                present.unsqueeze(-1);  // [B, N, H] H_T, the history branch input
+
+  // eq. H~_T: diffusion over the observed agent graph.
+  auto [pf, pb] = transition_matrices(adjacency);
+  auto h_t = torch::relu(history_conv(h_last, pf, pb));  // [B, N, H]
+
+  // Future branch: A^F_ij = sigmoid(MLP([H_i; H_j])) among present agents.
+  auto hi = h_last.unsqueeze(2).expand({B, N, N, o.hidden});
+  auto hj = h_last.unsqueeze(1).expand({B, N, N, o.hidden});
+  auto logits = pair2(torch::relu(pair1(torch::cat({hi, hj}, -1)))).squeeze(-1);  // [B, N, N]
+  auto eye = torch::eye(N, h.options()).unsqueeze(0);
+  auto pair = present.unsqueeze(2) * present.unsqueeze(1) * (1.0 - eye);  // [B, N, N]
+  auto a_f = torch::sigmoid(logits) * pair;                               // [B, N, N]
+  // eq. H~_F: diffusion over the predicted future graph.
+  auto [ff, fb] = transition_matrices(a_f);
+  auto h_f = torch::relu(future_conv(h_last, ff, fb));  // [B, N, H]
+
+  // eq. H~ = [H~_T ; H~_F], absent slots zero.
+  return {torch::cat({h_t, h_f}, -1) * present.unsqueeze(-1), a_f};  // [B, N, 2H], [B, N, N]
+}
+
+// ---- components ----
+
+DiffusionConvEncoder::DiffusionConvEncoder(const Config& config) {
+  const GiraffeOptions o = parse_options(config);
+  const int64_t in = config.get_int("in_features"), out = config.get_int("out_features");
+  if (in < 1) config.fail("in_features", fmt::format("expected an integer >= 1, got {}", in));
+  if (out < 1) config.fail("out_features", fmt::format("expected an integer >= 1, got {}", out));
+  net_ = DiffusionConv(in, out, o.order, o.chebyshev).ptr();
+}
+DiffusionConvEncoder::~DiffusionConvEncoder() = default;
+std::shared_ptr<torch::nn::Module> DiffusionConvEncoder::module() {
+  return net_;
+}
+
+at::Tensor DiffusionConvEncoder::encode(const Batch&, const Graph* graph) {
+  if (graph == nullptr || !graph->adjacency.defined() || !graph->extras.count("features"))
+    throw zoo::Error("giraffe_diffusion_conv: needs a graph with adjacency and extras['features']");
+  auto [pf, pb] = transition_matrices(graph->adjacency);
+  return net_->forward(graph->extras.at("features"), pf, pb);  // [B, V, out_features]
+}
+
+DgcnEncoder::DgcnEncoder(const Config& config)
+    : options_(std::make_unique<GiraffeOptions>(parse_options(config))) {
+  net_ = DgcnEncoderNet(*options_).ptr();
+}
+DgcnEncoder::~DgcnEncoder() = default;
+std::shared_ptr<torch::nn::Module> DgcnEncoder::module() {
+  return net_;
+}
+
+at::Tensor DgcnEncoder::encode(const Batch& batch, const Graph* graph) {
+  if (graph != nullptr && graph->adjacency.defined())
+    return net_->forward(batch, graph->adjacency).h;
+  auto [positions, seen] = last_positions(batch);
+  auto adjacency = distance_adjacency(positions, batch.agent_mask & seen, options_->graph_radius,
+                                      options_->graph_scale);
+  return net_->forward(batch, adjacency).h;  // [B, N, 2H]
+}
+
+}  // namespace zoo::giraffe

@@ -1,0 +1,130 @@
+// The agent graph, the DGCN transition matrices and the diffusion terms.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "components.h"
+#include "nets.h"
+
+namespace zoo::giraffe {
+
+GiraffeOptions parse_options(const Config& config) {
+  GiraffeOptions o;
+  auto positive_int = [&](const char* key, int64_t fallback) {
+    const int64_t v = config.get_int(key, fallback);
+    if (v < 1) config.fail(key, fmt::format("expected an integer >= 1, got {}", v));
+    return v;
+  };
+  auto positive_number = [&](const char* key, double fallback) {
+    const double v = config.get_double(key, fallback);
+    if (!(v > 0.0) || !std::isfinite(v))
+      config.fail(key, fmt::format("expected a number > 0, got {}", v));
+    return v;
+  };
+  auto weight = [&](const char* key) {
+    const double v = config.get_double(key, 1.0);
+    if (!(v >= 0.0) || !std::isfinite(v))
+      config.fail(key, fmt::format("expected a number >= 0, got {}", v));
+    return v;
+  };
+  auto choice = [&](const char* key, const char* first, const char* second) {
+    const std::string v = config.get_string(key, first);
+    if (v != first && v != second)
+      config.fail(key, fmt::format("expected '{}' or '{}', got '{}'", first, second, v));
+    return v == first;
+  };
+  o.graph_radius = positive_number("graph_radius", o.graph_radius);
+  o.graph_scale = positive_number("graph_scale", o.graph_scale);
+  o.embedding = positive_int("embedding", o.embedding);
+  o.hidden = positive_int("hidden", o.hidden);
+  o.order = positive_int("order", o.order);
+  o.chebyshev = !choice("basis", "diffusion", "chebyshev");
+  o.latent = positive_int("latent", o.latent);
+  o.decoder_hidden = positive_int("decoder_hidden", o.decoder_hidden);
+  o.position_scale = positive_number("position_scale", o.position_scale);
+  o.velocity_scale = positive_number("velocity_scale", o.velocity_scale);
+  o.nll = choice("pred_loss", "nll", "mse");
+  o.all_agents = choice("loss_agents", "all", "target");
+  o.w_pred = weight("loss_pred_weight");
+  o.w_int = weight("loss_int_weight");
+  o.w_fut = weight("loss_fut_weight");
+  return o;
+}
+
+std::pair<torch::Tensor, torch::Tensor> last_positions(const Batch& batch) {
+  const auto& h = batch.history;  // [B, N, T, 4]
+  const int64_t B = h.size(0), N = h.size(1), T = h.size(2);
+  auto opts_long = torch::TensorOptions().dtype(torch::kLong).device(h.device());
+  auto index =
+      torch::where(batch.history_mask, torch::arange(T, opts_long), torch::full({}, -1, opts_long))
+          .amax(-1);       // [B, N]
+  auto seen = index >= 0;  // [B, N]
+  auto gather = index.clamp_min(0).view({B, N, 1, 1}).expand({B, N, 1, 2});
+  auto position = h.slice(-1, 0, 2).gather(2, gather).squeeze(2) *
+                  seen.unsqueeze(-1).to(h.scalar_type());  // [B, N, 2]
+  return {position, seen};
+}
+
+torch::Tensor distance_adjacency(const torch::Tensor& positions, const torch::Tensor& present,
+                                 double radius, double scale) {
+  const int64_t N = positions.size(1);
+  auto d = (positions.unsqueeze(2) - positions.unsqueeze(1)).pow(2).sum(-1).sqrt();  // [B, N, N]
+  auto eye = torch::eye(N, present.options()).unsqueeze(0);                          // [1, N, N]
+  auto pair = present.unsqueeze(2) & present.unsqueeze(1) & ~eye & (d <= radius);    // [B, N, N]
+  return torch::where(pair, torch::exp(-d / scale), torch::zeros({}, positions.options()));
+}
+
+std::pair<torch::Tensor, torch::Tensor> future_adjacency(const Batch& batch, double radius,
+                                                         double scale) {
+  const auto& f = batch.future;        // [B, N, F, 2]
+  auto positions = f.transpose(1, 2);  // [B, F, N, 2]
+  auto present = (batch.future_mask & batch.agent_mask.unsqueeze(-1)).transpose(1, 2);  // [B, F, N]
+  const int64_t B = f.size(0), N = f.size(1), F = f.size(2);
+  auto a = distance_adjacency(positions.reshape({B * F, N, 2}), present.reshape({B * F, N}), radius,
+                              scale)
+               .view({B, F, N, N});
+  auto both = (present.unsqueeze(3) & present.unsqueeze(2)).to(f.scalar_type());  // [B, F, N, N]
+  auto count = both.sum(1);                                                       // [B, N, N]
+  auto eye = torch::eye(N, batch.agent_mask.options()).unsqueeze(0);
+  auto valid = (count > 0) & ~eye;  // [B, N, N]
+  return {a.sum(1) / count.clamp_min(1.0), valid};
+}
+
+std::pair<torch::Tensor, torch::Tensor> transition_matrices(const torch::Tensor& adjacency) {
+  auto normalise = [](const torch::Tensor& a) {  // D^-1 a, a [B, V, V]
+    auto degree = a.sum(-1, true);               // [B, V, 1]
+    return torch::where(degree > 0, a / degree.clamp_min(1e-12), torch::zeros_like(a));
+  };
+  return {normalise(adjacency), normalise(adjacency.transpose(1, 2))};
+}
+
+std::vector<torch::Tensor> diffusion_terms(const torch::Tensor& x, const torch::Tensor& p,
+                                           int64_t order, bool chebyshev) {
+  std::vector<torch::Tensor> terms{x};  // each [B, V, C]
+  for (int64_t k = 1; k <= order; ++k) {
+    auto next = torch::bmm(p, terms.back());
+    if (chebyshev && k >= 2) next = 2.0 * next - terms[k - 2];
+    terms.push_back(next);
+  }
+  return terms;
+}
+
+AgentGraphBuilder::AgentGraphBuilder(const Config& config) {
+  const GiraffeOptions o = parse_options(config);
+  radius_ = o.graph_radius;
+  scale_ = o.graph_scale;
+}
+AgentGraphBuilder::~AgentGraphBuilder() = default;
+
+Graph AgentGraphBuilder::build(const Batch& batch, const at::Tensor&) {
+  auto [positions, seen] = last_positions(batch);
+  Graph g;
+  g.node_mask = batch.agent_mask & seen;                                      // [B, N]
+  g.adjacency = distance_adjacency(positions, g.node_mask, radius_, scale_);  // [B, N, N]
+  auto [forward, backward] = transition_matrices(g.adjacency);
+  g.extras["forward"] = forward;    // [B, N, N] P_f
+  g.extras["backward"] = backward;  // [B, N, N] P_b
+  return g;
+}
+
+}  // namespace zoo::giraffe

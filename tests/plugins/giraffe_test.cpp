@@ -1,0 +1,330 @@
+// GIRAFFE (plugins/giraffe), loaded as a plugin.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include <zoo/plugin_loader.h>
+
+#include "test_util.h"
+
+namespace {
+
+struct Giraffe {
+  zoo::Registries registries;
+  zoo::PluginLoader loader{registries};
+  Giraffe() {
+    torch::set_num_threads(1);
+    loader.load(ZOO_TEST_PLUGIN_DIR);
+  }
+  // A small giraffe built from `keys` (TOML lines of [model]) after manual_seed(seed).
+  std::shared_ptr<zoo::Model> model(const std::string& keys = "", uint64_t seed = 0) {
+    zoo::Config c = zoo::Config::parse(
+        "[model]\nname = 'giraffe'\nhidden = 16\nembedding = 8\n"
+        "latent = 16\ndecoder_hidden = 32\n" +
+            keys,
+        "giraffe.toml");
+    torch::manual_seed(seed);
+    auto m = registries.create_model(c);
+    c.check_unused();
+    return m;
+  }
+};
+
+// Slot n of window b: x = x0 + vx s, y = y0 + vy s + ay s^2 / 2 at s seconds from t.
+void put(zoo::Batch& batch, int64_t b, int64_t n, float x0, float y0, float vx, float vy,
+         float ay = 0.0f) {
+  const int64_t T = batch.history_frames(), F = batch.future_frames();
+  const float dt = static_cast<float>(batch.dt);
+  auto h = batch.history.accessor<float, 4>();
+  auto f = batch.future.accessor<float, 4>();
+  for (int64_t t = 0; t < T + F; ++t) {
+    const float s = static_cast<float>(t - (T - 1)) * dt;
+    const float x = x0 + vx * s, y = y0 + vy * s + 0.5f * ay * s * s;
+    if (t < T) {
+      h[b][n][t][0] = x, h[b][n][t][1] = y, h[b][n][t][2] = vx, h[b][n][t][3] = vy + ay * s;
+    } else {
+      f[b][n][t - T][0] = x, f[b][n][t - T][1] = y;
+    }
+  }
+  batch.history_mask[b][n] = true;
+  batch.future_mask[b][n] = true;
+  batch.agent_mask[b][n] = true;
+}
+
+// B windows: a target (slot 0) drifting left, straight or right by window,
+// a preceding vehicle (slot 1) and a left-alongside one (slot 4).
+zoo::Batch small_batch(int64_t B = 4, int64_t T = 8, int64_t F = 6) {
+  zoo::Batch batch = zoo::Batch::empty(B, T, F);
+  for (int64_t b = 0; b < B; ++b) {
+    const float k = static_cast<float>(b);
+    const int64_t label = b % 3;  // L, K, R
+    put(batch, b, 0, 0.0f, 0.0f, 20.0f + 2.0f * k, 1.0f - static_cast<float>(label));
+    put(batch, b, 1, 25.0f + k, 0.2f, 22.0f - k, 0.0f);
+    put(batch, b, 4, 3.0f, 3.6f, 19.0f, -0.1f * k);
+    batch.maneuver[b][0] = label;
+  }
+  return batch;
+}
+
+std::string save(zoo::Model& model) {
+  torch::serialize::OutputArchive archive;
+  model.module()->save(archive);
+  std::ostringstream out;
+  archive.save_to(out);
+  return out.str();
+}
+void load(zoo::Model& model, const std::string& bytes) {
+  torch::serialize::InputArchive archive;
+  std::istringstream in(bytes);
+  archive.load_from(in);
+  model.module()->load(archive);
+}
+
+}  // namespace
+
+TEST(Giraffe, ShapesWithEmptySlots) {
+  Giraffe g;
+  auto model = g.model();
+  EXPECT_EQ(model->name(), "giraffe");
+  EXPECT_TRUE(model->trainable());
+  zoo::Batch batch = small_batch(2, 5, 7);
+  batch.validate();
+  zoo::Prediction out = model->predict(batch, {});
+  out.validate(batch);
+  EXPECT_EQ(out.modes.sizes(), (std::vector<int64_t>{2, 9, 3, 7, 2}));
+  EXPECT_EQ(out.mode_prob.sizes(), (std::vector<int64_t>{2, 9, 3}));
+  EXPECT_EQ(out.gaussian.sizes(), (std::vector<int64_t>{2, 9, 3, 7, 5}));
+  EXPECT_EQ(out.point.sizes(), (std::vector<int64_t>{2, 9, 7, 2}));
+  EXPECT_FALSE(out.point.requires_grad());
+  for (int64_t n = 0; n < 9; ++n) {
+    const bool present = n == 0 || n == 1 || n == 4;
+    const float size = out.gaussian.select(1, n).abs().sum().item<float>();
+    if (present) {
+      EXPECT_GT(size, 0.0f) << "slot " << n;
+      EXPECT_NEAR(out.mode_prob.select(1, n).sum(-1)[0].item<float>(), 1.0f, 1e-5);
+    } else {
+      EXPECT_EQ(size, 0.0f) << "slot " << n;
+      EXPECT_EQ(out.mode_prob.select(1, n).abs().sum().item<float>(), 0.0f) << "slot " << n;
+    }
+  }
+  // point is the most probable mode.
+  auto best = out.mode_prob[1][0].argmax().item<int64_t>();
+  EXPECT_TRUE(torch::equal(out.point[1][0], out.modes[1][0][best]));
+  EXPECT_GT(out.gaussian.select(-1, 2)[0][0].min().item<float>(), 0.0f);
+  EXPECT_NEAR(out.point[0][1][0][0].item<float>(), 25.0f, 10.0f);  // starts near its last position
+}
+
+TEST(Giraffe, InfeasibleModesGetProbabilityExactlyZero) {
+  Giraffe g;
+  auto model = g.model();
+  zoo::Batch batch = small_batch(2, 5, 7);
+  batch.lane_feasible[0][0][0] = false;  // leftmost lane: no L
+  batch.lane_feasible[1][0][2] = false;  // rightmost lane: no R
+  batch.lane_feasible[1][1][0] = false;
+  batch.lane_feasible[1][1][2] = false;  // only K
+  zoo::Prediction out = model->predict(batch, {});
+  EXPECT_EQ(out.mode_prob[0][0][0].item<float>(), 0.0f);
+  EXPECT_GT(out.mode_prob[0][0][2].item<float>(), 0.0f);
+  EXPECT_EQ(out.mode_prob[1][0][2].item<float>(), 0.0f);
+  EXPECT_EQ(out.mode_prob[1][1][1].item<float>(), 1.0f);
+  EXPECT_NEAR(out.mode_prob[0][0].sum().item<float>(), 1.0f, 1e-5);
+  // The loss stays finite and trains with masked modes.
+  auto terms = model->loss(batch);
+  EXPECT_TRUE(std::isfinite(terms["total"].item<float>()));
+  terms["total"].backward();
+  for (const auto& p : model->module()->parameters())
+    EXPECT_TRUE(torch::isfinite(p.grad()).all().item<bool>());
+}
+
+TEST(Giraffe, AgentGraphHasDistanceWeightsAndNoEdgesForAbsentSlots) {
+  Giraffe g;
+  zoo::Config c = zoo::Config::parse("graph_scale = 10.0\ngraph_radius = 20.0\n", "graph.toml");
+  auto builder = g.registries.graph_builders.create("giraffe_agent_graph", c, g.registries);
+  zoo::Batch batch = small_batch(1, 5, 3);  // slot 0 at (0, 0), 1 at (26, 0.2), 4 at (3, 3.6)
+  zoo::Graph graph = builder->build(batch, {});
+  const auto& a = graph.adjacency;  // [1, 9, 9]
+  EXPECT_EQ(a.sizes(), (std::vector<int64_t>{1, 9, 9}));
+  EXPECT_NEAR(a[0][0][4].item<float>(), std::exp(-std::hypot(3.0f, 3.6f) / 10.0f), 1e-6);
+  EXPECT_NEAR(a[0][4][0].item<float>(), a[0][0][4].item<float>(), 1e-7);
+  EXPECT_EQ(a[0][0][1].item<float>(), 0.0f);  // 26 m > graph_radius
+  EXPECT_EQ(a[0][1][4].item<float>(), 0.0f);  // 23.3 m > graph_radius
+  EXPECT_EQ(a[0][0][0].item<float>(), 0.0f);  // no self loop
+  for (int64_t n : {2, 3, 5, 6, 7, 8}) {
+    EXPECT_EQ(a[0][n].abs().sum().item<float>(), 0.0f) << "slot " << n;
+    EXPECT_EQ(a[0].select(1, n).abs().sum().item<float>(), 0.0f) << "slot " << n;
+    EXPECT_FALSE(graph.node_mask[0][n].item<bool>());
+  }
+  // Transition matrices: rows with edges sum to 1, isolated rows are zero.
+  auto pf = graph.extras.at("forward");
+  EXPECT_NEAR(pf[0][0].sum().item<float>(), 1.0f, 1e-6);
+  EXPECT_EQ(pf[0][2].sum().item<float>(), 0.0f);
+  EXPECT_TRUE(graph.extras.count("backward"));
+}
+
+// One DGCN layer on a 3-node directed graph with known weights, against the
+// diffusion worked out by hand (README.md, "DGCN").
+TEST(Giraffe, DiffusionConvMatchesHandComputation) {
+  Giraffe g;
+  for (const char* basis : {"diffusion", "chebyshev"}) {
+    zoo::Config c = zoo::Config::parse(
+        std::string("in_features = 1\nout_features = 1\norder = 2\nbasis = '") + basis + "'\n",
+        "dgcn.toml");
+    auto encoder = g.registries.encoders.create("giraffe_diffusion_conv", c, g.registries);
+    c.check_unused();
+    torch::NoGradGuard no_grad;
+    auto params = encoder->module()->named_parameters();
+    const float f[3] = {1, 2, 3}, b[3] = {4, 5, 6};
+    for (int k = 0; k < 3; ++k) {
+      params["forward_" + std::to_string(k)].fill_(f[k]);
+      params["backward_" + std::to_string(k)].fill_(b[k]);
+    }
+    params["bias"].fill_(0.5f);
+    zoo::Graph graph;
+    graph.adjacency = torch::tensor({0.f, 2.f, 0.f, 1.f, 0.f, 1.f, 0.f, 3.f, 0.f}).view({1, 3, 3});
+    graph.extras["features"] = torch::tensor({1.f, 2.f, 3.f}).view({1, 3, 1});
+    // P_f x = (2, 2, 2), P_f^2 x = (2, 2, 2); P_b x = (2, 2.2, 2), P_b^2 x = (2.2, 2, 2.2).
+    // Chebyshev T_2 = 2 P (P x) - x: forward (3, 2, 1), backward (3.4, 2, 1.4).
+    const bool cheb = std::string(basis) == "chebyshev";
+    auto expected =
+        cheb ? torch::tensor({48.9f, 43.5f, 40.9f}) : torch::tensor({38.7f, 43.5f, 48.7f});
+    auto z = encoder->encode(zoo::Batch::empty(1, 2, 2), &graph);
+    ASSERT_EQ(z.sizes(), (std::vector<int64_t>{1, 3, 1}));
+    EXPECT_TRUE(torch::allclose(z.flatten(), expected, 1e-5, 1e-4)) << basis << ": " << z;
+  }
+}
+
+TEST(Giraffe, EncoderAndGeneratorComposeIntoAPrediction) {
+  Giraffe g;
+  zoo::Config c = zoo::Config::parse("hidden = 8\nembedding = 4\nlatent = 8\ndecoder_hidden = 8\n",
+                                     "parts.toml");
+  auto builder = g.registries.graph_builders.create("giraffe_agent_graph", c, g.registries);
+  auto encoder = g.registries.encoders.create("giraffe_dgcn", c, g.registries);
+  auto generator = g.registries.generators.create("giraffe_decoder", c, g.registries);
+  c.check_unused();
+  zoo::Batch batch = small_batch(2, 5, 4);
+  zoo::Graph graph = builder->build(batch, {});
+  auto h = encoder->encode(batch, &graph);
+  EXPECT_EQ(h.sizes(), (std::vector<int64_t>{2, 9, 16}));
+  EXPECT_TRUE(torch::equal(h, encoder->encode(batch, nullptr)));  // builds the same graph
+  EXPECT_EQ(h[0][3].abs().sum().item<float>(), 0.0f);             // empty slot
+  zoo::Prediction p = generator->generate(h, batch);
+  p.validate(batch);
+  auto terms = generator->loss(p, batch);
+  EXPECT_TRUE(terms.count("pred") && terms.count("int") && terms.count("total"));
+  EXPECT_NEAR(terms["total"].item<float>(), (terms["pred"] + terms["int"]).item<float>(), 1e-4);
+}
+
+TEST(Giraffe, LossTermsAreWeightedAndNamed) {
+  Giraffe g;
+  zoo::Batch batch = small_batch();
+  auto model = g.model("loss_pred_weight = 0.5\nloss_int_weight = 2.0\nloss_fut_weight = 3.0\n");
+  auto t = model->loss(batch);
+  ASSERT_TRUE(t.count("pred") && t.count("int") && t.count("fut") && t.count("total"));
+  EXPECT_NEAR(t["total"].item<float>(),
+              (0.5 * t["pred"] + 2.0 * t["int"] + 3.0 * t["fut"]).item<float>(), 1e-4);
+  EXPECT_GT(t["fut"].item<float>(), 0.0f);
+}
+
+TEST(Giraffe, OverfitsOneSmallBatch) {
+  Giraffe g;
+  auto model = g.model("pred_loss = 'mse'\n");
+  zoo::Batch batch = small_batch();
+  torch::optim::Adam adam(model->module()->parameters(), torch::optim::AdamOptions(1e-2));
+  const auto start = std::chrono::steady_clock::now();
+  const float first = model->loss(batch)["total"].item<float>();
+  float last = first;
+  int steps = 0;
+  for (; steps < 200; ++steps) {
+    adam.zero_grad();
+    auto total = model->loss(batch)["total"];
+    total.backward();
+    adam.step();
+    last = total.item<float>();
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  auto terms = model->loss(batch);
+  std::cout << "giraffe overfit: loss " << first << " -> " << last << " (ratio " << first / last
+            << ") in " << steps << " steps, " << seconds << " s; pred "
+            << terms["pred"].item<float>() << " int " << terms["int"].item<float>() << " fut "
+            << terms["fut"].item<float>() << "\n";
+  EXPECT_GE(first / last, 10.0f);
+  // The intention predictor learns the labels.
+  auto p = model->predict(batch, {});
+  for (int64_t b = 0; b < batch.batch_size(); ++b)
+    EXPECT_EQ(p.mode_prob[b][0].argmax().item<int64_t>(), batch.maneuver[b][0].item<int64_t>());
+}
+
+TEST(Giraffe, SaveLoadGivesIdenticalPredictions) {
+  Giraffe g;
+  auto trained = g.model("", 1);
+  zoo::Batch batch = small_batch();
+  torch::optim::Adam adam(trained->module()->parameters(), torch::optim::AdamOptions(1e-2));
+  for (int i = 0; i < 5; ++i) {
+    adam.zero_grad();
+    trained->loss(batch)["total"].backward();
+    adam.step();
+  }
+  const std::string bytes = save(*trained);
+  auto fresh = g.model("", 2);
+  ASSERT_FALSE(torch::equal(trained->predict(batch, {}).point, fresh->predict(batch, {}).point));
+  load(*fresh, bytes);
+  auto a = trained->predict(batch, {}), b = fresh->predict(batch, {});
+  EXPECT_TRUE(torch::equal(a.gaussian, b.gaussian));
+  EXPECT_TRUE(torch::equal(a.mode_prob, b.mode_prob));
+  EXPECT_TRUE(torch::equal(a.point, b.point));
+}
+
+TEST(Giraffe, SeedDeterminesPredictions) {
+  Giraffe g;
+  zoo::Batch batch = small_batch();
+  auto a = g.model("", 7), b = g.model("", 7), c = g.model("", 8);
+  EXPECT_EQ(save(*a), save(*b));
+  EXPECT_TRUE(torch::equal(a->predict(batch, {}).gaussian, b->predict(batch, {}).gaussian));
+  EXPECT_FALSE(torch::equal(a->predict(batch, {}).point, c->predict(batch, {}).point));
+}
+
+TEST(Giraffe, ShippedConfigBuildsTheModel) {
+  Giraffe g;
+  for (const char* profile : {"", "quick"}) {
+    zoo::Config c = zoo::Config::load(ZOO_TEST_SOURCE_DIR "/configs/models/giraffe.toml");
+    if (*profile) c.apply_profile(profile);
+    auto model = g.registries.create_model(c);
+    c.mark_used("train");
+    c.check_unused();
+    EXPECT_EQ(model->name(), "giraffe");
+    EXPECT_EQ(c.get_int("model.hidden"), *profile ? 32 : 128);
+  }
+}
+
+TEST(Giraffe, EveryConfigKeyRejectsBadValuesInOneLine) {
+  Giraffe g;
+  auto error = [&](const std::string& line) {
+    return zoo::test::error_of([&] {
+      g.registries.create_model(
+          zoo::Config::parse("[model]\nname = 'giraffe'\n" + line + "\n", "g.toml"));
+    });
+  };
+  for (const char* key : {"embedding", "hidden", "order", "latent", "decoder_hidden"}) {
+    EXPECT_EQ(error(std::string(key) + " = 0"),
+              std::string("g.toml: model.") + key + ": expected an integer >= 1, got 0");
+  }
+  for (const char* key : {"graph_radius", "graph_scale", "position_scale", "velocity_scale"}) {
+    EXPECT_EQ(error(std::string(key) + " = -1.0"),
+              std::string("g.toml: model.") + key + ": expected a number > 0, got -1");
+  }
+  for (const char* key : {"loss_pred_weight", "loss_int_weight", "loss_fut_weight"}) {
+    EXPECT_EQ(error(std::string(key) + " = -0.5"),
+              std::string("g.toml: model.") + key + ": expected a number >= 0, got -0.5");
+  }
+  EXPECT_EQ(error("basis = 'fourier'"),
+            "g.toml: model.basis: expected 'diffusion' or 'chebyshev', got 'fourier'");
+  EXPECT_EQ(error("pred_loss = 'l1'"),
+            "g.toml: model.pred_loss: expected 'nll' or 'mse', got 'l1'");
+  EXPECT_EQ(error("loss_agents = 'some'"),
+            "g.toml: model.loss_agents: expected 'all' or 'target', got 'some'");
+  EXPECT_EQ(error("hidden = 'big'"), "g.toml: model.hidden: expected an integer, got a string");
+}
