@@ -1,5 +1,6 @@
 zoo_add_plugin(giraffe
   SOURCES
+    src/behavior_graph.cpp
     src/decoder.cpp
     src/dgcn.cpp
     src/giraffe.cpp

@@ -164,6 +164,60 @@ TEST(Giraffe, AgentGraphHasDistanceWeightsAndNoEdgesForAbsentSlots) {
   EXPECT_TRUE(graph.extras.count("backward"));
 }
 
+// The Kronecker expansion A^b = A^a (x) Lambda on a hand-made 2-agent window:
+// the target at (0, 0) in the leftmost lane (L infeasible) and its
+// preceding vehicle 10 m ahead, graph_scale 10, so A^a_01 = A^a_10 = e^-1.
+TEST(Giraffe, BehaviorGraphIsTheKroneckerExpansionWithInfeasibleNodesIsolated) {
+  Giraffe g;
+  zoo::Batch batch = zoo::Batch::empty(1, 2, 3);
+  batch.agent_mask[0][0] = true, batch.agent_mask[0][1] = true;
+  batch.history_mask[0][0] = true, batch.history_mask[0][1] = true;
+  batch.history[0][1][1][0] = 10.0f;
+  batch.lane_feasible[0][0][0] = false;  // the target cannot move left
+  auto features = torch::arange(9 * 3 * 2, torch::kFloat).view({1, 9, 3, 2});  // v_{i,m}
+  const float e = std::exp(-1.0f);
+  for (const char* relation : {"full", "same"}) {
+    zoo::Config c = zoo::Config::parse(
+        std::string("graph_scale = 10.0\nbehavior_relation = '") + relation + "'\n", "b.toml");
+    auto builder = g.registries.graph_builders.create("giraffe_behavior_graph", c, g.registries);
+    c.check_unused();
+    zoo::Graph graph = builder->build(batch, features);
+    const auto& a = graph.adjacency;  // [1, 27, 27], node i*3+m
+    ASSERT_EQ(a.sizes(), (std::vector<int64_t>{1, 27, 27}));
+    const bool full = std::string(relation) == "full";
+    for (int m = 0; m < 3; ++m) {
+      for (int n = 0; n < 3; ++n) {
+        // Agent 0's L node (m = 0) is isolated; otherwise A^a_01 * Lambda_mn.
+        float expected = (m == 0) ? 0.0f : ((full || m == n) ? e : 0.0f);
+        EXPECT_NEAR(a[0][0 * 3 + m][1 * 3 + n].item<float>(), expected, 1e-6) << m << n;
+        float back = (n == 0) ? 0.0f : ((full || m == n) ? e : 0.0f);
+        EXPECT_NEAR(a[0][1 * 3 + m][0 * 3 + n].item<float>(), back, 1e-6) << m << n;
+        EXPECT_EQ(a[0][m][n].item<float>(), 0.0f);  // no edges within one agent
+      }
+    }
+    EXPECT_EQ(a[0][0].abs().sum().item<float>(), 0.0f);  // L node of agent 0: no edges
+    EXPECT_EQ(a[0].select(1, 0).abs().sum().item<float>(), 0.0f);
+    EXPECT_EQ(a.slice(1, 6).abs().sum().item<float>(), 0.0f);  // absent agents 2..8
+    EXPECT_FALSE(graph.node_mask[0][0].item<bool>());
+    EXPECT_TRUE(graph.node_mask[0][1].item<bool>());
+    EXPECT_TRUE(graph.node_mask[0][5].item<bool>());
+    EXPECT_FALSE(graph.node_mask[0][6].item<bool>());
+    // Node features are v_{i,m} in node order i*3+m.
+    EXPECT_TRUE(torch::equal(graph.extras.at("features")[0][4], features[0][1][1]));
+  }
+  zoo::Config bad = zoo::Config::parse("behavior_relation = 'some'\n", "b.toml");
+  EXPECT_EQ(zoo::test::error_of([&] {
+              g.registries.graph_builders.create("giraffe_behavior_graph", bad, g.registries);
+            }),
+            "b.toml: behavior_relation: expected 'full' or 'same', got 'some'");
+  zoo::Config ok = zoo::Config::parse("", "b.toml");
+  auto builder = g.registries.graph_builders.create("giraffe_behavior_graph", ok, g.registries);
+  EXPECT_NE(zoo::test::error_of([&] {
+              builder->build(batch, torch::zeros({1, 9, 2}));
+            }).find("expected node features [B=1, N=9, 3, D]"),
+            std::string::npos);
+}
+
 // One DGCN layer on a 3-node directed graph with known weights, against the
 // diffusion worked out by hand (README.md, "DGCN").
 TEST(Giraffe, DiffusionConvMatchesHandComputation) {

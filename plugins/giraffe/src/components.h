@@ -32,6 +32,21 @@ class AgentGraphBuilder : public GraphBuilder {
   double radius_, scale_;
 };
 
+// "giraffe_behavior_graph": the Agent-Behavior graph. node_embeddings
+// [B, N, 3, D] are v_{i,m} = [H~_i; m^_{i,m}; x^{m,i}]; adjacency [B, 3N, 3N]
+// = A^a (x) Lambda (node i*3+m), node_mask [B, 3N] (present agent and
+// feasible behaviour), extras "features" [B, 3N, D] and "agent_adjacency".
+class BehaviorGraphBuilder : public GraphBuilder {
+ public:
+  explicit BehaviorGraphBuilder(const Config& config);
+  ~BehaviorGraphBuilder() override;
+  Graph build(const Batch& batch, const at::Tensor& node_embeddings) override;
+
+ private:
+  double radius_, scale_;
+  bool full_;  // behavior_relation: "full" (Lambda = 1 1^T) or "same" (Lambda = I)
+};
+
 // "giraffe_diffusion_conv": one DGCN layer over any pairwise graph, reading
 // the node features from graph->extras["features"] [B, V, in_features].
 class DiffusionConvEncoder : public Encoder {

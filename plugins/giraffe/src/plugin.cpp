@@ -15,6 +15,9 @@ void register_components(zoo::Registries& r) {
   r.graph_builders.add("giraffe_agent_graph", factory<AgentGraphBuilder>(),
                        "agent graph: exp(-d / graph_scale) among present agents within "
                        "graph_radius, with the DGCN transition matrices");
+  r.graph_builders.add("giraffe_behavior_graph", factory<BehaviorGraphBuilder>(),
+                       "Agent-Behavior graph: A^b = A^a (x) Lambda over agent x L/K/R nodes, "
+                       "infeasible behaviours isolated");
   r.encoders.add("giraffe_diffusion_conv", factory<DiffusionConvEncoder>(),
                  "one DGCN layer over a graph's adjacency and extras['features']");
   r.encoders.add("giraffe_dgcn", factory<DgcnEncoder>(),

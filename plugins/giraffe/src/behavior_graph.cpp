@@ -1,0 +1,57 @@
+// The Agent-Behavior graph (paper §3.2): one node per agent i and lateral
+// behaviour m in {L, K, R}, features v_{i,m} = [H~_i; m^_{i,m}; x^{m,i}]
+// supplied by the caller, adjacency A^b = A^a (x) Lambda (Kronecker product
+// of the agent graph and the behaviour relation), infeasible behaviours kept
+// as nodes but isolated.
+#include <fmt/format.h>
+
+#include <zoo/error.h>
+
+#include "components.h"
+#include "nets.h"
+
+namespace zoo::giraffe {
+
+// Lambda [3, 3]: "full" relates every behaviour of agent i to every
+// behaviour of agent j; "same" only L-L, K-K and R-R.
+BehaviorGraphBuilder::BehaviorGraphBuilder(const Config& config)
+    : radius_(config.get_double("graph_radius", 60.0)),
+      scale_(config.get_double("graph_scale", 20.0)) {
+  if (!(radius_ > 0))
+    config.fail("graph_radius", fmt::format("expected a number > 0, got {}", radius_));
+  if (!(scale_ > 0))
+    config.fail("graph_scale", fmt::format("expected a number > 0, got {}", scale_));
+  const std::string relation = config.get_string("behavior_relation", "full");
+  if (relation != "full" && relation != "same") {
+    config.fail("behavior_relation", "expected 'full' or 'same', got '" + relation + "'");
+  }
+  full_ = relation == "full";
+}
+BehaviorGraphBuilder::~BehaviorGraphBuilder() = default;
+
+Graph BehaviorGraphBuilder::build(const Batch& batch, const at::Tensor& node_features) {
+  const int64_t B = batch.batch_size(), N = batch.history.size(1), M = kNumManeuvers;
+  if (!node_features.defined() || node_features.dim() != 4 || node_features.size(0) != B ||
+      node_features.size(1) != N || node_features.size(2) != M) {
+    throw Error(
+        fmt::format("giraffe_behavior_graph: expected node features [B={}, N={}, 3, D] "
+                    "([H~_i; m^_im; x^mi] per agent and behaviour)",
+                    B, N));
+  }
+  auto [positions, seen] = last_positions(batch);
+  auto agents = batch.agent_mask & seen;                            // [B, N]
+  auto a = distance_adjacency(positions, agents, radius_, scale_);  // [B, N, N] A^a
+  auto lambda = full_ ? torch::ones({M, M}, a.options()) : torch::eye(M, a.options());  // [3, 3]
+  // A^b[b, i*3+m, j*3+n] = A^a[b, i, j] * Lambda[m, n]
+  auto kron = (a.view({B, N, 1, N, 1}) * lambda.view({1, 1, M, 1, M})).reshape({B, N * M, N * M});
+  auto nodes = (agents.unsqueeze(-1) & batch.lane_feasible).reshape({B, N * M});  // [B, 3N]
+  auto keep = (nodes.unsqueeze(2) & nodes.unsqueeze(1)).to(kron.scalar_type());   // [B, 3N, 3N]
+  Graph g;
+  g.adjacency = kron * keep;  // infeasible behaviour nodes: no edges
+  g.node_mask = nodes;
+  g.extras["features"] = node_features.reshape({B, N * M, node_features.size(3)});  // [B, 3N, D]
+  g.extras["agent_adjacency"] = a;
+  return g;
+}
+
+}  // namespace zoo::giraffe
