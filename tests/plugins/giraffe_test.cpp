@@ -8,6 +8,7 @@
 
 #include <zoo/plugin_loader.h>
 
+#include "batch_builder.h"
 #include "test_util.h"
 
 namespace {
@@ -33,26 +34,7 @@ struct Giraffe {
   }
 };
 
-// Slot n of window b: x = x0 + vx s, y = y0 + vy s + ay s^2 / 2 at s seconds from t.
-void put(zoo::Batch& batch, int64_t b, int64_t n, float x0, float y0, float vx, float vy,
-         float ay = 0.0f) {
-  const int64_t T = batch.history_frames(), F = batch.future_frames();
-  const float dt = static_cast<float>(batch.dt);
-  auto h = batch.history.accessor<float, 4>();
-  auto f = batch.future.accessor<float, 4>();
-  for (int64_t t = 0; t < T + F; ++t) {
-    const float s = static_cast<float>(t - (T - 1)) * dt;
-    const float x = x0 + vx * s, y = y0 + vy * s + 0.5f * ay * s * s;
-    if (t < T) {
-      h[b][n][t][0] = x, h[b][n][t][1] = y, h[b][n][t][2] = vx, h[b][n][t][3] = vy + ay * s;
-    } else {
-      f[b][n][t - T][0] = x, f[b][n][t - T][1] = y;
-    }
-  }
-  batch.history_mask[b][n] = true;
-  batch.future_mask[b][n] = true;
-  batch.agent_mask[b][n] = true;
-}
+using zoo::test::put_vehicle;
 
 // B windows: a target (slot 0) drifting left, straight or right by window,
 // a preceding vehicle (slot 1) and a left-alongside one (slot 4).
@@ -61,9 +43,9 @@ zoo::Batch small_batch(int64_t B = 4, int64_t T = 8, int64_t F = 6) {
   for (int64_t b = 0; b < B; ++b) {
     const float k = static_cast<float>(b);
     const int64_t label = b % 3;  // L, K, R
-    put(batch, b, 0, 0.0f, 0.0f, 20.0f + 2.0f * k, 1.0f - static_cast<float>(label));
-    put(batch, b, 1, 25.0f + k, 0.2f, 22.0f - k, 0.0f);
-    put(batch, b, 4, 3.0f, 3.6f, 19.0f, -0.1f * k);
+    put_vehicle(batch, b, 0, 0.0f, 0.0f, 20.0f + 2.0f * k, 1.0f - static_cast<float>(label));
+    put_vehicle(batch, b, 1, 25.0f + k, 0.2f, 22.0f - k, 0.0f);
+    put_vehicle(batch, b, 4, 3.0f, 3.6f, 19.0f, -0.1f * k);
     batch.maneuver[b][0] = label;
   }
   return batch;

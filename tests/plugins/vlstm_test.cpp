@@ -9,6 +9,7 @@
 
 #include <zoo/plugin_loader.h>
 
+#include "batch_builder.h"
 #include "test_util.h"
 
 using zoo::test::error_of;
@@ -32,27 +33,7 @@ struct Baselines {
   }
 };
 
-// Puts a vehicle in slot n of window b: at time s (seconds from t) it is at
-// x = x0 + vx s, y = y0 + vy s + ay s^2 / 2, over the history and future.
-void put(zoo::Batch& batch, int64_t b, int64_t n, float x0, float y0, float vx, float vy,
-         float ay = 0.0f) {
-  const int64_t T = batch.history_frames(), F = batch.future_frames();
-  const float dt = static_cast<float>(batch.dt);
-  auto h = batch.history.accessor<float, 4>();
-  auto f = batch.future.accessor<float, 4>();
-  for (int64_t t = 0; t < T + F; ++t) {
-    const float s = static_cast<float>(t - (T - 1)) * dt;
-    const float x = x0 + vx * s, y = y0 + vy * s + 0.5f * ay * s * s;
-    if (t < T) {
-      h[b][n][t][0] = x, h[b][n][t][1] = y, h[b][n][t][2] = vx, h[b][n][t][3] = vy + ay * s;
-    } else {
-      f[b][n][t - T][0] = x, f[b][n][t - T][1] = y;
-    }
-  }
-  batch.history_mask[b][n] = true;
-  batch.future_mask[b][n] = true;
-  batch.agent_mask[b][n] = true;
-}
+using zoo::test::put_vehicle;
 
 // B windows: a target with a gentle lateral curve per window, a preceding
 // vehicle (slot 1) and a left-alongside one (slot 4); other slots empty.
@@ -60,9 +41,9 @@ zoo::Batch small_batch(int64_t B = 4, int64_t T = 8, int64_t F = 6) {
   zoo::Batch batch = zoo::Batch::empty(B, T, F);
   for (int64_t b = 0; b < B; ++b) {
     const float k = static_cast<float>(b);
-    put(batch, b, 0, 0.0f, 0.0f, 20.0f + 2.0f * k, 0.0f, 0.4f * (k - 1.5f));
-    put(batch, b, 1, 25.0f + k, 0.2f, 22.0f - k, 0.0f);
-    put(batch, b, 4, 3.0f, 3.6f, 19.0f, -0.1f * k);
+    put_vehicle(batch, b, 0, 0.0f, 0.0f, 20.0f + 2.0f * k, 0.0f, 0.4f * (k - 1.5f));
+    put_vehicle(batch, b, 1, 25.0f + k, 0.2f, 22.0f - k, 0.0f);
+    put_vehicle(batch, b, 4, 3.0f, 3.6f, 19.0f, -0.1f * k);
   }
   return batch;
 }
@@ -159,8 +140,8 @@ TEST(VLstm, PredictionsIgnoreOtherAgents) {
   zoo::Prediction before = model->predict(batch, {});
 
   zoo::Batch moved = small_batch(2, 6, 5);
-  put(moved, 0, 1, 40.0f, -1.0f, 12.0f, 0.5f, 1.0f);  // a different preceding vehicle
-  put(moved, 0, 7, -10.0f, -3.5f, 30.0f, 0.0f);       // and a new one in slot 7
+  put_vehicle(moved, 0, 1, 40.0f, -1.0f, 12.0f, 0.5f, 1.0f);  // a different preceding vehicle
+  put_vehicle(moved, 0, 7, -10.0f, -3.5f, 30.0f, 0.0f);       // and a new one in slot 7
   zoo::Prediction after = model->predict(moved, {});
   EXPECT_TRUE(torch::equal(target(before), target(after)));
   EXPECT_TRUE(torch::equal(before.point.select(1, 4), after.point.select(1, 4)));
@@ -168,7 +149,7 @@ TEST(VLstm, PredictionsIgnoreOtherAgents) {
 
   // The target's own history does matter.
   zoo::Batch own = small_batch(2, 6, 5);
-  put(own, 0, 0, 0.0f, 0.0f, 30.0f, 1.0f);
+  put_vehicle(own, 0, 0, 0.0f, 0.0f, 30.0f, 1.0f);
   EXPECT_FALSE(torch::equal(target(before)[0], target(model->predict(own, {}))[0]));
   EXPECT_TRUE(torch::equal(target(before)[1], target(model->predict(own, {}))[1]));
 }
