@@ -5,9 +5,11 @@ add_library(zoo_core SHARED
   src/batch.cpp
   src/components.cpp
   src/config.cpp
+  src/config_checked.cpp
   src/config_edit.cpp
   src/error.cpp
   src/json.cpp
+  src/nn/gru.cpp
   src/plugin_loader.cpp
   src/progress.cpp
   src/runtime.cpp

@@ -122,6 +122,13 @@ void Prediction::validate(const Batch& batch) const {
     check("prediction.gaussian", gaussian, at::kFloat,
           {{"B", B}, {"N", N}, {"M", M}, {"F", F}, {"5", 5}});
   }
+  for (const auto& [name, t] : extras) {
+    const std::string what = "prediction.extras." + name;
+    if (!t.defined() || t.dim() < 2 || t.size(0) != B || t.size(1) != N)
+      throw Error(what + ": expected leading shape [B=" + std::to_string(B) +
+                  ", N=" + std::to_string(N) + ", ...], got " +
+                  (t.defined() ? shape_string(t) : std::string("an undefined tensor")));
+  }
 }
 
 }  // namespace zoo

@@ -56,23 +56,17 @@ void InterruptGuard::clear() {
 
 TrainOptions TrainOptions::from_config(const Config& c) {
   TrainOptions o;
-  o.epochs = c.get_int("epochs", o.epochs);
-  o.lr = c.get_double("lr", o.lr);
+  o.epochs = c.get_int_at_least("epochs", 1, o.epochs);
+  o.lr = c.get_positive("lr", o.lr);
   o.lr_decay = c.get_double("lr_decay", o.lr_decay);
-  o.lr_step = c.get_int("lr_step", o.lr_step);
+  o.lr_step = c.get_int_at_least("lr_step", 1, o.lr_step);
   o.grad_clip = c.get_double("grad_clip", o.grad_clip);
-  o.weight_decay = c.get_double("weight_decay", o.weight_decay);
-  if (o.epochs < 1) c.fail("epochs", fmt::format("expected an integer >= 1, got {}", o.epochs));
-  if (!(o.lr > 0)) c.fail("lr", fmt::format("expected a number > 0, got {}", o.lr));
+  o.weight_decay = c.get_non_negative("weight_decay", o.weight_decay);
   if (!(o.lr_decay > 0 && o.lr_decay <= 1)) {
     c.fail("lr_decay", fmt::format("expected a number in (0, 1], got {}", o.lr_decay));
   }
-  if (o.lr_step < 1) c.fail("lr_step", fmt::format("expected an integer >= 1, got {}", o.lr_step));
   if (!(o.grad_clip >= 0)) {
     c.fail("grad_clip", fmt::format("expected a number >= 0 (0 = off), got {}", o.grad_clip));
-  }
-  if (!(o.weight_decay >= 0)) {
-    c.fail("weight_decay", fmt::format("expected a number >= 0, got {}", o.weight_decay));
   }
   return o;
 }

@@ -28,14 +28,9 @@ DatasetSpec DatasetSpec::from_config(const Config& d) {
     d.fail("frame_rate", fmt::format("expected Hz > 0, got {}", s.frame_rate));
 
   Config w = d.table("windows");
-  auto positive = [](const Config& c, const char* key, int64_t fallback) {
-    int64_t v = c.get_int(key, fallback);
-    if (v < 1) c.fail(key, fmt::format("expected an integer >= 1, got {}", v));
-    return static_cast<int>(v);
-  };
-  s.windows.history = positive(w, "history", 30);
-  s.windows.future = positive(w, "future", 50);
-  s.windows.stride = positive(w, "stride", 10);
+  s.windows.history = static_cast<int>(w.get_int_at_least("history", 1, 30));
+  s.windows.future = static_cast<int>(w.get_int_at_least("future", 1, 50));
+  s.windows.stride = static_cast<int>(w.get_int_at_least("stride", 1, 10));
   s.windows.behind = w.get_double("behind", 100.0);
   s.windows.ahead = w.get_double("ahead", 150.0);
   s.windows.label_seconds = w.get_double("label_seconds", 4.0);
@@ -44,10 +39,7 @@ DatasetSpec DatasetSpec::from_config(const Config& d) {
   if (!(s.windows.label_seconds > 0)) w.fail("label_seconds", "expected seconds > 0");
 
   Config sp = d.table("split");
-  std::string by = sp.get_string("by", "vehicle");
-  if (by != "vehicle" && by != "time")
-    sp.fail("by", "expected 'vehicle' or 'time', got '" + by + "'");
-  s.split.by_time = by == "time";
+  s.split.by_time = sp.get_choice("by", {"vehicle", "time"}) == "time";
   s.split.test_fraction = sp.get_double("test_fraction", 0.3);
   s.split.val_fraction = sp.get_double("val_fraction", 0.1);
   s.split.seed = static_cast<uint64_t>(sp.get_int("seed", 0));

@@ -72,17 +72,12 @@ RecordingSource recording_source(const Config& d, const std::string& format, dou
     }
     NgsimOptions o;
     o.lane_width = d.get_double("lane_width", o.lane_width);
-    o.main_lanes = static_cast<int>(d.get_int("main_lanes", o.main_lanes));
-    o.auxiliary = d.get_string("auxiliary", o.auxiliary);
+    o.main_lanes = static_cast<int>(d.get_int_at_least("main_lanes", 1, o.main_lanes));
+    o.auxiliary = d.get_choice("auxiliary", {"drop", "clip"});  // default "drop"
     o.location = d.get_string("location", o.location);
     std::tie(o.min_x, o.max_x) = segment(d);
     if (!(o.lane_width > 0))
       d.fail("lane_width", fmt::format("expected metres > 0, got {}", o.lane_width));
-    if (o.main_lanes < 1)
-      d.fail("main_lanes", fmt::format("expected an integer >= 1, got {}", o.main_lanes));
-    if (o.auxiliary != "drop" && o.auxiliary != "clip") {
-      d.fail("auxiliary", "expected 'drop' or 'clip', got '" + o.auxiliary + "'");
-    }
     std::vector<fs::path> files = input_files(d, &source.fingerprint);
     source.build = [files, o] { return read_ngsim(files, o); };
     return source;

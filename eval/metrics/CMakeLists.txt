@@ -5,6 +5,7 @@ add_library(zoo_metrics SHARED
   src/displacement.cpp
   src/evaluation.cpp
   src/horizons.cpp
+  src/intention.cpp
   src/metrics.cpp
   src/nll.cpp
   src/protocol.cpp

@@ -54,12 +54,10 @@ namespace {
 data::LoaderOptions loader_options(const Config& table, int64_t default_batch, uint64_t seed,
                                    bool shuffle) {
   data::LoaderOptions o;
-  o.batch_size = table.get_int("batch_size", default_batch);
+  o.batch_size = table.get_int_at_least("batch_size", 1, default_batch);
   o.max_windows = table.get_int("max_windows", 0);
   o.shuffle = shuffle;
   o.seed = seed;
-  if (o.batch_size < 1)
-    table.fail("batch_size", fmt::format("expected an integer >= 1, got {}", o.batch_size));
   if (o.max_windows < 0) {
     table.fail("max_windows", fmt::format("expected 0 (all) or more, got {}", o.max_windows));
   }

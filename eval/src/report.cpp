@@ -76,6 +76,14 @@ std::string table_header(const std::vector<RunMetrics>& runs) {
   return head + "\n" + rule + "\n";
 }
 
+// "share_L" from {"share", "L"}.
+std::string join_key(const std::vector<std::string>& path) {
+  std::string out;
+  for (const std::string& p : path)
+    out += (out.empty() ? "" : "_") + p;
+  return out;
+}
+
 struct Section {
   std::string title, group, protocol;  // group "" = the point protocol at the top level
 };
@@ -85,6 +93,37 @@ const std::vector<Section> kSections = {
     {"RMSE (m), best of K samples or modes", "best_of_k", "best-of-K"},
     {"RMSE (m), mean of K samples or modes", "mean_of_k", "mean-of-K"},
 };
+
+// The L/K/R accuracy of the models that predict modes, beside each class's
+// share (always answering K scores the share of K).
+void write_intention(const std::vector<RunMetrics>& runs, std::ostream& md, std::ostream& csv) {
+  if (std::none_of(runs.begin(), runs.end(),
+                   [](const RunMetrics& r) { return r.json.has("intention"); }))
+    return;
+  std::vector<std::pair<std::string, std::vector<std::string>>> rows = {{"accuracy", {"accuracy"}}};
+  for (const char* m : {"L", "K", "R"})
+    rows.push_back({fmt::format("share of {}", m), {"share", m}});
+  for (const char* m : {"L", "K", "R"})
+    rows.push_back({fmt::format("recall of {}", m), {"recall", m}});
+  md << "\n\n## Intention: the target's most probable lateral mode (L/K/R) against its "
+        "label\n\nAlways answering K would score the share of K.\n\n";
+  std::string head = "| |", rule = "|---|";
+  for (const RunMetrics& r : runs)
+    head += " " + r.name + " |", rule += "---|";
+  md << head << "\n" << rule << "\n";
+  for (const auto& [label, path] : rows) {
+    std::vector<std::string> key = path;
+    key.insert(key.begin(), "intention");
+    md << "| " << label << " |";
+    csv << "intention_" << join_key(path) << ",,";
+    for (const RunMetrics& r : runs) {
+      md << " " << cell(lookup(r, key)) << " |";
+      csv << "," << cell(lookup(r, key), "{:.6g}");
+    }
+    md << "\n";
+    csv << "\n";
+  }
+}
 
 }  // namespace
 
@@ -184,6 +223,7 @@ std::string write_report(const fs::path& dir) {
     }
     md << "\n";
   }
+  write_intention(runs, md, csv);
   write_file_atomic(dir / "results.csv", csv.str());
   write_file_atomic(dir / "report.md", md.str());
   return md.str();

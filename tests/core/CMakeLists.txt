@@ -22,6 +22,7 @@ set(ZOO_IN_TREE ${ZOO_IN_TREE_SAVED})
 add_executable(zoo_core_tests
   batch_test.cpp
   config_test.cpp
+  gru_test.cpp
   loader_test.cpp
   registry_test.cpp
   text_test.cpp

@@ -88,6 +88,12 @@ TEST(Prediction, ChecksEachFieldAgainstTheBatch) {
             "prediction.samples: expected shape [B=2, N=9, K, F=50, 2], got [2, 9, 20, 49, 2]");
   p.samples = at::Tensor();
 
+  p.extras["embeddings"] = torch::zeros({2, 8, 16});
+  EXPECT_EQ(error_of([&] { p.validate(b); }),
+            "prediction.extras.embeddings: expected leading shape [B=2, N=9, ...], got [2, 8, 16]");
+  p.extras["embeddings"] = torch::zeros({2, 9, 16});
+  EXPECT_NO_THROW(p.validate(b));
+
   p.point[0][0][0][0] = std::numeric_limits<float>::infinity();
   EXPECT_EQ(error_of([&] { p.validate(b); }), "prediction.point: contains NaN or inf");
 }

@@ -60,6 +60,30 @@ TEST(Config, WrongTypesNameTheFileTheDottedKeyAndWhatWasExpected) {
             "configs/models/x.toml: model.encoder.dim: expected a positive integer, got -1");
 }
 
+TEST(Config, CheckedGettersFailWithTheRangeExpected) {
+  Config c = Config::parse("[m]\nn = 0\nk = 3\nx = -0.5\ny = 2\nw = -1.0\nb = 'cheb'\n",
+                           "x.toml");
+  Config m = c.table("m");
+  EXPECT_EQ(m.get_int_at_least("k", 1), 3);
+  EXPECT_EQ(m.get_int_at_least("absent", 1, 7), 7);
+  EXPECT_EQ(error_of([&] { m.get_int_at_least("n", 1); }),
+            "x.toml: m.n: expected an integer >= 1, got 0");
+  EXPECT_EQ(error_of([&] { m.get_int_at_least("k", 4, 9); }),
+            "x.toml: m.k: expected an integer >= 4, got 3");
+  EXPECT_DOUBLE_EQ(m.get_positive("y"), 2.0);  // an integer reads as a number
+  EXPECT_EQ(error_of([&] { m.get_positive("x"); }), "x.toml: m.x: expected a number > 0, got -0.5");
+  EXPECT_EQ(error_of([&] { m.get_positive("n", 1.0); }),
+            "x.toml: m.n: expected a number > 0, got 0");
+  EXPECT_DOUBLE_EQ(m.get_non_negative("absent_w", 0.0), 0.0);
+  EXPECT_EQ(error_of([&] { m.get_non_negative("w", 1.0); }),
+            "x.toml: m.w: expected a number >= 0, got -1");
+  EXPECT_EQ(m.get_choice("absent_b", {"diffusion", "chebyshev"}), "diffusion");
+  EXPECT_EQ(error_of([&] { m.get_choice("b", {"diffusion", "chebyshev"}); }),
+            "x.toml: m.b: expected 'diffusion' or 'chebyshev', got 'cheb'");
+  EXPECT_EQ(error_of([&] { m.get_choice("b", {"a", "b", "c"}); }),
+            "x.toml: m.b: expected one of 'a', 'b', 'c', got 'cheb'");
+}
+
 TEST(Config, UnknownKeysAreErrorsWithTheClosestKnownKey) {
   Config c = Config::parse("[model]\nname = 'cv'\nframse = 3\n", "cv.toml");
   Config m = c.table("model");

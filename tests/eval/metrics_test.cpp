@@ -341,10 +341,54 @@ TEST(Metrics, EvaluationJsonHasTheDesignFields) {
   EXPECT_EQ(j.back(), '}');
 }
 
+// Six windows: labels L, K, K, K, R, R; guesses L, K, K, L, K, R; a seventh
+// window without an observed future is not scored.
+TEST(Metrics, IntentionAccuracyWithClassSharesAndRecall) {
+  zoo::Batch batch = make_batch(7);
+  batch.future_mask[6].fill_(false);
+  const std::vector<int64_t> label = {0, 1, 1, 1, 2, 2, 0}, guess = {0, 1, 1, 0, 1, 2, 0};
+  zoo::Prediction p = point_prediction(batch, {});
+  p.modes = at::zeros({7, 9, 3, kF, 2});
+  p.mode_prob = at::full({7, 9, 3}, 0.1);
+  for (int64_t b = 0; b < 7; ++b) {
+    batch.maneuver[b][0] = label[b];
+    p.mode_prob[b][0][guess[b]] = 0.8;
+  }
+  zoo::Registries registries;
+  zoo::eval::register_builtin_metrics(registries);
+  auto metric =
+      registries.metrics.create("intention", zoo::Config::parse("", "i.toml"), registries);
+  metric->add(p, batch);
+  zoo::MetricResult r = metric->result();
+  EXPECT_DOUBLE_EQ(r.scalars.at("windows"), 6);
+  EXPECT_DOUBLE_EQ(r.scalars.at("intention_accuracy"), 4.0 / 6.0);
+  EXPECT_DOUBLE_EQ(r.scalars.at("share_L"), 1.0 / 6.0);
+  EXPECT_DOUBLE_EQ(r.scalars.at("share_K"), 3.0 / 6.0);  // always-K would score 0.5
+  EXPECT_DOUBLE_EQ(r.scalars.at("share_R"), 2.0 / 6.0);
+  EXPECT_DOUBLE_EQ(r.scalars.at("recall_L"), 1.0);
+  EXPECT_DOUBLE_EQ(r.scalars.at("recall_K"), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(r.scalars.at("recall_R"), 0.5);
+
+  zoo::eval::Evaluation e(kHorizons);
+  e.add(p, batch);
+  std::string j = e.to_json({"giraffe", "ngsim", "test"});
+  EXPECT_NE(j.find("\"intention\":{\"windows\":6,\"accuracy\":0.666666"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"share\":{\"L\":0.166666"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"recall\":{\"L\":1,\"K\":0.666666"), std::string::npos) << j;
+
+  zoo::Prediction no_modes = point_prediction(batch, {});
+  EXPECT_EQ(error_of([&] { metric->add(no_modes, batch); }),
+            "intention accuracy: needs prediction.mode_prob [B, N, 3] (L, K, R)");
+  zoo::eval::Evaluation point_only(kHorizons);
+  point_only.add(no_modes, batch);
+  EXPECT_EQ(point_only.to_json({"cv", "ngsim", "test"}).find("intention"), std::string::npos);
+}
+
 TEST(Metrics, RegisteredMetricsReadTheirConfig) {
   zoo::Registries registries;
   zoo::eval::register_builtin_metrics(registries);
-  EXPECT_EQ(registries.metrics.names(), (std::vector<std::string>{"displacement", "nll", "rmse"}));
+  EXPECT_EQ(registries.metrics.names(),
+            (std::vector<std::string>{"displacement", "intention", "nll", "rmse"}));
   zoo::Config c = zoo::Config::parse("protocol = \"best-of-K\"\nhorizons = [2, 4]\n", "m.toml");
   auto rmse = registries.metrics.create("rmse", c, registries);
   EXPECT_TRUE(c.unused_keys().empty());

@@ -105,6 +105,34 @@ TEST(Pipeline, RunTrainsEvaluatesReportsAndIsRepeatable) {
   EXPECT_TRUE(fs::exists(out / "results.csv"));
 }
 
+// zoo report on hand-written run folders: the intention table appears when
+// a run has it, with the numbers of its metrics.json.
+TEST(Pipeline, ReportShowsIntentionAccuracyBesideTheClassShares) {
+  zoo::test::TempDir dir;
+  dir.write("manifest.json",
+            R"({"experiment":"x","profile":"quick","seed":0,"dataset":"d","frame_rate":10,)"
+            R"("runs":["cv","giraffe"]})");
+  const std::string errors =
+      R"("windows":6,"protocol":"point","miss_threshold":2,"rmse":{"50":7.5},)"
+      R"("rmse_lat":{"50":1},"rmse_lon":{"50":7},"ade":2,"fde":7.5,"miss_rate":0.5)";
+  fs::create_directories(dir.path / "cv");
+  fs::create_directories(dir.path / "giraffe");
+  dir.write("cv/metrics.json", R"({"model":"cv","dataset":"d","split":"test",)" + errors + "}");
+  dir.write("giraffe/metrics.json", R"({"model":"giraffe","dataset":"d","split":"test",)" + errors +
+                                        R"(,"intention":{"windows":6,"accuracy":0.6666666,)"
+                                        R"("share":{"L":0.1666666,"K":0.5,"R":0.3333333},)"
+                                        R"("recall":{"L":1,"K":0.6666666,"R":0.5}}})");
+  Result r = run_zoo("report " + dir.path.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string md = slurp(dir.path / "report.md");
+  EXPECT_NE(md.find("| accuracy |  | 0.667 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| share of K |  | 0.500 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| recall of R |  | 0.500 |"), std::string::npos) << md;
+  const std::string csv = slurp(dir.path / "results.csv");
+  EXPECT_NE(csv.find("intention_accuracy,,,,0.666667"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("intention_share_L,,,,0.166667"), std::string::npos) << csv;
+}
+
 TEST(Pipeline, TrainThenEvalJson) {
   Tiny t;
   const fs::path out = t.dir.path / "train";

@@ -200,6 +200,49 @@ TEST(Giraffe, BehaviorGraphIsTheKroneckerExpansionWithInfeasibleNodesIsolated) {
             std::string::npos);
 }
 
+// What a later stage (RHINO) gets through the SDK alone: H~ and v_{i,m} in
+// Prediction::extras, the Agent-Behavior graph from the registry, and
+// gradients through predict when it asks for them.
+TEST(Giraffe, ExposesEmbeddingsAndTheAgentBehaviorGraphToALaterStage) {
+  Giraffe g;
+  auto model = g.model();
+  zoo::Batch batch = small_batch(2, 5, 7);
+  batch.lane_feasible[0][0][2] = false;  // the target of window 0 cannot move right
+  zoo::Prediction out = model->predict(batch, {});
+  out.validate(batch);
+  const auto& h = out.extras.at("embeddings");
+  const auto& v = out.extras.at("behavior_features");
+  EXPECT_EQ(h.sizes(), (std::vector<int64_t>{2, 9, 32}));              // 2 * hidden
+  EXPECT_EQ(v.sizes(), (std::vector<int64_t>{2, 9, 3, 32 + 1 + 14}));  // [H~; m^; x^ (F = 7)]
+  EXPECT_TRUE(torch::equal(v[1][4][2].slice(0, 0, 32), h[1][4]));
+  EXPECT_EQ(v[1][4][2][32].item<float>(), out.mode_prob[1][4][2].item<float>());
+  // x^ is the candidate relative to the last observed position, / position_scale.
+  auto last = batch.history[1][4][-1].slice(0, 0, 2);
+  EXPECT_TRUE(torch::allclose(v[1][4][2].slice(0, 33).view({7, 2}),
+                              (out.modes[1][4][2] - last) / 10.0, 1e-5, 1e-5));
+  EXPECT_EQ(v.select(1, 2).abs().sum().item<float>(), 0.0f);  // absent slot
+
+  zoo::Config c = zoo::Config::parse("", "b.toml");
+  auto builder = g.registries.graph_builders.create("giraffe_behavior_graph", c, g.registries);
+  zoo::Graph graph = builder->build(batch, v);
+  EXPECT_EQ(graph.extras.at("features").sizes(), (std::vector<int64_t>{2, 27, 47}));
+  EXPECT_FALSE(graph.node_mask[0][2].item<bool>());  // infeasible R of the target: isolated
+  EXPECT_EQ(graph.adjacency[0][2].abs().sum().item<float>(), 0.0f);
+  EXPECT_TRUE(graph.node_mask[0][1].item<bool>());
+  EXPECT_GT(graph.adjacency[0][1].sum().item<float>(), 0.0f);
+
+  EXPECT_FALSE(v.requires_grad());
+  zoo::PredictOptions keep;
+  keep.keep_grad = true;
+  zoo::Prediction with_grad = model->predict(batch, keep);
+  ASSERT_TRUE(with_grad.extras.at("behavior_features").requires_grad());
+  with_grad.extras.at("behavior_features").sum().backward();
+  double total = 0;
+  for (const auto& p : model->module()->parameters())
+    if (p.grad().defined()) total += p.grad().abs().sum().item<double>();
+  EXPECT_GT(total, 0.0);
+}
+
 // One DGCN layer on a 3-node directed graph with known weights, against the
 // diffusion worked out by hand (README.md, "DGCN").
 TEST(Giraffe, DiffusionConvMatchesHandComputation) {

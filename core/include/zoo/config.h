@@ -66,6 +66,17 @@ class Config {
   // A string or an array of strings, each resolved like get_path.
   std::vector<std::filesystem::path> get_path_list(const std::string& key) const;
 
+  // Checked getters (config_checked.cpp): as above, and fail() with one line
+  // ("expected an integer >= 1, got 0") when the value is out of range.
+  int64_t get_int_at_least(const std::string& key, int64_t min) const;
+  int64_t get_int_at_least(const std::string& key, int64_t min, int64_t fallback) const;
+  // A finite number > 0, or >= 0.
+  double get_positive(const std::string& key) const;
+  double get_positive(const std::string& key, double fallback) const;
+  double get_non_negative(const std::string& key, double fallback) const;
+  // One of `choices`; the fallback is choices.front().
+  std::string get_choice(const std::string& key, const std::vector<std::string>& choices) const;
+
   // Marks `key` (a value or a whole table) as read without reading it.
   void mark_used(const std::string& key) const;
   // Throws "FILE: dotted.key: MESSAGE" for a value that has the right type

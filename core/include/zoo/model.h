@@ -10,6 +10,9 @@ namespace zoo {
 
 struct PredictOptions {
   int64_t samples = 0;  // K for generators; 0 = the model's configured default
+  // Keep autograd through predict (a stage being fine-tuned by the model
+  // that holds it); off, predict runs under no_grad in eval mode.
+  bool keep_grad = false;
 };
 
 // A predictor: wires its builders, encoders and generators from its config

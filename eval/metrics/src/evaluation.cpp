@@ -1,6 +1,7 @@
 #include "zoo/eval/evaluation.h"
 
 #include "zoo/json.h"
+#include "zoo/slots.h"
 
 namespace zoo::eval {
 
@@ -29,7 +30,7 @@ Evaluation::Evaluation(Horizons horizons, double miss_threshold)
 }
 
 void Evaluation::reset() {
-  point_.reset(), best_.reset(), mean_.reset(), nll_.reset();
+  point_.reset(), best_.reset(), mean_.reset(), nll_.reset(), intention_.reset();
 }
 
 void Evaluation::add(const Prediction& prediction, const Batch& batch) {
@@ -40,6 +41,8 @@ void Evaluation::add(const Prediction& prediction, const Batch& batch) {
     mean_.add(prediction, batch);
   }
   if (prediction.gaussian.defined()) nll_.add(prediction, batch);
+  if (prediction.mode_prob.defined() && prediction.mode_prob.size(2) == kNumManeuvers)
+    intention_.add(prediction, batch);
 }
 
 EvaluationScores Evaluation::scores() const {
@@ -58,6 +61,7 @@ EvaluationScores Evaluation::scores() const {
     n.mean = nll_.mean();
     s.nll = n;
   }
+  if (intention_.windows() > 0) s.intention = intention_.scores();
   return s;
 }
 
@@ -108,6 +112,19 @@ std::string Evaluation::to_json(const EvaluationInfo& info) const {
     for (const auto& [h, v] : s.nll->per_horizon)
       w.key(std::to_string(h)).value(v);
     w.key("mean").value(s.nll->mean);
+    w.end_object();
+  }
+  if (s.intention) {
+    auto per_class = [&](const char* key, const std::array<double, 3>& v) {
+      w.key(key).begin_object();
+      for (std::size_t m = 0; m < v.size(); ++m)
+        w.key(std::string(kManeuverNames[m])).value(v[m]);
+      w.end_object();
+    };
+    w.key("intention").begin_object();
+    w.key("windows").value(s.intention->windows).key("accuracy").value(s.intention->accuracy);
+    per_class("share", s.intention->share);
+    per_class("recall", s.intention->recall);
     w.end_object();
   }
   w.end_object();

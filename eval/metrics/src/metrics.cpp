@@ -4,6 +4,7 @@
 
 #include "zoo/config.h"
 #include "zoo/registry.h"
+#include "zoo/slots.h"
 
 namespace zoo::eval {
 
@@ -75,6 +76,26 @@ MetricResult NllMetric::result() const {
   return r;
 }
 
+void IntentionMetric::reset() {
+  sums_.reset();
+}
+
+void IntentionMetric::add(const Prediction& prediction, const Batch& batch) {
+  sums_.add(prediction, batch);
+}
+
+MetricResult IntentionMetric::result() const {
+  const IntentionScores s = sums_.scores();
+  MetricResult r;
+  r.scalars["intention_accuracy"] = s.accuracy;
+  r.scalars["windows"] = static_cast<double>(s.windows);
+  for (std::size_t m = 0; m < s.share.size(); ++m) {
+    r.scalars["share_" + std::string(kManeuverNames[m])] = s.share[m];
+    r.scalars["recall_" + std::string(kManeuverNames[m])] = s.recall[m];
+  }
+  return r;
+}
+
 namespace {
 
 Protocol protocol_from_config(const Config& config) {
@@ -111,6 +132,12 @@ void register_builtin_metrics(Registries& registries) {
         return std::make_unique<NllMetric>(horizons_from_config(c));
       },
       "NLL of the target under the Gaussian mixture per horizon, nats");
+  registries.metrics.add(
+      "intention",
+      [](const Config&, Registries&) -> std::unique_ptr<Metric> {
+        return std::make_unique<IntentionMetric>();
+      },
+      "L/K/R accuracy of the target's most probable mode, with each class's share and recall");
 }
 
 }  // namespace zoo::eval

@@ -7,10 +7,7 @@
 namespace zoo::baselines {
 
 ConstantVelocityModel::ConstantVelocityModel(const Config& config)
-    : frames_(config.get_int("frames", 1)) {
-  if (frames_ < 1)
-    config.fail("frames", "expected an integer >= 1, got " + std::to_string(frames_));
-}
+    : frames_(config.get_int_at_least("frames", 1, 1)) {}
 
 ConstantVelocityModel::~ConstantVelocityModel() = default;
 

@@ -90,34 +90,17 @@ TORCH_MODULE(VanillaLstm);
 
 VanillaLstmModel::VanillaLstmModel(const Config& config) {
   VanillaLstmOptions o;
-  auto positive_int = [&](const char* key, int64_t fallback) {
-    const int64_t v = config.get_int(key, fallback);
-    if (v < 1) config.fail(key, fmt::format("expected an integer >= 1, got {}", v));
-    return v;
-  };
-  auto positive_number = [&](const char* key, double fallback) {
-    const double v = config.get_double(key, fallback);
-    if (!(v > 0.0) || !std::isfinite(v))
-      config.fail(key, fmt::format("expected a number > 0, got {}", v));
-    return v;
-  };
-  auto choice = [&](const char* key, const char* first, const char* second) {
-    const std::string v = config.get_string(key, first);
-    if (v != first && v != second)
-      config.fail(key, fmt::format("expected '{}' or '{}', got '{}'", first, second, v));
-    return v == second;
-  };
-  o.embedding = positive_int("embedding", o.embedding);
-  o.encoder_hidden = positive_int("encoder_hidden", o.encoder_hidden);
-  o.decoder_hidden = positive_int("decoder_hidden", o.decoder_hidden);
-  o.layers = positive_int("layers", o.layers);
+  o.embedding = config.get_int_at_least("embedding", 1, o.embedding);
+  o.encoder_hidden = config.get_int_at_least("encoder_hidden", 1, o.encoder_hidden);
+  o.decoder_hidden = config.get_int_at_least("decoder_hidden", 1, o.decoder_hidden);
+  o.layers = config.get_int_at_least("layers", 1, o.layers);
   o.dropout = config.get_double("dropout", o.dropout);
   if (!(o.dropout >= 0.0 && o.dropout < 1.0))
     config.fail("dropout", fmt::format("expected a number in [0, 1), got {}", o.dropout));
-  gaussian_ = choice("output", "mse", "gaussian");
-  all_agents_ = choice("loss_agents", "target", "all");
-  position_scale_ = positive_number("position_scale", 10.0);
-  velocity_scale_ = positive_number("velocity_scale", 10.0);
+  gaussian_ = config.get_choice("output", {"mse", "gaussian"}) == "gaussian";
+  all_agents_ = config.get_choice("loss_agents", {"target", "all"}) == "all";
+  position_scale_ = config.get_positive("position_scale", 10.0);
+  velocity_scale_ = config.get_positive("velocity_scale", 10.0);
   o.outputs = gaussian_ ? 5 : 2;
   net_ = VanillaLstm(o).ptr();
 }

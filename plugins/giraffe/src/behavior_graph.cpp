@@ -15,18 +15,9 @@ namespace zoo::giraffe {
 // Lambda [3, 3]: "full" relates every behaviour of agent i to every
 // behaviour of agent j; "same" only L-L, K-K and R-R.
 BehaviorGraphBuilder::BehaviorGraphBuilder(const Config& config)
-    : radius_(config.get_double("graph_radius", 60.0)),
-      scale_(config.get_double("graph_scale", 20.0)) {
-  if (!(radius_ > 0))
-    config.fail("graph_radius", fmt::format("expected a number > 0, got {}", radius_));
-  if (!(scale_ > 0))
-    config.fail("graph_scale", fmt::format("expected a number > 0, got {}", scale_));
-  const std::string relation = config.get_string("behavior_relation", "full");
-  if (relation != "full" && relation != "same") {
-    config.fail("behavior_relation", "expected 'full' or 'same', got '" + relation + "'");
-  }
-  full_ = relation == "full";
-}
+    : radius_(config.get_positive("graph_radius", 60.0)),
+      scale_(config.get_positive("graph_scale", 20.0)),
+      full_(config.get_choice("behavior_relation", {"full", "same"}) == "full") {}
 BehaviorGraphBuilder::~BehaviorGraphBuilder() = default;
 
 Graph BehaviorGraphBuilder::build(const Batch& batch, const at::Tensor& node_features) {
@@ -52,6 +43,18 @@ Graph BehaviorGraphBuilder::build(const Batch& batch, const at::Tensor& node_fea
   g.extras["features"] = node_features.reshape({B, N * M, node_features.size(3)});  // [B, 3N, D]
   g.extras["agent_adjacency"] = a;
   return g;
+}
+
+torch::Tensor behavior_features(const torch::Tensor& h, const torch::Tensor& mode_prob,
+                                const torch::Tensor& modes, const Batch& batch,
+                                const GiraffeOptions& o) {
+  const int64_t B = h.size(0), N = h.size(1), M = modes.size(2), F = modes.size(3);
+  auto [last, seen] = last_positions(batch);
+  auto keep = (batch.agent_mask & seen).to(h.scalar_type()).view({B, N, 1, 1, 1});
+  auto x = (modes - last.view({B, N, 1, 1, 2})) * keep / o.position_scale;  // [B, N, 3, F, 2]
+  return torch::cat({h.unsqueeze(2).expand({B, N, M, h.size(2)}), mode_prob.unsqueeze(-1),
+                     x.reshape({B, N, M, 2 * F})},
+                    -1);  // [B, N, 3, D + 1 + 2F]
 }
 
 }  // namespace zoo::giraffe

@@ -18,38 +18,49 @@ MultiModalDecoderImpl::MultiModalDecoderImpl(int64_t in, const GiraffeOptions& o
   int2 = register_module("int2", torch::nn::Linear(o.latent, o.latent));
   lateral = register_module("lateral", torch::nn::Linear(o.latent, kModes));
   w_map = register_parameter("w_map", torch::randn({kModes, in}) * 0.1);
-  gru = register_module(
-      "gru",
-      torch::nn::GRU(torch::nn::GRUOptions(in + kModes, o.decoder_hidden).batch_first(true)));
+  gru = register_module("gru", zoo::nn::ProjectedGru(in + kModes, o.decoder_hidden));
   out1 = register_module("out1", torch::nn::Linear(o.decoder_hidden, o.decoder_hidden));
   out2 = register_module("out2", torch::nn::Linear(o.decoder_hidden, kOutputs));
+}
+
+torch::Tensor MultiModalDecoderImpl::intention(const torch::Tensor& h, const Batch& batch) {
+  // Two MLP layers to the latent, the lateral head, the feasibility mask as
+  // -inf logits, the softmax (eq. M^).
+  auto z = torch::relu(int2(torch::relu(int1(h))));                       // [B, N, latent]
+  auto logits = lateral(z).masked_fill(~batch.lane_feasible, -INFINITY);  // [B, N, 3]
+  return torch::softmax(logits, -1);                                      // [B, N, 3]
+}
+
+torch::Tensor MultiModalDecoderImpl::decode(const torch::Tensor& h, const torch::Tensor& p,
+                                            const torch::Tensor& mode, const torch::Tensor& last,
+                                            int64_t F) {
+  const int64_t R = h.size(0), D = h.size(1);
+  // eq. W_hid = softmax(W_map (x) M^): for the row's mode m, a softmax over
+  // the D channels of M^_m W_map[m], rescaled so that a uniform gate is 1.
+  auto w_hid = torch::softmax(p.unsqueeze(-1) * w_map.index_select(0, mode), -1) *
+               static_cast<double>(D);  // [R, D]
+  // eq. H_dec = W_hid . H~ (channel-wise), with the mode's one-hot appended;
+  // the same input at every step, so the GRU projects it once.
+  auto one_hot = torch::one_hot(mode, kModes).to(h.scalar_type());              // [R, 3]
+  auto decoded = gru->unroll(torch::cat({w_hid * h, one_hot}, -1), F).outputs;  // [R, F, Hd]
+  auto raw = out2(torch::relu(out1(decoded)));                                  // [R, F, 5]
+  auto mean = last.view({R, 1, 2}) + (raw.slice(-1, 0, 2) * o.position_scale).cumsum(1);
+  auto sigma = raw.slice(-1, 2, 4).clamp(-8.0, 8.0).exp() * o.position_scale;
+  auto rho = 0.999 * torch::tanh(raw.slice(-1, 4, 5));
+  return torch::cat({mean, sigma, rho}, -1);  // [R, F, 5]
 }
 
 MultiModalDecoderImpl::Output MultiModalDecoderImpl::forward(const torch::Tensor& h,
                                                              const Batch& batch) {
   const int64_t B = h.size(0), N = h.size(1), D = h.size(2), F = batch.future_frames();
-  // Intention predictor: two MLP layers to the latent, the lateral head, the
-  // feasibility mask as -inf logits, the softmax (eq. M^).
-  auto z = torch::relu(int2(torch::relu(int1(h))));                       // [B, N, latent]
-  auto logits = lateral(z).masked_fill(~batch.lane_feasible, -INFINITY);  // [B, N, 3]
-  auto mode_prob = torch::softmax(logits, -1);                            // [B, N, 3]
-
-  // eq. W_hid = softmax(W_map (x) M^): per agent and mode, a softmax over the
-  // D channels of M^_m W_map[m], rescaled so that a uniform gate is 1.
-  auto w_hid = torch::softmax(mode_prob.unsqueeze(-1) * w_map, -1) * static_cast<double>(D);
-  // eq. H_dec = W_hid . H~ (channel-wise), with the mode's one-hot appended.
-  auto h_dec = w_hid * h.unsqueeze(2);  // [B, N, 3, D]
-  auto one_hot = torch::eye(kModes, h.options()).expand({B, N, kModes, kModes});
-  auto input = torch::cat({h_dec, one_hot}, -1).view({B * N * kModes, 1, D + kModes});
-  auto decoded = std::get<0>(gru(input.expand({B * N * kModes, F, D + kModes}).contiguous()));
-  auto raw = out2(torch::relu(out1(decoded))).view({B, N, kModes, F, kOutputs});
-
-  auto [last, seen] = last_positions(batch);  // [B, N, 2]
-  auto mean = last.view({B, N, 1, 1, 2}) +
-              (raw.slice(-1, 0, 2) * o.position_scale).cumsum(3);  // [B, N, 3, F, 2]
-  auto sigma = raw.slice(-1, 2, 4).clamp(-8.0, 8.0).exp() * o.position_scale;
-  auto rho = 0.999 * torch::tanh(raw.slice(-1, 4, 5));
-  return {mode_prob, torch::cat({mean, sigma, rho}, -1)};  // [B, N, 3], [B, N, 3, F, 5]
+  auto mode_prob = intention(h, batch);                     // [B, N, 3]
+  auto [last, seen] = last_positions(batch);                // [B, N, 2]
+  auto rows = [&](const torch::Tensor& t, int64_t width) {  // [B, N, ...] -> [B N 3, width]
+    return t.unsqueeze(2).expand({B, N, kModes, width}).reshape({B * N * kModes, width});
+  };
+  auto mode = torch::arange(kModes, h.options().dtype(torch::kLong)).repeat({B * N});
+  auto g = decode(rows(h, D), mode_prob.reshape({B * N * kModes}), mode, rows(last, 2), F);
+  return {mode_prob, g.view({B, N, kModes, F, kOutputs})};  // [B, N, 3], [B, N, 3, F, 5]
 }
 
 PredictionTensors to_prediction(const MultiModalDecoderImpl::Output& out, const Batch& batch) {
@@ -65,50 +76,58 @@ PredictionTensors to_prediction(const MultiModalDecoderImpl::Output& out, const 
   return p;
 }
 
-torch::Tensor loss_agents(const Batch& batch, const GiraffeOptions& o) {
+LossRows loss_rows(const Batch& batch, const GiraffeOptions& o) {
   auto rows = batch.agent_mask & batch.history_mask.any(-1) & batch.future_mask.any(-1);  // [B, N]
   if (!o.all_agents)
     rows = rows & (torch::arange(rows.size(1), rows.options().dtype(torch::kLong)) == 0);
-  return rows;
+  LossRows r;
+  r.index = rows.reshape({-1}).nonzero().squeeze(-1);                           // [R]
+  r.label = batch.maneuver.clamp(0, 2).reshape({-1}).index_select(0, r.index);  // [R]
+  return r;
+}
+
+torch::Tensor label_gaussians(const torch::Tensor& gaussian, const LossRows& rows) {
+  const int64_t F = gaussian.size(3);
+  auto flat = gaussian.reshape({-1, kModes, F, kOutputs}).index_select(0, rows.index);
+  auto index = rows.label.view({-1, 1, 1, 1}).expand({flat.size(0), 1, F, kOutputs});
+  return flat.gather(1, index).squeeze(1);  // [R, F, 5]
 }
 
 std::pair<torch::Tensor, torch::Tensor> prediction_losses(const torch::Tensor& mode_prob,
-                                                          const torch::Tensor& gaussian,
-                                                          const Batch& batch,
+                                                          const torch::Tensor& g,
+                                                          const LossRows& rows, const Batch& batch,
                                                           const GiraffeOptions& o) {
-  const int64_t B = gaussian.size(0), N = gaussian.size(1), F = gaussian.size(3);
-  auto rows = loss_agents(batch, o);        // [B, N]
-  auto label = batch.maneuver.clamp(0, 2);  // [B, N]
-  auto zeros = torch::zeros({}, gaussian.options());
+  auto zeros = torch::zeros({}, g.options());
+  auto pick = [&](const torch::Tensor& t) {  // [B, N, ...] -> [R, ...]
+    return t.flatten(0, 1).index_select(0, rows.index);
+  };
 
   // L_pred: the ground-truth mode's Gaussian against the observed future.
-  auto index = label.view({B, N, 1, 1, 1}).expand({B, N, 1, F, 5});
-  auto g = gaussian.gather(2, index).squeeze(2);       // [B, N, F, 5]
-  auto mask = batch.future_mask & rows.unsqueeze(-1);  // [B, N, F]
-  auto count = mask.sum().clamp_min(1).to(gaussian.scalar_type());
-  auto error = batch.future - g.slice(-1, 0, 2);  // [B, N, F, 2]
+  auto mask = pick(batch.future_mask);  // [R, F]
+  auto count = mask.sum().clamp_min(1).to(g.scalar_type());
+  auto error = pick(batch.future) - g.slice(-1, 0, 2);  // [R, F, 2]
   torch::Tensor l_pred;
   if (!o.nll) {
     l_pred = torch::where(mask, error.pow(2).sum(-1), zeros).sum() / count;  // m^2
   } else {  // bivariate Gaussian NLL in position_scale units
     auto d = error / o.position_scale;
-    auto s = (g.slice(-1, 2, 4) / o.position_scale).clamp_min(1e-6);  // [B, N, F, 2]
-    auto rho = g.select(-1, 4);                                       // [B, N, F]
+    auto s = (g.slice(-1, 2, 4) / o.position_scale).clamp_min(1e-6);  // [R, F, 2]
+    auto rho = g.select(-1, 4);                                       // [R, F]
     auto one_minus_rho2 = 1.0 - rho.pow(2);
     auto zx = d.select(-1, 0) / s.select(-1, 0), zy = d.select(-1, 1) / s.select(-1, 1);
     auto q = zx.pow(2) + zy.pow(2) - 2.0 * rho * zx * zy;
     auto nll = std::log(2.0 * M_PI) + s.log().sum(-1) + 0.5 * one_minus_rho2.log() +
-               q / (2.0 * one_minus_rho2);  // [B, N, F]
+               q / (2.0 * one_minus_rho2);  // [R, F]
     l_pred = torch::where(mask, nll, zeros).sum() / count;
   }
 
   // L_int: cross entropy of the maneuver over the feasible modes.
-  auto feasible = batch.lane_feasible.gather(2, label.unsqueeze(-1)).squeeze(-1);  // [B, N]
-  auto int_rows = rows & feasible;
-  auto p = mode_prob.gather(2, label.unsqueeze(-1)).squeeze(-1);  // [B, N]
+  auto label = rows.label.unsqueeze(-1);                                   // [R, 1]
+  auto feasible = pick(batch.lane_feasible).gather(1, label).squeeze(-1);  // [R]
+  auto p = pick(mode_prob).gather(1, label).squeeze(-1);                   // [R]
   auto ce = -p.clamp_min(1e-12).log();
-  auto l_int = torch::where(int_rows, ce, zeros).sum() /
-               int_rows.sum().clamp_min(1).to(gaussian.scalar_type());
+  auto l_int =
+      torch::where(feasible, ce, zeros).sum() / feasible.sum().clamp_min(1).to(g.scalar_type());
   return {l_pred, l_int};
 }
 
@@ -116,8 +135,7 @@ std::pair<torch::Tensor, torch::Tensor> prediction_losses(const torch::Tensor& m
 
 GiraffeGenerator::GiraffeGenerator(const Config& config)
     : options_(std::make_unique<GiraffeOptions>(parse_options(config))) {
-  const int64_t in = config.get_int("in_features", 2 * options_->hidden);
-  if (in < 1) config.fail("in_features", "expected an integer >= 1, got " + std::to_string(in));
+  const int64_t in = config.get_int_at_least("in_features", 1, 2 * options_->hidden);
   net_ = MultiModalDecoder(in, *options_).ptr();
 }
 GiraffeGenerator::~GiraffeGenerator() = default;
@@ -133,8 +151,9 @@ Prediction GiraffeGenerator::generate(const at::Tensor& embeddings, const Batch&
 }
 
 LossTerms GiraffeGenerator::loss(const Prediction& prediction, const Batch& batch) {
-  auto [l_pred, l_int] =
-      prediction_losses(prediction.mode_prob, prediction.gaussian, batch, *options_);
+  LossRows rows = loss_rows(batch, *options_);
+  auto [l_pred, l_int] = prediction_losses(
+      prediction.mode_prob, label_gaussians(prediction.gaussian, rows), rows, batch, *options_);
   return {{"total", options_->w_pred * l_pred + options_->w_int * l_int},
           {"pred", l_pred},
           {"int", l_int}};

@@ -92,9 +92,8 @@ Encoding DgcnEncoderNetImpl::forward(const Batch& batch, const torch::Tensor& ad
 
 DiffusionConvEncoder::DiffusionConvEncoder(const Config& config) {
   const GiraffeOptions o = parse_options(config);
-  const int64_t in = config.get_int("in_features"), out = config.get_int("out_features");
-  if (in < 1) config.fail("in_features", fmt::format("expected an integer >= 1, got {}", in));
-  if (out < 1) config.fail("out_features", fmt::format("expected an integer >= 1, got {}", out));
+  const int64_t in = config.get_int_at_least("in_features", 1);
+  const int64_t out = config.get_int_at_least("out_features", 1);
   net_ = DiffusionConv(in, out, o.order, o.chebyshev).ptr();
 }
 DiffusionConvEncoder::~DiffusionConvEncoder() = default;
@@ -121,10 +120,7 @@ std::shared_ptr<torch::nn::Module> DgcnEncoder::module() {
 at::Tensor DgcnEncoder::encode(const Batch& batch, const Graph* graph) {
   if (graph != nullptr && graph->adjacency.defined())
     return net_->forward(batch, graph->adjacency).h;
-  auto [positions, seen] = last_positions(batch);
-  auto adjacency = distance_adjacency(positions, batch.agent_mask & seen, options_->graph_radius,
-                                      options_->graph_scale);
-  return net_->forward(batch, adjacency).h;  // [B, N, 2H]
+  return net_->forward(batch, agent_adjacency(batch, *options_)).h;  // [B, N, 2H]
 }
 
 }  // namespace zoo::giraffe

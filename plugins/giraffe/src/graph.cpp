@@ -10,45 +10,28 @@ namespace zoo::giraffe {
 
 GiraffeOptions parse_options(const Config& config) {
   GiraffeOptions o;
-  auto positive_int = [&](const char* key, int64_t fallback) {
-    const int64_t v = config.get_int(key, fallback);
-    if (v < 1) config.fail(key, fmt::format("expected an integer >= 1, got {}", v));
-    return v;
-  };
-  auto positive_number = [&](const char* key, double fallback) {
-    const double v = config.get_double(key, fallback);
-    if (!(v > 0.0) || !std::isfinite(v))
-      config.fail(key, fmt::format("expected a number > 0, got {}", v));
-    return v;
-  };
-  auto weight = [&](const char* key) {
-    const double v = config.get_double(key, 1.0);
-    if (!(v >= 0.0) || !std::isfinite(v))
-      config.fail(key, fmt::format("expected a number >= 0, got {}", v));
-    return v;
-  };
-  auto choice = [&](const char* key, const char* first, const char* second) {
-    const std::string v = config.get_string(key, first);
-    if (v != first && v != second)
-      config.fail(key, fmt::format("expected '{}' or '{}', got '{}'", first, second, v));
-    return v == first;
-  };
-  o.graph_radius = positive_number("graph_radius", o.graph_radius);
-  o.graph_scale = positive_number("graph_scale", o.graph_scale);
-  o.embedding = positive_int("embedding", o.embedding);
-  o.hidden = positive_int("hidden", o.hidden);
-  o.order = positive_int("order", o.order);
-  o.chebyshev = !choice("basis", "diffusion", "chebyshev");
-  o.latent = positive_int("latent", o.latent);
-  o.decoder_hidden = positive_int("decoder_hidden", o.decoder_hidden);
-  o.position_scale = positive_number("position_scale", o.position_scale);
-  o.velocity_scale = positive_number("velocity_scale", o.velocity_scale);
-  o.nll = choice("pred_loss", "nll", "mse");
-  o.all_agents = choice("loss_agents", "all", "target");
-  o.w_pred = weight("loss_pred_weight");
-  o.w_int = weight("loss_int_weight");
-  o.w_fut = weight("loss_fut_weight");
+  const Config& c = config;
+  o.graph_radius = c.get_positive("graph_radius", o.graph_radius);
+  o.graph_scale = c.get_positive("graph_scale", o.graph_scale);
+  o.embedding = c.get_int_at_least("embedding", 1, o.embedding);
+  o.hidden = c.get_int_at_least("hidden", 1, o.hidden);
+  o.order = c.get_int_at_least("order", 1, o.order);
+  o.chebyshev = c.get_choice("basis", {"diffusion", "chebyshev"}) == "chebyshev";
+  o.latent = c.get_int_at_least("latent", 1, o.latent);
+  o.decoder_hidden = c.get_int_at_least("decoder_hidden", 1, o.decoder_hidden);
+  o.position_scale = c.get_positive("position_scale", o.position_scale);
+  o.velocity_scale = c.get_positive("velocity_scale", o.velocity_scale);
+  o.nll = c.get_choice("pred_loss", {"nll", "mse"}) == "nll";
+  o.all_agents = c.get_choice("loss_agents", {"all", "target"}) == "all";
+  o.w_pred = c.get_non_negative("loss_pred_weight", 1.0);
+  o.w_int = c.get_non_negative("loss_int_weight", 1.0);
+  o.w_fut = c.get_non_negative("loss_fut_weight", 1.0);
   return o;
+}
+
+torch::Tensor agent_adjacency(const Batch& batch, const GiraffeOptions& o) {
+  auto [positions, seen] = last_positions(batch);
+  return distance_adjacency(positions, batch.agent_mask & seen, o.graph_radius, o.graph_scale);
 }
 
 std::pair<torch::Tensor, torch::Tensor> last_positions(const Batch& batch) {

@@ -10,6 +10,7 @@
 
 #include <zoo/batch.h>
 #include <zoo/config.h>
+#include <zoo/nn/gru.h>
 
 namespace zoo::giraffe {
 
@@ -45,6 +46,9 @@ std::pair<torch::Tensor, torch::Tensor> last_positions(const Batch& batch);
 // present [B, N] bool -> [B, N, N].
 torch::Tensor distance_adjacency(const torch::Tensor& positions, const torch::Tensor& present,
                                  double radius, double scale);
+// The agent graph of a window: distance_adjacency over the agents present
+// at their last observed frame [B, N, N].
+torch::Tensor agent_adjacency(const Batch& batch, const GiraffeOptions& o);
 // The future interaction graph used as H_F's ground truth: the mean over
 // future frames of distance_adjacency, where both agents are observed.
 // Returns the weights [B, N, N] and the pairs that have a value [B, N, N].
@@ -95,19 +99,27 @@ struct DgcnEncoderNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(DgcnEncoderNet);
 
-// Intention predictor and multi-modal decoder: H~ [B, N, D] -> logits and
-// per-mode bivariate Gaussians.
+// Intention predictor and multi-modal decoder: H~ [B, N, D] -> M^ and
+// per-mode bivariate Gaussians. decode() runs any set of (agent, mode) rows,
+// so the loss decodes only the rows it scores.
 struct MultiModalDecoderImpl : torch::nn::Module {
   MultiModalDecoderImpl(int64_t in, const GiraffeOptions& o);
   struct Output {
     torch::Tensor mode_prob;  // [B, N, 3]    M^ (exactly 0 for infeasible modes)
     torch::Tensor gaussian;   // [B, N, 3, F, 5] mu_x, mu_y, sigma_x, sigma_y, rho (metres)
   };
+  // Every agent and mode.
   Output forward(const torch::Tensor& h, const Batch& batch);
+  // The intention predictor alone: h [B, N, D] -> M^ [B, N, 3].
+  torch::Tensor intention(const torch::Tensor& h, const Batch& batch);
+  // R rows: h [R, D], the mode's probability p [R], mode [R] (long), the
+  // agent's last position [R, 2] -> Gaussians [R, F, 5].
+  torch::Tensor decode(const torch::Tensor& h, const torch::Tensor& p, const torch::Tensor& mode,
+                       const torch::Tensor& last, int64_t future_frames);
   GiraffeOptions o;
   torch::nn::Linear int1{nullptr}, int2{nullptr}, lateral{nullptr};
   torch::Tensor w_map;  // [3, D]
-  torch::nn::GRU gru{nullptr};
+  zoo::nn::ProjectedGru gru{nullptr};
   torch::nn::Linear out1{nullptr}, out2{nullptr};
 };
 TORCH_MODULE(MultiModalDecoder);
@@ -117,14 +129,30 @@ struct PredictionTensors {
   torch::Tensor modes, mode_prob, point, gaussian;
 };
 PredictionTensors to_prediction(const MultiModalDecoderImpl::Output& out, const Batch& batch);
-// L_pred (NLL or MSE of the ground-truth mode's Gaussian) and L_int (cross
-// entropy of the maneuver over the feasible modes), over the loss agents.
+
+// The (agent, mode) rows a loss scores: the loss agents with their
+// ground-truth lateral mode.
+struct LossRows {
+  torch::Tensor index;  // [R] long, b * N + i
+  torch::Tensor label;  // [R] long, the maneuver (0 L, 1 K, 2 R)
+};
+LossRows loss_rows(const Batch& batch, const GiraffeOptions& o);
+// The ground-truth mode's Gaussians of the rows: gaussian [B, N, 3, F, 5] -> [R, F, 5].
+torch::Tensor label_gaussians(const torch::Tensor& gaussian, const LossRows& rows);
+// L_pred (NLL or MSE of the ground-truth mode's Gaussian, g [R, F, 5]) and
+// L_int (cross entropy of the maneuver over the feasible modes).
 std::pair<torch::Tensor, torch::Tensor> prediction_losses(const torch::Tensor& mode_prob,
-                                                          const torch::Tensor& gaussian,
-                                                          const Batch& batch,
+                                                          const torch::Tensor& g,
+                                                          const LossRows& rows, const Batch& batch,
                                                           const GiraffeOptions& o);
-// The agents a loss covers [B, N] bool.
-torch::Tensor loss_agents(const Batch& batch, const GiraffeOptions& o);
+
+// The Agent-Behavior graph's node features (behavior_graph.cpp):
+// v_{i,m} = [H~_i; m^_{i,m}; x^{m,i}] with the candidate x^{m,i} relative to
+// the agent's last observed position, in position_scale units, flattened.
+// h [B, N, D], mode_prob [B, N, 3], modes [B, N, 3, F, 2] -> [B, N, 3, D + 1 + 2F]
+torch::Tensor behavior_features(const torch::Tensor& h, const torch::Tensor& mode_prob,
+                                const torch::Tensor& modes, const Batch& batch,
+                                const GiraffeOptions& o);
 
 // Sets a module to eval mode for a scope and restores its mode after.
 class EvalScope {

@@ -9,6 +9,7 @@
 
 #include "zoo/eval/displacement.h"
 #include "zoo/eval/horizons.h"
+#include "zoo/eval/intention.h"
 #include "zoo/eval/nll.h"
 
 namespace zoo::eval {
@@ -40,6 +41,7 @@ struct EvaluationScores {
   std::optional<ProtocolScores> best_of_k;  // when samples or modes were given
   std::optional<ProtocolScores> mean_of_k;  // same
   std::optional<NllScores> nll;             // when gaussian was given
+  std::optional<IntentionScores> intention; // when mode_prob has M = 3 (L, K, R)
 };
 
 class Evaluation {
@@ -56,13 +58,15 @@ class Evaluation {
   // One JSON object: model, dataset, split, windows, protocol ("point"),
   // miss_threshold, rmse/rmse_lat/rmse_lon {"h": m}, ade, fde, miss_rate,
   // best_of_k / mean_of_k {k, rmse, rmse_lat, rmse_lon, ade, fde, miss_rate}
-  // when present, nll {"h": nats, "mean": nats} when present.
+  // when present, nll {"h": nats, "mean": nats} when present, intention
+  // {windows, accuracy, share {L, K, R}, recall {L, K, R}} when present.
   std::string to_json(const EvaluationInfo& info) const;
 
  private:
   Horizons horizons_;
   DisplacementSums point_, best_, mean_;
   NllSums nll_;
+  IntentionSums intention_;
 };
 
 // The scores of one protocol at `horizons`.

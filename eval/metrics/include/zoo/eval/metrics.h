@@ -9,8 +9,11 @@
 //                   keys: protocol, miss_threshold = 2.0 (metres, > 0)
 //   "nll"           per_horizon nll; scalars nll_mean (nats)
 //                   keys: horizons
+//   "intention"     scalars intention_accuracy, windows, share_L/K/R, recall_L/K/R
+//                   (argmax of mode_prob against the maneuver label); no keys
 #include "zoo/eval/displacement.h"
 #include "zoo/eval/horizons.h"
+#include "zoo/eval/intention.h"
 #include "zoo/eval/nll.h"
 #include "zoo/metric.h"
 
@@ -55,7 +58,17 @@ class NllMetric : public Metric {
   NllSums sums_;
 };
 
-// Adds "rmse", "displacement" and "nll" to registries.metrics.
+class IntentionMetric : public Metric {
+ public:
+  void reset() override;
+  void add(const Prediction& prediction, const Batch& batch) override;
+  MetricResult result() const override;
+
+ private:
+  IntentionSums sums_;
+};
+
+// Adds "rmse", "displacement", "nll" and "intention" to registries.metrics.
 void register_builtin_metrics(Registries& registries);
 
 }  // namespace zoo::eval
