@@ -2,3 +2,4 @@
 # zoo_add_plugin(), its README and its default configs.
 add_subdirectory(baselines)
 add_subdirectory(giraffe)
+add_subdirectory(rhino)

@@ -112,13 +112,30 @@ struct Config::State {
     }
   }
 
-  // Deep-merges `src` into `dst`: tables merge, everything else replaces.
+  // Deep-merges `src` into `dst`: tables merge, everything else replaces; a
+  // table holding `_replace = true` replaces the table it lands on whole
+  // (the marker itself is dropped), so an extending file can swap a
+  // component together with all of its keys.
   void overlay(toml::table& dst, const toml::table& src, const std::string& prefix,
                const Origin& o) {
     for (auto&& [k, v] : src) {
       std::string key = child_key(prefix, k.str());
       toml::table* existing = dst.get_as<toml::table>(k);
-      if (existing && v.is_table()) {
+      const toml::table* incoming = v.as_table();
+      if (incoming && incoming->get("_replace")) {
+        const toml::node* marker = incoming->get("_replace");
+        if (!marker->is_boolean())
+          throw Error(fmt::format("{}: {}._replace: expected a boolean, got {}", o.source, key,
+                                  type_name(*marker)));
+        toml::table copy = *incoming;
+        copy.erase("_replace");
+        if (marker->value<bool>().value_or(false) || !existing) {
+          dst.insert_or_assign(k, copy);
+          record(key, copy, o);
+        } else {
+          overlay(*existing, copy, key, o);
+        }
+      } else if (existing && v.is_table()) {
         overlay(*existing, *v.as_table(), key, o);
       } else {
         dst.insert_or_assign(k, v);

@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include <zoo/runtime.h>
 #include <zoo/error.h>
 #include <zoo/text.h>
 #include <zoo/version.h>
@@ -34,6 +35,7 @@ void print_usage(std::ostream& out, const std::vector<Command>& commands) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  zoo::keep_freed_memory();  // before anything allocates (runtime.h says why)
   std::vector<std::string> args(argv + 1, argv + argc);
   const std::vector<Command> commands = all_commands();
   if (args.empty()) {

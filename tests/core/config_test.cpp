@@ -61,8 +61,7 @@ TEST(Config, WrongTypesNameTheFileTheDottedKeyAndWhatWasExpected) {
 }
 
 TEST(Config, CheckedGettersFailWithTheRangeExpected) {
-  Config c = Config::parse("[m]\nn = 0\nk = 3\nx = -0.5\ny = 2\nw = -1.0\nb = 'cheb'\n",
-                           "x.toml");
+  Config c = Config::parse("[m]\nn = 0\nk = 3\nx = -0.5\ny = 2\nw = -1.0\nb = 'cheb'\n", "x.toml");
   Config m = c.table("m");
   EXPECT_EQ(m.get_int_at_least("k", 1), 3);
   EXPECT_EQ(m.get_int_at_least("absent", 1, 7), 7);
@@ -78,9 +77,13 @@ TEST(Config, CheckedGettersFailWithTheRangeExpected) {
   EXPECT_EQ(error_of([&] { m.get_non_negative("w", 1.0); }),
             "x.toml: m.w: expected a number >= 0, got -1");
   EXPECT_EQ(m.get_choice("absent_b", {"diffusion", "chebyshev"}), "diffusion");
-  EXPECT_EQ(error_of([&] { m.get_choice("b", {"diffusion", "chebyshev"}); }),
+  EXPECT_EQ(error_of([&] {
+              m.get_choice("b", {"diffusion", "chebyshev"});
+            }),
             "x.toml: m.b: expected 'diffusion' or 'chebyshev', got 'cheb'");
-  EXPECT_EQ(error_of([&] { m.get_choice("b", {"a", "b", "c"}); }),
+  EXPECT_EQ(error_of([&] {
+              m.get_choice("b", {"a", "b", "c"});
+            }),
             "x.toml: m.b: expected one of 'a', 'b', 'c', got 'cheb'");
 }
 
@@ -129,6 +132,33 @@ TEST(Config, ExtendsMergesTheBaseAndResolvesPathsAgainstTheirFile) {
   EXPECT_EQ(m.source_of("encoder.scales"), (dir.path / "base/base.toml").string());
   EXPECT_EQ(m.source_of("encoder.heads"), child.string());
   EXPECT_FALSE(c.has("extends"));
+}
+
+TEST(Config, ReplaceMarkerSwapsAWholeTableFromTheBase) {
+  TempDir dir;
+  dir.write("base.toml",
+            "[model.encoder]\nname = 'hypergraph'\nscales = [2, 3]\n"
+            "[profile.quick.model.encoder]\nscales = [2]\n");
+  auto child = dir.write("child.toml",
+                         "extends = 'base.toml'\n[model.encoder]\n_replace = true\n"
+                         "name = 'graph'\norder = 2\n"
+                         "[profile.quick.model.encoder]\n_replace = true\norder = 1\n");
+  Config c = Config::load(child);
+  Config e = c.table("model.encoder");
+  EXPECT_EQ(e.get_string("name"), "graph");
+  EXPECT_FALSE(e.has("scales"));  // the base's keys are gone
+  EXPECT_FALSE(e.has("_replace"));
+  c.apply_profile("quick");
+  EXPECT_EQ(c.table("model.encoder").get_int("order"), 1);
+  EXPECT_FALSE(c.table("model.encoder").has("scales"));
+  // _replace = false merges as usual.
+  auto merged = dir.write("merged.toml",
+                          "extends = 'base.toml'\n[model.encoder]\n_replace = false\norder = 2\n");
+  EXPECT_EQ(Config::load(merged).table("model.encoder").get_int_list("scales"),
+            (std::vector<int64_t>{2, 3}));
+  auto bad = dir.write("bad.toml", "extends = 'base.toml'\n[model.encoder]\n_replace = 1\n");
+  EXPECT_EQ(error_of([&] { Config::load(bad); }),
+            bad.string() + ": model.encoder._replace: expected a boolean, got an integer");
 }
 
 TEST(Config, ExtendsErrors) {
@@ -217,8 +247,8 @@ TEST(Config, ResolvedConfigRoundTripsToTheSameValues) {
 }
 
 TEST(Config, MergeOverlaysAnotherConfigsTableKeepingItsOrigin) {
-  Config base = Config::parse("[dataset]\nname = 'sim'\n[dataset.simulation]\nminutes = 10\nlanes = 3\n",
-                              "d.toml");
+  Config base = Config::parse(
+      "[dataset]\nname = 'sim'\n[dataset.simulation]\nminutes = 10\nlanes = 3\n", "d.toml");
   Config exp = Config::parse("[experiment.dataset_overrides.simulation]\nminutes = 2\n", "e.toml");
   base.merge("dataset", exp.table("experiment.dataset_overrides"));
   Config d = base.table("dataset");
@@ -241,7 +271,8 @@ TEST(Config, AnEmptyTableIsKnownWhenOpenedAndUnknownOtherwise) {
 
 TEST(Config, PathListsResolveAgainstTheirFileAndRoundTripAbsolute) {
   TempDir dir;
-  auto file = dir.write("sub/d.toml", "[dataset]\nfiles = ['a.csv', '/abs/b.csv']\none = 'c.csv'\n");
+  auto file =
+      dir.write("sub/d.toml", "[dataset]\nfiles = ['a.csv', '/abs/b.csv']\none = 'c.csv'\n");
   Config c = Config::load(file);
   Config d = c.table("dataset");
   EXPECT_EQ(d.get_path_list("files"),

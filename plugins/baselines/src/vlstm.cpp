@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 
+#include <zoo/nn/eval_scope.h>
+
 #include "last_observed.h"
 
 namespace zoo::baselines {
@@ -30,21 +32,6 @@ torch::nn::LSTMOptions lstm_options(int64_t in, int64_t hidden, const VanillaLst
       .batch_first(true)
       .dropout(o.layers > 1 ? o.dropout : 0.0);
 }
-
-// Sets a module to eval mode for a scope and restores its mode after.
-class EvalScope {
- public:
-  explicit EvalScope(torch::nn::Module& m) : module_(m), was_training_(m.is_training()) {
-    module_.eval();
-  }
-  ~EvalScope() { module_.train(was_training_); }
-  EvalScope(const EvalScope&) = delete;
-  EvalScope& operator=(const EvalScope&) = delete;
-
- private:
-  torch::nn::Module& module_;
-  bool was_training_;
-};
 
 // Rows `index` of `selected` ([S, ...]) put back into zeros of [B, N, ...].
 at::Tensor scatter_rows(const at::Tensor& selected, const at::Tensor& index, int64_t B, int64_t N) {
@@ -144,7 +131,7 @@ VanillaLstmModel::Rollout VanillaLstmModel::forward(const Batch& batch, const at
 
 Prediction VanillaLstmModel::predict(const Batch& batch, const PredictOptions&) {
   torch::NoGradGuard no_grad;
-  EvalScope eval(*net_);
+  zoo::nn::EvalScope eval(*net_);
   const int64_t B = batch.batch_size(), N = batch.history.size(1);
   // Every slot runs, so that the rows (and the floating-point results of
   // each) do not depend on which other slots hold agents; the slots without

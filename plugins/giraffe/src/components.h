@@ -54,9 +54,11 @@ class DiffusionConvEncoder : public Encoder {
   explicit DiffusionConvEncoder(const Config& config);
   ~DiffusionConvEncoder() override;
   at::Tensor encode(const Batch& batch, const Graph* graph) override;
+  int64_t out_features() const override { return out_; }
   std::shared_ptr<torch::nn::Module> module() override;
 
  private:
+  int64_t out_ = 0;
   std::shared_ptr<DiffusionConvImpl> net_;
 };
 
@@ -67,6 +69,7 @@ class DgcnEncoder : public Encoder {
   explicit DgcnEncoder(const Config& config);
   ~DgcnEncoder() override;
   at::Tensor encode(const Batch& batch, const Graph* graph) override;
+  int64_t out_features() const override;
   std::shared_ptr<torch::nn::Module> module() override;
 
  private:

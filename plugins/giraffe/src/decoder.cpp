@@ -43,7 +43,7 @@ torch::Tensor MultiModalDecoderImpl::decode(const torch::Tensor& h, const torch:
   // the same input at every step, so the GRU projects it once.
   auto one_hot = torch::one_hot(mode, kModes).to(h.scalar_type());              // [R, 3]
   auto decoded = gru->unroll(torch::cat({w_hid * h, one_hot}, -1), F).outputs;  // [R, F, Hd]
-  auto raw = out2(torch::relu(out1(decoded)));                                  // [R, F, 5]
+  auto raw = out2(out1(decoded).relu_());                                       // [R, F, 5]
   auto mean = last.view({R, 1, 2}) + (raw.slice(-1, 0, 2) * o.position_scale).cumsum(1);
   auto sigma = raw.slice(-1, 2, 4).clamp(-8.0, 8.0).exp() * o.position_scale;
   auto rho = 0.999 * torch::tanh(raw.slice(-1, 4, 5));
@@ -53,14 +53,24 @@ torch::Tensor MultiModalDecoderImpl::decode(const torch::Tensor& h, const torch:
 MultiModalDecoderImpl::Output MultiModalDecoderImpl::forward(const torch::Tensor& h,
                                                              const Batch& batch) {
   const int64_t B = h.size(0), N = h.size(1), D = h.size(2), F = batch.future_frames();
-  auto mode_prob = intention(h, batch);                     // [B, N, 3]
-  auto [last, seen] = last_positions(batch);                // [B, N, 2]
-  auto rows = [&](const torch::Tensor& t, int64_t width) {  // [B, N, ...] -> [B N 3, width]
-    return t.unsqueeze(2).expand({B, N, kModes, width}).reshape({B * N * kModes, width});
+  auto mode_prob = intention(h, batch);       // [B, N, 3]
+  auto [last, seen] = last_positions(batch);  // [B, N, 2]
+  // Decode the three modes of the present agents only; absent slots stay 0.
+  auto agents = (batch.agent_mask & seen).reshape({B * N}).nonzero().squeeze(-1);  // [A]
+  const int64_t A = agents.size(0);
+  auto rows = [&](const torch::Tensor& t, int64_t width) {  // [B, N, width] -> [A 3, width]
+    return t.reshape({B * N, width})
+        .index_select(0, agents)
+        .unsqueeze(1)
+        .expand({A, kModes, width})
+        .reshape({A * kModes, width});
   };
-  auto mode = torch::arange(kModes, h.options().dtype(torch::kLong)).repeat({B * N});
-  auto g = decode(rows(h, D), mode_prob.reshape({B * N * kModes}), mode, rows(last, 2), F);
-  return {mode_prob, g.view({B, N, kModes, F, kOutputs})};  // [B, N, 3], [B, N, 3, F, 5]
+  auto mode = torch::arange(kModes, h.options().dtype(torch::kLong)).repeat({A});  // [A 3]
+  auto p = mode_prob.reshape({B * N, kModes}).index_select(0, agents).reshape({A * kModes});
+  auto g = decode(rows(h, D), p, mode, rows(last, 2), F);  // [A 3, F, 5]
+  auto gaussian = torch::zeros({B * N, kModes, F, kOutputs}, g.options())
+                      .index_copy(0, agents, g.view({A, kModes, F, kOutputs}));
+  return {mode_prob, gaussian.view({B, N, kModes, F, kOutputs})};  // [B, N, 3], [B, N, 3, F, 5]
 }
 
 PredictionTensors to_prediction(const MultiModalDecoderImpl::Output& out, const Batch& batch) {

@@ -94,6 +94,7 @@ DiffusionConvEncoder::DiffusionConvEncoder(const Config& config) {
   const GiraffeOptions o = parse_options(config);
   const int64_t in = config.get_int_at_least("in_features", 1);
   const int64_t out = config.get_int_at_least("out_features", 1);
+  out_ = out;
   net_ = DiffusionConv(in, out, o.order, o.chebyshev).ptr();
 }
 DiffusionConvEncoder::~DiffusionConvEncoder() = default;
@@ -113,6 +114,9 @@ DgcnEncoder::DgcnEncoder(const Config& config)
   net_ = DgcnEncoderNet(*options_).ptr();
 }
 DgcnEncoder::~DgcnEncoder() = default;
+int64_t DgcnEncoder::out_features() const {
+  return 2 * options_->hidden;
+}
 std::shared_ptr<torch::nn::Module> DgcnEncoder::module() {
   return net_;
 }

@@ -10,6 +10,7 @@
 
 #include <zoo/batch.h>
 #include <zoo/config.h>
+#include <zoo/nn/eval_scope.h>
 #include <zoo/nn/gru.h>
 
 namespace zoo::giraffe {
@@ -154,17 +155,6 @@ torch::Tensor behavior_features(const torch::Tensor& h, const torch::Tensor& mod
                                 const torch::Tensor& modes, const Batch& batch,
                                 const GiraffeOptions& o);
 
-// Sets a module to eval mode for a scope and restores its mode after.
-class EvalScope {
- public:
-  explicit EvalScope(torch::nn::Module& m) : m_(m), was_(m.is_training()) { m_.eval(); }
-  ~EvalScope() { m_.train(was_); }
-  EvalScope(const EvalScope&) = delete;
-  EvalScope& operator=(const EvalScope&) = delete;
-
- private:
-  torch::nn::Module& m_;
-  bool was_;
-};
+using zoo::nn::EvalScope;
 
 }  // namespace zoo::giraffe

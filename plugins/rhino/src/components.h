@@ -1,0 +1,76 @@
+#pragma once
+// RHINO's registered components (torch-free header; the modules live in
+// nets.h). README.md lists every key.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <zoo/config.h>
+#include <zoo/encoder.h>
+#include <zoo/graph_builder.h>
+#include <zoo/model.h>
+#include <zoo/registry.h>
+
+namespace zoo::rhino {
+
+struct HypergraphEncoderNetImpl;
+struct RhinoNetImpl;
+struct RhinoOptions;
+
+// `scales` of a table (default [2, 3, 5]) with the pairwise scale 0 (J = 2)
+// in front; fails on an empty list or a size < 2.
+std::vector<int64_t> group_sizes_from(const Config& config);
+
+// "rhino_hypergraph_topology": node embeddings [B, V, D] -> incidence
+// [B, V, S1 * V] (scale s, hyperedge owned by node l at column s * V + l),
+// edge_mask [B, S1 * V], node_mask [B, V], extras "affinity" [B, V, V] and
+// "group_sizes" [S1]. Keys: scales, duplicates.
+class HypergraphTopologyBuilder : public GraphBuilder {
+ public:
+  explicit HypergraphTopologyBuilder(const Config& config);
+  ~HypergraphTopologyBuilder() override;
+  Graph build(const Batch& batch, const at::Tensor& node_embeddings) override;
+
+ private:
+  std::vector<int64_t> group_sizes_;
+  bool remove_duplicates_;
+};
+
+// "rhino_hypergraph_encoder": the hypergraph relational encoder over
+// graph->extras["features"] [B, V, in_features] and graph->node_mask ->
+// [B, V, dim * S1].
+class HypergraphEncoder : public Encoder {
+ public:
+  explicit HypergraphEncoder(const Config& config);
+  ~HypergraphEncoder() override;
+  at::Tensor encode(const Batch& batch, const Graph* graph) override;
+  int64_t out_features() const override { return out_; }
+  std::shared_ptr<torch::nn::Module> module() override;
+
+ private:
+  int64_t out_ = 0;
+  std::shared_ptr<HypergraphEncoderNetImpl> net_;
+};
+
+// "rhino": a GIRAFFE stage proposes L/K/R candidates; the historical and the
+// future relational encoders, the posterior distribution learner and the
+// residual motion generator draw K futures per agent.
+class RhinoModel : public Model {
+ public:
+  RhinoModel(const Config& config, Registries& registries);
+  ~RhinoModel() override;
+  std::string name() const override { return "rhino"; }
+  Prediction predict(const Batch& batch, const PredictOptions& options) override;
+  LossTerms loss(const Batch& batch) override;
+  bool trainable() const override { return true; }
+  std::shared_ptr<torch::nn::Module> module() override;
+
+  struct Parts;  // the stage, graph builders and encoders (rhino.cpp)
+
+ private:
+  std::unique_ptr<RhinoOptions> options_;
+  std::unique_ptr<Parts> parts_;
+  std::shared_ptr<RhinoNetImpl> net_;
+};
+
+}  // namespace zoo::rhino

@@ -1,0 +1,96 @@
+// Hypergraph neural message passing (paper §3.3, after GroupNet), batched
+// over windows and scales: node-to-hyperedge with interaction strength and
+// Gumbel-softmax categories, hyperedge-to-node, outputs of all scales
+// concatenated.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include <zoo/error.h>
+
+#include "components.h"
+#include "nets.h"
+
+namespace zoo::rhino {
+
+torch::Tensor gumbel_softmax(const torch::Tensor& logits, double tau, bool noise) {
+  if (!noise) return torch::softmax(logits / tau, -1);
+  auto u = torch::rand_like(logits).clamp(1e-10, 1.0 - 1e-7);
+  auto g = -torch::log(-torch::log(u));  // Gumbel(0, 1)
+  return torch::softmax((logits + g) / tau, -1);
+}
+
+HypergraphEncoderNetImpl::HypergraphEncoderNetImpl(const HypergraphOptions& options) : o(options) {
+  const int64_t d = o.dim;
+  in1 = register_module("in1", torch::nn::Linear(o.in_features, d));
+  in2 = register_module("in2", torch::nn::Linear(d, d));
+  w_node = register_module("w_node", torch::nn::Linear(d, 1));
+  w_edge = register_module("w_edge", torch::nn::Linear(torch::nn::LinearOptions(d, 1).bias(false)));
+  f_r = register_module("f_r", torch::nn::Linear(d, 1));
+  f_c = register_module("f_c", torch::nn::Linear(d, o.categories));
+  f_l = register_module("f_l", torch::nn::Linear(d, o.categories * d));
+  v1 = register_module("v1", torch::nn::Linear(2 * d, d));
+  v2 = register_module("v2", torch::nn::Linear(d, d));
+}
+
+torch::Tensor HypergraphEncoderNetImpl::forward(const torch::Tensor& x, const torch::Tensor& mask,
+                                                Topology* topology) {
+  const int64_t B = x.size(0), V = x.size(1), d = o.dim, L = o.categories;
+  std::vector<int64_t> sizes = o.scales;
+  sizes.insert(sizes.begin(), 2);  // scale 0: pairwise
+  const int64_t S1 = static_cast<int64_t>(sizes.size());
+  auto node = mask.to(x.scalar_type()).unsqueeze(-1);  // [B, V, 1]
+  auto v0 = in2(torch::relu(in1(x))) * node;           // [B, V, d] v = F_in(x) = q
+  Topology t = infer_topology(v0.detach(), mask, sizes, o.remove_duplicates);
+  auto H = t.incidence.view({B, V, S1, V});  // [B, node i, scale s, edge l]
+  auto Hs = H.permute({0, 2, 1, 3});         // [B, s, i, l]
+  auto edge = t.edge_mask.view({B, S1, V, 1}).to(x.scalar_type());
+  const bool noise = is_training() || o.gumbel_at_eval;
+
+  auto v = v0.unsqueeze(1).expand({B, S1, V, d});  // [B, S1, V, d] node states per scale
+  for (int64_t it = 0; it < o.iterations; ++it) {
+    auto e = torch::einsum("bsil,bsid->bsld", {Hs, v});  // sum_{j in l} v_j  [B, S1, V, d]
+    // w_j = F_w(v_j, sum_m v_m): one weight per member of each hyperedge
+    auto w = torch::sigmoid(w_node(v) + w_edge(e).transpose(2, 3)) * Hs;  // [B, S1, i, l]
+    auto z = torch::einsum("bsil,bsid->bsld", {w, v});     // z_l = sum_j w_j v_j  [B, S1, V, d]
+    auto r = torch::sigmoid(f_r(z));                       // r_l = sigma(F_r(z_l))  [B, S1, V, 1]
+    auto c = gumbel_softmax(f_c(z), o.tau, noise);         // c_l  [B, S1, V, L]
+    auto fl = torch::relu(f_l(e)).view({B, S1, V, L, d});  // F_l(sum v_j) per category
+    auto u = r * (c.unsqueeze(-1) * fl).sum(3) * edge;     // u_l  [B, S1, V, d]
+    auto to_node = torch::einsum("bsil,bsld->bsid", {Hs, u});  // sum_{l ∋ i} u_l
+    v = v2(torch::relu(v1(torch::cat({v, to_node}, -1))));     // F_v([v_i, sum u_j])
+  }
+  if (topology) *topology = t;
+  return v.permute({0, 2, 1, 3}).reshape({B, V, S1 * d}) * node;  // [B, V, d * S1]
+}
+
+// ---- component ----
+
+HypergraphEncoder::HypergraphEncoder(const Config& config) {
+  HypergraphOptions o;
+  o.in_features = config.get_int_at_least("in_features", 1);
+  o.dim = config.get_int_at_least("dim", 1, o.dim);
+  std::vector<int64_t> sizes = group_sizes_from(config);
+  o.scales.assign(sizes.begin() + 1, sizes.end());
+  o.categories = config.get_int_at_least("categories", 1, o.categories);
+  o.tau = config.get_positive("tau", o.tau);
+  o.gumbel_at_eval = config.get_bool("gumbel_at_eval", o.gumbel_at_eval);
+  o.iterations = config.get_int_at_least("iterations", 1, o.iterations);
+  o.remove_duplicates = config.get_choice("duplicates", {"keep", "remove"}) == "remove";
+  out_ = o.dim * static_cast<int64_t>(sizes.size());
+  net_ = HypergraphEncoderNet(o).ptr();
+}
+HypergraphEncoder::~HypergraphEncoder() = default;
+std::shared_ptr<torch::nn::Module> HypergraphEncoder::module() {
+  return net_;
+}
+
+at::Tensor HypergraphEncoder::encode(const Batch& batch, const Graph* graph) {
+  if (graph == nullptr || !graph->extras.count("features"))
+    throw Error("rhino_hypergraph_encoder: needs a graph with extras['features'] [B, V, C]");
+  const auto& x = graph->extras.at("features");
+  auto mask = graph->node_mask.defined() ? graph->node_mask : node_mask_for(batch, x.size(1));
+  return net_->forward(x, mask);  // [B, V, dim * S1]
+}
+
+}  // namespace zoo::rhino
