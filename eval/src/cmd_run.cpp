@@ -10,9 +10,14 @@
 //   model = "../models/vlstm.toml"
 //   profile = "quick"                 # the model config's [profile.quick]
 //   [runs.vlstm.overrides.train]      # merged over the model config
+//   [runs.rhino]
+//   model = "../models/rhino.toml"
+//   stage_run = "giraffe"             # an earlier run whose best checkpoint is this
+//                                     # model's stage (model.stage.checkpoint)
 #include <fmt/format.h>
 
 #include <iostream>
+#include <map>
 
 #include <zoo/error.h>
 #include <zoo/runtime.h>
@@ -28,7 +33,17 @@ namespace {
 struct RunSpec {
   std::string name;
   Config model;
+  std::string stage_run;  // an earlier run that trains this model's stage
 };
+
+// Points model.stage at the finished run `stage` (its best checkpoint and the
+// hash it was trained under, so a retrained stage retrains this run too).
+void attach_stage(Config& model, const fs::path& stage_dir, const std::string& stage_hash) {
+  auto quoted = [](const std::string& s) { return "\"" + s + "\""; };
+  model.set("model.stage.checkpoint",
+            quoted(fs::absolute(stage_dir / "checkpoint" / "best.pt").string()));
+  model.set("model.stage.checkpoint_hash", quoted(stage_hash));
+}
 
 int run(const Command& self, const std::vector<std::string>& args) {
   CommonOptions common;
@@ -64,7 +79,16 @@ int run(const Command& self, const std::vector<std::string>& args) {
     if (r.has("overrides")) model.merge("", r.table("overrides"));
     r.mark_used("overrides");
     model.mark_used("dataset");
-    runs.push_back({run_name, model});
+    std::string stage_run = r.get_string("stage_run", "");
+    if (!stage_run.empty()) {
+      bool earlier = false;
+      for (const RunSpec& s : runs)
+        earlier = earlier || s.name == stage_run;
+      if (!earlier)
+        r.fail("stage_run",
+               fmt::format("expected a run listed before '{}', got '{}'", run_name, stage_run));
+    }
+    runs.push_back({run_name, model, stage_run});
   }
   if (runs.empty()) e.fail("runs", "expected at least one run");
   for (const std::string& k : experiment.table("runs").keys()) {
@@ -87,8 +111,16 @@ int run(const Command& self, const std::vector<std::string>& args) {
     plans.push_back(read_plan(r.model, dataset.spec.windows.future, seed));
     r.model.check_unused();
   }
+  std::map<std::string, std::string> hashes;  // run -> training hash
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const RunSpec& r = runs[i];
+    RunSpec& r = runs[i];
+    if (!r.stage_run.empty()) {
+      if (!hashes.count(r.stage_run))
+        throw Error(
+            fmt::format("run {}: stage_run '{}' is not a trained model", r.name, r.stage_run));
+      attach_stage(r.model, dir / r.stage_run, hashes.at(r.stage_run));
+      models[i] = build_model(session, r.model, seed, common.device);
+    }
     Model& model = *models[i];
     const fs::path run_dir = dir / r.name;
     info(common, fmt::format("run {} ({}/{}): model {}", r.name, i + 1, runs.size(), model.name()));
@@ -96,6 +128,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
     write_file_atomic(run_dir / "config.toml", resolved_run_config(configs));
     if (model.trainable()) {
       const std::string hash = training_hash(r.model, dataset, seed);
+      hashes[r.name] = hash;
       TrainOutcome outcome = train_model(model, plans[i], hash, dataset, run_dir, false, common);
       Trainer::load_model(model, outcome.best, hash);
     }

@@ -133,6 +133,76 @@ TEST(Pipeline, ReportShowsIntentionAccuracyBesideTheClassShares) {
   EXPECT_NE(csv.find("intention_share_L,,,,0.166667"), std::string::npos) << csv;
 }
 
+// stage_run: RHINO trains on the GIRAFFE that the same experiment trained
+// first; a stage_run naming a later run is a one-line error.
+TEST(Pipeline, StageRunHandsATrainedStageToTheNextRun) {
+  Tiny t;
+  t.dir.write("tiny-giraffe.toml", "extends = '" + kSource + R"(/configs/models/giraffe.toml'
+[model]
+hidden = 8
+embedding = 8
+latent = 8
+decoder_hidden = 8
+[train]
+epochs = 1
+max_windows = 64
+batch_size = 32
+)");
+  t.dir.write("tiny-rhino.toml", "extends = '" + kSource + R"(/configs/models/rhino.toml'
+[model]
+dim = 8
+samples = 3
+[model.stage]
+config = "tiny-giraffe.toml"
+[model.history_encoder]
+dim = 8
+[model.future_encoder]
+dim = 8
+[model.generator]
+latent_width = 8
+hidden = 8
+[train]
+epochs = 1
+max_windows = 64
+batch_size = 32
+[eval]
+max_windows = 40
+)");
+  auto experiment = [&](const std::string& order) {
+    return t.dir.write("rhino-exp.toml", R"([experiment]
+name = "tiny-rhino"
+dataset = "tiny-data.toml"
+runs = )" + order + R"(
+[runs.giraffe]
+model = "tiny-giraffe.toml"
+[runs.rhino]
+model = "tiny-rhino.toml"
+stage_run = "giraffe"
+)");
+  };
+  const fs::path out = t.dir.path / "runs";
+  Result r =
+      t.zoo("run " + experiment("[\"giraffe\", \"rhino\"]").string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string config = slurp(out / "rhino/config.toml");
+  EXPECT_NE(config.find((out / "giraffe/checkpoint/best.pt").string()), std::string::npos)
+      << config;
+  EXPECT_NE(config.find("checkpoint_hash"), std::string::npos);
+  zoo::JsonValue m = zoo::parse_json(slurp(out / "rhino/metrics.json"), "rhino");
+  EXPECT_EQ(m.at("best_of_k", "rhino").at("k", "rhino").number, 3);
+  EXPECT_TRUE(m.has("intention") == false);
+  EXPECT_NE(r.out.find("| 5.0 s (50) |"), std::string::npos);
+
+  Result wrong = t.zoo("run " + experiment("[\"rhino\", \"giraffe\"]").string() + " --out " +
+                       (t.dir.path / "wrong").string());
+  EXPECT_EQ(wrong.code, 1);
+  EXPECT_EQ(wrong.err_lines(), 1) << wrong.err;
+  EXPECT_NE(wrong.err.find("runs.rhino.stage_run: expected a run listed before 'rhino', got "
+                           "'giraffe'"),
+            std::string::npos)
+      << wrong.err;
+}
+
 TEST(Pipeline, TrainThenEvalJson) {
   Tiny t;
   const fs::path out = t.dir.path / "train";

@@ -18,6 +18,7 @@ namespace zoo::rhino {
 struct RhinoOptions {
   int64_t dim = 128;  // d: history embedding
   int64_t samples = 20;
+  int64_t train_samples = 20;  // K drawn per training step (the variety loss' min over K)
   double position_scale = 10.0, velocity_scale = 10.0;
   double alpha = 1.0, beta = 0.8, recon = 0.5, variety = 1.0;  // loss weights
   double prior_variance = 0.5;                                 // lambda of N(0, lambda I)
@@ -98,6 +99,7 @@ RhinoModel::RhinoModel(const Config& config, Registries& registries)
   const Config& c = config;
   o.dim = c.get_int_at_least("dim", 1, o.dim);
   o.samples = c.get_int_at_least("samples", 1, o.samples);
+  o.train_samples = c.get_int_at_least("train_samples", 1, o.samples);
   o.position_scale = c.get_positive("position_scale", o.position_scale);
   o.velocity_scale = c.get_positive("velocity_scale", o.velocity_scale);
   o.alpha = c.get_non_negative("loss_pred_weight", o.alpha);
@@ -123,7 +125,10 @@ RhinoModel::RhinoModel(const Config& config, Registries& registries)
   Config stage_config = Config::load(s.get_path("config"));
   if (std::string p = s.get_string("profile", ""); !p.empty()) stage_config.apply_profile(p);
   parts_->stage = registries.create_model(stage_config);
-  if (s.has("checkpoint")) Trainer::load_model(*parts_->stage, s.get_path("checkpoint"));
+  // checkpoint_hash (set by zoo run's stage_run): the hash the stage was trained under.
+  if (s.has("checkpoint"))
+    Trainer::load_model(*parts_->stage, s.get_path("checkpoint"),
+                        s.get_string("checkpoint_hash", ""));
   o.finetune = s.get_bool("finetune", o.finetune);
   if (!parts_->stage->module()) s.fail("config", "the stage model has no parameters");
   if (!o.finetune)
@@ -276,7 +281,7 @@ Prediction RhinoModel::predict(const Batch& batch, const PredictOptions& options
 
 LossTerms RhinoModel::loss(const Batch& batch) {
   const RhinoOptions& o = *options_;
-  Forward f = run(*net_, *parts_, o, batch, o.samples, true);
+  Forward f = run(*net_, *parts_, o, batch, o.train_samples, true);
   const int64_t A = f.agents.size(0);
   auto pick = [&](const torch::Tensor& t) { return t.flatten(0, 1).index_select(0, f.agents); };
   auto future_mask = pick(batch.future_mask).to(f.past.scalar_type());  // [A, F]
