@@ -71,8 +71,7 @@ void Registries::merge(Registries&& other) {
 }
 
 std::shared_ptr<Model> Registries::create_model(const Config& root) {
-  Config model = root.table("model");
-  return models.create(model.get_string("name"), model, *this);
+  return models.create_named(root.table("model"), *this);
 }
 
 }  // namespace zoo

@@ -85,7 +85,12 @@ TEST(Cli, ConfigCheckReportsAMisspeltKeyWithTheSuggestion) {
   auto typo = dir.write("typo.toml", "[model]\nname = 'cvv'\n");
   Result t = run_zoo("config check " + typo.string());
   EXPECT_EQ(t.code, 1);
-  EXPECT_EQ(t.err, "unknown model 'cvv' (did you mean 'cv'? known: cv, giraffe, vlstm)\n");
+  EXPECT_EQ(
+      t.err.rfind(
+          typo.string() + ": model.name: unknown model 'cvv' (did you mean 'cv'? known: cv, ", 0),
+      0u)
+      << t.err;
+  EXPECT_EQ(t.err.back(), '\n');
 
   auto no_model = dir.write("empty.toml", "x = 1\n");
   Result e = run_zoo("config check " + no_model.string());

@@ -97,8 +97,10 @@ TEST(ConstantVelocity, BadConfigValuesAreOneLineErrors) {
             "cv.toml: model.frames: expected an integer, got a string");
   EXPECT_EQ(error_of([&] { p.cv("[model]\nname = 'cv'\nframe = 2\n"); }),
             "cv.toml: model.frame: unknown key (did you mean 'model.frames'?)");
-  EXPECT_EQ(error_of([&] { p.cv("[model]\nname = 'vc'\n"); }),
-            "unknown model 'vc' (did you mean 'cv'? known: cv, giraffe, vlstm)");
+  EXPECT_EQ(error_of([&] {
+              p.cv("[model]\nname = 'vc'\n");
+            }).rfind("cv.toml: model.name: unknown model 'vc' (did you mean 'cv'? known: cv, ", 0),
+            0u);
 }
 
 TEST(ConstantVelocity, ShippedConfigBuildsTheModel) {

@@ -81,6 +81,20 @@ class Registry {
     return std::shared_ptr<T>(held, static_cast<T*>(held.get()));
   }
 
+  // The component named by table.name, built from that table; an unknown
+  // name fails at that key ("FILE: model.name: unknown model 'x' ...").
+  std::shared_ptr<T> create_named(const Config& table, Registries& registries) const {
+    const std::string name = table.get_string("name");
+    if (!has(name)) {
+      try {
+        entry(name);
+      } catch (const Error& e) {
+        table.fail("name", e.what());
+      }
+    }
+    return create(name, table, registries);
+  }
+
   std::map<std::string, Entry>& entries() { return entries_; }
   const std::map<std::string, Entry>& entries() const { return entries_; }
 

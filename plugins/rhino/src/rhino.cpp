@@ -76,21 +76,6 @@ Config component_table(const Config& config, const std::string& key, const std::
   return t;
 }
 
-// The component named by table.name, an unknown name reported at that key.
-template <class T>
-std::shared_ptr<T> create(const Registry<T>& registry, const Config& table,
-                          Registries& registries) {
-  const std::string name = table.get_string("name");
-  if (!registry.has(name)) {
-    try {
-      registry.entry(name);
-    } catch (const Error& e) {
-      table.fail("name", e.what());
-    }
-  }
-  return registry.create(name, table, registries);
-}
-
 }  // namespace
 
 RhinoModel::RhinoModel(const Config& config, Registries& registries)
@@ -145,16 +130,16 @@ RhinoModel::RhinoModel(const Config& config, Registries& registries)
   auto make_encoder = [&](const char* key, int64_t in) {
     Config t = component_table(c, key, "rhino_hypergraph_encoder");
     if (!t.has("in_features")) t.set("in_features", std::to_string(in));
-    auto e = create(registries.encoders, t, registries);
+    auto e = registries.encoders.create_named(t, registries);
     if (e->out_features() < 1)
       t.fail("name", "this encoder does not say its output width (Encoder::out_features)");
     return e;
   };
   Config hg = component_table(c, "history_graph", "giraffe_agent_graph");
-  parts_->history_graph = create(registries.graph_builders, hg, registries);
+  parts_->history_graph = registries.graph_builders.create_named(hg, registries);
   Config fg = component_table(c, "future_graph",
                               o.multimodal ? "giraffe_behavior_graph" : "giraffe_agent_graph");
-  parts_->future_graph = create(registries.graph_builders, fg, registries);
+  parts_->future_graph = registries.graph_builders.create_named(fg, registries);
   parts_->history_encoder = make_encoder("history_encoder", o.dim);
   parts_->future_encoder = make_encoder("future_encoder", behaviour_width);
   const int64_t history_width = parts_->history_encoder->out_features();
