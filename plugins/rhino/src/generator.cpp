@@ -43,13 +43,16 @@ PosteriorDistributionLearnerImpl::Gaussian PosteriorDistributionLearnerImpl::pri
   return {prior_mu(h), prior_logvar(h).clamp(-10.0, 10.0)};
 }
 
-ResidualStageImpl::ResidualStageImpl(int64_t code, int64_t past_features,
-                                     const GeneratorOptions& options)
+ResidualStageImpl::ResidualStageImpl(int64_t sample_width, int64_t agent_width,
+                                     int64_t past_features, const GeneratorOptions& options)
     : o(options) {
   const int64_t H = o.hidden;
   gru = register_module("gru",
                         torch::nn::GRU(torch::nn::GRUOptions(past_features, H).batch_first(true)));
-  code_in = register_module("code_in", torch::nn::Linear(code, 2 * H));
+  if (sample_width > 0)
+    sample_in = register_module(
+        "sample_in", torch::nn::Linear(torch::nn::LinearOptions(sample_width, 2 * H).bias(false)));
+  agent_in = register_module("agent_in", torch::nn::Linear(agent_width, 2 * H));
   past_in =
       register_module("past_in", torch::nn::Linear(torch::nn::LinearOptions(H, 2 * H).bias(false)));
   future_out = register_module("future_out", torch::nn::Linear(H, 2 * o.future_frames));
@@ -60,32 +63,40 @@ torch::Tensor ResidualStageImpl::encode(const torch::Tensor& past) {
   return std::get<1>(gru(past))[-1];  // [R, H]
 }
 
-std::pair<torch::Tensor, torch::Tensor> ResidualStageImpl::heads(const torch::Tensor& code,
-                                                                 const torch::Tensor& encoding) {
-  const int64_t A = code.size(0), K = code.size(1), H = o.hidden;
-  auto hidden = torch::relu(code_in(code) + past_in(encoding));  // [A, K, 2H]
-  auto future = future_out(hidden.narrow(-1, 0, H)).view({A, K, o.future_frames, 2});
-  auto past = past_out(hidden.narrow(-1, H, H)).view({A, K, o.history_frames, 2});
-  return {future, past};
+std::pair<torch::Tensor, torch::Tensor> ResidualStageImpl::heads(const Code& code,
+                                                                 const torch::Tensor& encoding,
+                                                                 int64_t K) {
+  const int64_t A = code.agent.size(0), H = o.hidden;
+  auto pre = agent_in(code.agent).unsqueeze(1) + past_in(encoding);  // [A, 1 or K, 2H]
+  if (code.sample.defined()) pre = pre + sample_in(code.sample);     // [A, K, 2H]
+  auto hidden = torch::relu(pre);
+  const int64_t rows = hidden.size(1);  // 1: the same for every sample, computed once
+  auto future = future_out(hidden.narrow(-1, 0, H)).view({A, rows, o.future_frames, 2});
+  auto past = past_out(hidden.narrow(-1, H, H)).view({A, rows, o.history_frames, 2});
+  return {future.expand({A, K, o.future_frames, 2}), past.expand({A, K, o.history_frames, 2})};
 }
 
-MotionGeneratorImpl::MotionGeneratorImpl(int64_t code, const GeneratorOptions& o) {
-  first = register_module("first", ResidualStage(code, 3, o));
-  second = register_module("second", ResidualStage(code, 3, o));
+MotionGeneratorImpl::MotionGeneratorImpl(int64_t sample_width, int64_t agent_width,
+                                         const GeneratorOptions& o) {
+  first = register_module("first", ResidualStage(sample_width, agent_width, 3, o));
+  second = register_module("second", ResidualStage(sample_width, agent_width, 3, o));
 }
 
-MotionGeneratorImpl::Output MotionGeneratorImpl::forward(const torch::Tensor& code,
-                                                         const torch::Tensor& past) {
-  const int64_t A = code.size(0), K = code.size(1), T = past.size(1);
+MotionGeneratorImpl::Output MotionGeneratorImpl::forward(const Code& code,
+                                                         const torch::Tensor& past, int64_t K) {
+  const int64_t A = code.agent.size(0), T = past.size(1);
+  // Without a per-sample code every sample is the same: generate one, expand.
+  const int64_t k = code.sample.defined() ? K : 1;
   // Stage 1 encodes the observed past: the same for every sample, so once per agent.
-  auto [f1, p1] = first->heads(code, first->encode(past).unsqueeze(1));  // [A, K, F|T, 2]
-  // Stage 2 encodes what stage 1 did not reconstruct, per sample.
-  auto observed = past.narrow(-1, 2, 1).unsqueeze(1).expand({A, K, T, 1});  // [A, K, T, 1]
-  auto residual = (past.narrow(-1, 0, 2).unsqueeze(1) - p1) * observed;     // [A, K, T, 2]
+  auto [f1, p1] = first->heads(code, first->encode(past).unsqueeze(1), k);  // [A, k, F|T, 2]
+  // Stage 2 encodes, per sample, what stage 1 did not reconstruct.
+  auto observed = past.narrow(-1, 2, 1).unsqueeze(1).expand({A, k, T, 1});  // [A, k, T, 1]
+  auto residual = (past.narrow(-1, 0, 2).unsqueeze(1) - p1) * observed;     // [A, k, T, 2]
   auto encoding =
-      second->encode(torch::cat({residual, observed}, -1).view({A * K, T, 3})).view({A, K, -1});
-  auto [f2, p2] = second->heads(code, encoding);
-  return {f1 + f2, p1 + p2};  // eq. Y^ = Y^_1 + Y^_2, X^ = X^_1 + X^_2
+      second->encode(torch::cat({residual, observed}, -1).view({A * k, T, 3})).view({A, k, -1});
+  auto [f2, p2] = second->heads(code, encoding, k);
+  // eq. Y^ = Y^_1 + Y^_2, X^ = X^_1 + X^_2
+  return {(f1 + f2).expand({A, K, f1.size(2), 2}), (p1 + p2).expand({A, K, T, 2})};
 }
 
 }  // namespace zoo::rhino

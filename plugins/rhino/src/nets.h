@@ -98,33 +98,41 @@ struct PosteriorDistributionLearnerImpl : torch::nn::Module {
 };
 TORCH_MODULE(PosteriorDistributionLearner);
 
+// The generator's input code V^p = [Z, V_T], kept in its two parts so that
+// what does not depend on Z is computed once per agent, not once per sample.
+struct Code {
+  torch::Tensor sample;  // [A, K, Cz] Z (undefined without the PDL)
+  torch::Tensor agent;   // [A, Cs]    V_T (without the PDL: [V_F, V_T])
+};
+
 // One residual stage: a GRU over a (residual) past and two MLP heads from
 // [code; past encoding] to the future and the reconstructed past.
 struct ResidualStageImpl : torch::nn::Module {
-  ResidualStageImpl(int64_t code, int64_t past_features, const GeneratorOptions& o);
+  ResidualStageImpl(int64_t sample_width, int64_t agent_width, int64_t past_features,
+                    const GeneratorOptions& o);
   // past [R, T, P] -> encoding [R, H]
   torch::Tensor encode(const torch::Tensor& past);
-  // code [A, K, C], encoding [A, 1 or K, H] -> future [A, K, F, 2], past [A, K, T, 2]
-  std::pair<torch::Tensor, torch::Tensor> heads(const torch::Tensor& code,
-                                                const torch::Tensor& encoding);
+  // encoding [A, 1 or K, H] -> future [A, K, F, 2], past [A, K, T, 2]
+  std::pair<torch::Tensor, torch::Tensor> heads(const Code& code, const torch::Tensor& encoding,
+                                                int64_t K);
   GeneratorOptions o;
   torch::nn::GRU gru{nullptr};
-  // First layer of both heads [future | past], split so that the half that
-  // does not depend on the code runs once per encoding, not once per sample.
-  torch::nn::Linear code_in{nullptr}, past_in{nullptr};
+  // First layer of both heads [future | past], one linear map per part of its
+  // input [Z; V_T; past encoding] (their sum is the layer on the concatenation).
+  torch::nn::Linear sample_in{nullptr}, agent_in{nullptr}, past_in{nullptr};
   torch::nn::Linear future_out{nullptr}, past_out{nullptr};
 };
 TORCH_MODULE(ResidualStage);
 
 // The two-stage residual motion generator (outputs of the stages summed).
 struct MotionGeneratorImpl : torch::nn::Module {
-  MotionGeneratorImpl(int64_t code, const GeneratorOptions& o);
+  MotionGeneratorImpl(int64_t sample_width, int64_t agent_width, const GeneratorOptions& o);
   struct Output {
     torch::Tensor future;  // [A, K, F, 2] offsets from the last observed position (scaled)
     torch::Tensor past;    // [A, K, T, 2] reconstructed past, same frame
   };
-  // code [A, K, C], past [A, T, 3] (relative x, y, observed) -> Output
-  Output forward(const torch::Tensor& code, const torch::Tensor& past);
+  // K samples from `code`; past [A, T, 3] (relative x, y, observed) -> Output
+  Output forward(const Code& code, const torch::Tensor& past, int64_t K);
   ResidualStage first{nullptr}, second{nullptr};
 };
 TORCH_MODULE(MotionGenerator);

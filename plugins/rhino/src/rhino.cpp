@@ -49,8 +49,10 @@ struct RhinoNetImpl : torch::nn::Module {
     if (o.gen.latent)
       pdl =
           register_module("pdl", PosteriorDistributionLearner(future_width, history_width, o.gen));
-    const int64_t code = (o.gen.latent ? o.gen.latent_dim : future_width) + history_width;
-    generator = register_module("generator", MotionGenerator(code, o.gen));
+    // V^p = [Z, V_T]; without the PDL the embeddings [V_F, V_T] go straight in.
+    generator = register_module(
+        "generator", MotionGenerator(o.gen.latent ? o.gen.latent_dim : 0,
+                                     history_width + (o.gen.latent ? 0 : future_width), o.gen));
   }
   torch::nn::Linear embed{nullptr};
   torch::nn::GRU gru{nullptr};
@@ -220,7 +222,7 @@ static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptio
   f.last = pick(last);
   f.past = pick(torch::cat({relative * observed, observed}, -1));  // [A, T, 3]
 
-  torch::Tensor code;  // [A, K, C]
+  Code code;
   if (o.gen.latent) {
     auto q = net.pdl->posterior(vf, vt);
     f.mu = q.mu, f.logvar = q.logvar;
@@ -231,12 +233,12 @@ static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptio
       if (!training) mu = p.mu, logvar = p.logvar;  // inference samples the learned prior
     }
     auto eps = torch::randn({A, K, mu.size(-1)}, mu.options());
-    auto z = mu.unsqueeze(1) + (0.5 * logvar).exp().unsqueeze(1) * eps;       // Z ~ N(mu, sigma^2)
-    code = torch::cat({z, vt.unsqueeze(1).expand({A, K, vt.size(-1)})}, -1);  // V^p = [Z, V_T]
+    code.sample = mu.unsqueeze(1) + (0.5 * logvar).exp().unsqueeze(1) * eps;  // Z ~ N(mu, s^2)
+    code.agent = vt;                                                          // V^p = [Z, V_T]
   } else {
-    code = torch::cat({vf, vt}, -1).unsqueeze(1).expand({A, K, vf.size(-1) + vt.size(-1)});
+    code.agent = torch::cat({vf, vt}, -1);
   }
-  f.out = net.generator->forward(code, f.past);
+  f.out = net.generator->forward(code, f.past, K);
   return f;
 }
 
