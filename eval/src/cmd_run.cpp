@@ -135,7 +135,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
     eval::Evaluation evaluation =
         evaluate_model(model, plans[i], dataset, data::Split::kTest, common);
     write_file_atomic(run_dir / "metrics.json",
-                      evaluation.to_json({model.name(), dataset.spec.name, "test"}) + "\n");
+                      evaluation.to_json({model.name(), dataset.spec.name, "test", model.notes()}) + "\n");
   }
   Manifest manifest{name, common.profile, seed, dataset.spec.name, dataset.spec.frame_rate, {}};
   for (const RunSpec& r : runs)

@@ -94,6 +94,24 @@ const std::vector<Section> kSections = {
     {"RMSE (m), mean of K samples or modes", "mean_of_k", "mean-of-K"},
 };
 
+// One row per run: its model and how its predictions were made
+// (metrics.json "model_notes", e.g. where RHINO draws Z).
+void write_run_notes(const std::vector<RunMetrics>& runs, std::ostream& md) {
+  md << "| run | model | how it predicts |\n|---|---|---|\n";
+  for (const RunMetrics& r : runs) {
+    std::vector<std::string> notes;
+    if (r.json.has("model_notes"))
+      for (const auto& [k, v] : r.json.object.at("model_notes").object)
+        notes.push_back(k + ": " + v.string);
+    std::string joined;
+    for (const std::string& n : notes)
+      joined += (joined.empty() ? "" : "; ") + n;
+    md << "| " << r.name << " | " << r.json.at("model", r.source).string << " | " << joined
+       << " |\n";
+  }
+  md << "\n";
+}
+
 // The L/K/R accuracy of the models that predict modes, beside each class's
 // share (always answering K scores the share of K).
 void write_intention(const std::vector<RunMetrics>& runs, std::ostream& md, std::ostream& csv) {
@@ -171,6 +189,7 @@ std::string write_report(const fs::path& dir) {
       m.dataset, first.json.at("split", first.source).string,
       cell(lookup(first, {"windows"}), "{:.0f}"), m.seed, m.profile.empty() ? "none" : m.profile,
       cell(lookup(first, {"miss_threshold"}), "{:g}"));
+  write_run_notes(runs, md);
   csv << "metric,protocol,horizon";
   for (const RunMetrics& r : runs)
     csv << "," << r.name;

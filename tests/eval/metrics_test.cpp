@@ -339,6 +339,10 @@ TEST(Metrics, EvaluationJsonHasTheDesignFields) {
   EXPECT_NE(j.find("\"nll\":{\"2\":"), std::string::npos) << j;
   EXPECT_NE(j.find(",\"mean\":"), std::string::npos) << j;
   EXPECT_EQ(j.back(), '}');
+  j = full.to_json({"rhino", "ngsim", "test", {{"latent", "posterior"}}});
+  EXPECT_NE(j.find("\"split\":\"test\",\"model_notes\":{\"latent\":\"posterior\"},\"windows\""),
+            std::string::npos)
+      << j;
 }
 
 // Six windows: labels L, K, K, K, R, R; guesses L, K, K, L, K, R; a seventh

@@ -118,14 +118,21 @@ TEST(Pipeline, ReportShowsIntentionAccuracyBesideTheClassShares) {
   fs::create_directories(dir.path / "cv");
   fs::create_directories(dir.path / "giraffe");
   dir.write("cv/metrics.json", R"({"model":"cv","dataset":"d","split":"test",)" + errors + "}");
-  dir.write("giraffe/metrics.json", R"({"model":"giraffe","dataset":"d","split":"test",)" + errors +
-                                        R"(,"intention":{"windows":6,"accuracy":0.6666666,)"
-                                        R"("share":{"L":0.1666666,"K":0.5,"R":0.3333333},)"
-                                        R"("recall":{"L":1,"K":0.6666666,"R":0.5}}})");
+  dir.write("giraffe/metrics.json",
+            R"({"model":"giraffe","dataset":"d","split":"test",)"
+            R"("model_notes":{"point":"the most probable mode","z":"posterior"},)" +
+                errors +
+                R"(,"intention":{"windows":6,"accuracy":0.6666666,)"
+                R"("share":{"L":0.1666666,"K":0.5,"R":0.3333333},)"
+                R"("recall":{"L":1,"K":0.6666666,"R":0.5}}})");
   Result r = run_zoo("report " + dir.path.string() + " --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string md = slurp(dir.path / "report.md");
   EXPECT_NE(md.find("| accuracy |  | 0.667 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| cv | cv |  |\n| giraffe | giraffe | point: the most probable mode; z: "
+                    "posterior |"),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("| share of K |  | 0.500 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| recall of R |  | 0.500 |"), std::string::npos) << md;
   const std::string csv = slurp(dir.path / "results.csv");
@@ -190,7 +197,8 @@ stage_run = "giraffe"
   EXPECT_NE(config.find("checkpoint_hash"), std::string::npos);
   zoo::JsonValue m = zoo::parse_json(slurp(out / "rhino/metrics.json"), "rhino");
   EXPECT_EQ(m.at("best_of_k", "rhino").at("k", "rhino").number, 3);
-  EXPECT_TRUE(m.has("intention") == false);
+  EXPECT_FALSE(m.has("intention"));
+  EXPECT_EQ(m.at("model_notes", "rhino").at("latent", "rhino").string, "posterior");
   EXPECT_NE(r.out.find("| 5.0 s (50) |"), std::string::npos);
 
   Result wrong = t.zoo("run " + experiment("[\"rhino\", \"giraffe\"]").string() + " --out " +

@@ -9,6 +9,7 @@
 #include <zoo/plugin_loader.h>
 
 #include "batch_builder.h"
+#include "model_state.h"
 #include "test_util.h"
 
 namespace {
@@ -51,19 +52,8 @@ zoo::Batch small_batch(int64_t B = 4, int64_t T = 8, int64_t F = 6) {
   return batch;
 }
 
-std::string save(zoo::Model& model) {
-  torch::serialize::OutputArchive archive;
-  model.module()->save(archive);
-  std::ostringstream out;
-  archive.save_to(out);
-  return out.str();
-}
-void load(zoo::Model& model, const std::string& bytes) {
-  torch::serialize::InputArchive archive;
-  std::istringstream in(bytes);
-  archive.load_from(in);
-  model.module()->load(archive);
-}
+using zoo::test::load_state;
+using zoo::test::save_state;
 
 }  // namespace
 
@@ -347,10 +337,10 @@ TEST(Giraffe, SaveLoadGivesIdenticalPredictions) {
     trained->loss(batch)["total"].backward();
     adam.step();
   }
-  const std::string bytes = save(*trained);
+  const std::string bytes = save_state(*trained);
   auto fresh = g.model("", 2);
   ASSERT_FALSE(torch::equal(trained->predict(batch, {}).point, fresh->predict(batch, {}).point));
-  load(*fresh, bytes);
+  load_state(*fresh, bytes);
   auto a = trained->predict(batch, {}), b = fresh->predict(batch, {});
   EXPECT_TRUE(torch::equal(a.gaussian, b.gaussian));
   EXPECT_TRUE(torch::equal(a.mode_prob, b.mode_prob));
@@ -361,7 +351,7 @@ TEST(Giraffe, SeedDeterminesPredictions) {
   Giraffe g;
   zoo::Batch batch = small_batch();
   auto a = g.model("", 7), b = g.model("", 7), c = g.model("", 8);
-  EXPECT_EQ(save(*a), save(*b));
+  EXPECT_EQ(save_state(*a), save_state(*b));
   EXPECT_TRUE(torch::equal(a->predict(batch, {}).gaussian, b->predict(batch, {}).gaussian));
   EXPECT_FALSE(torch::equal(a->predict(batch, {}).point, c->predict(batch, {}).point));
 }

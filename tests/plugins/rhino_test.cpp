@@ -8,6 +8,7 @@
 #include <zoo/plugin_loader.h>
 
 #include "batch_builder.h"
+#include "model_state.h"
 #include "nets.h"  // plugins/rhino/src: gumbel_softmax (linked from zoo_rhino_parts)
 #include "test_util.h"
 
@@ -63,19 +64,8 @@ zoo::Batch small_batch(int64_t B = 3) {
   return batch;
 }
 
-std::string save(zoo::Model& model) {
-  torch::serialize::OutputArchive archive;
-  model.module()->save(archive);
-  std::ostringstream out;
-  archive.save_to(out);
-  return out.str();
-}
-void load(zoo::Model& model, const std::string& bytes) {
-  torch::serialize::InputArchive archive;
-  std::istringstream in(bytes);
-  archive.load_from(in);
-  model.module()->load(archive);
-}
+using zoo::test::load_state;
+using zoo::test::save_state;
 
 // Members of hyperedge `edge` (column) of a [V, E] incidence.
 std::vector<int64_t> members(const torch::Tensor& incidence, int64_t edge) {
@@ -279,7 +269,7 @@ TEST(Rhino, SaveLoadAndSeedGiveIdenticalSamples) {
   auto pa = a->predict(batch, {}).samples;
   torch::manual_seed(7);
   EXPECT_FALSE(torch::equal(pa, b->predict(batch, {}).samples));
-  load(*b, save(*a));
+  load_state(*b, save_state(*a));
   torch::manual_seed(7);
   EXPECT_TRUE(torch::equal(pa, b->predict(batch, {}).samples));
   auto c = r.model(r.toml(), 1);

@@ -10,6 +10,7 @@
 #include <zoo/plugin_loader.h>
 
 #include "batch_builder.h"
+#include "model_state.h"
 #include "test_util.h"
 
 using zoo::test::error_of;
@@ -48,20 +49,8 @@ zoo::Batch small_batch(int64_t B = 4, int64_t T = 8, int64_t F = 6) {
   return batch;
 }
 
-// The module's parameters as one archive, and loaded back.
-std::string save(zoo::Model& model) {
-  torch::serialize::OutputArchive archive;
-  model.module()->save(archive);
-  std::ostringstream out;
-  archive.save_to(out);
-  return out.str();
-}
-void load(zoo::Model& model, const std::string& bytes) {
-  torch::serialize::InputArchive archive;
-  std::istringstream in(bytes);
-  archive.load_from(in);
-  model.module()->load(archive);
-}
+using zoo::test::load_state;
+using zoo::test::save_state;
 
 torch::Tensor target(const zoo::Prediction& p) {
   return p.point.select(1, 0);
@@ -207,11 +196,11 @@ TEST(VLstm, SaveLoadGivesBitIdenticalPredictions) {
     trained->loss(batch)["total"].backward();
     adam.step();
   }
-  const std::string bytes = save(*trained);
+  const std::string bytes = save_state(*trained);
   auto fresh = p.vlstm("", 2);
   ASSERT_FALSE(
       torch::equal(target(trained->predict(batch, {})), target(fresh->predict(batch, {}))));
-  load(*fresh, bytes);
+  load_state(*fresh, bytes);
   EXPECT_TRUE(torch::equal(trained->predict(batch, {}).point, fresh->predict(batch, {}).point));
 }
 
@@ -219,7 +208,7 @@ TEST(VLstm, SeedDeterminesParametersAndPredictions) {
   Baselines p;
   zoo::Batch batch = small_batch();
   auto a = p.vlstm("", 7), b = p.vlstm("", 7), c = p.vlstm("", 8);
-  EXPECT_EQ(save(*a), save(*b));
+  EXPECT_EQ(save_state(*a), save_state(*b));
   EXPECT_TRUE(torch::equal(a->predict(batch, {}).point, b->predict(batch, {}).point));
   EXPECT_FALSE(torch::equal(a->predict(batch, {}).point, c->predict(batch, {}).point));
 }

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "zoo/batch.h"
@@ -26,6 +27,10 @@ class Model : public Component {
   // Models without parameters keep the default, which throws.
   virtual LossTerms loss(const Batch& batch);
   virtual bool trainable() const { return false; }
+  // How this model's predictions are made, where a result needs saying so
+  // (e.g. {"latent": "posterior"} for RHINO's Z); written into every
+  // metrics.json as "model_notes" and shown in the reports.
+  virtual std::map<std::string, std::string> notes() const { return {}; }
 };
 
 }  // namespace zoo

@@ -101,6 +101,12 @@ std::string Evaluation::to_json(const EvaluationInfo& info) const {
   w.key("model").value(info.model);
   w.key("dataset").value(info.dataset);
   w.key("split").value(info.split);
+  if (!info.model_notes.empty()) {
+    w.key("model_notes").begin_object();
+    for (const auto& [k, v] : info.model_notes)
+      w.key(k).value(v);
+    w.end_object();
+  }
   w.key("windows").value(s.windows);
   w.key("protocol").value(protocol_name(Protocol::kPoint));
   w.key("miss_threshold").value(s.miss_threshold);

@@ -102,6 +102,9 @@ class GiraffeModel : public Model {
   Prediction predict(const Batch& batch, const PredictOptions& options) override;
   LossTerms loss(const Batch& batch) override;
   bool trainable() const override { return true; }
+  std::map<std::string, std::string> notes() const override {
+    return {{"point", "the most probable of the L/K/R modes"}};
+  }
   std::shared_ptr<torch::nn::Module> module() override;
 
  private:

@@ -63,6 +63,9 @@ class RhinoModel : public Model {
   Prediction predict(const Batch& batch, const PredictOptions& options) override;
   LossTerms loss(const Batch& batch) override;
   bool trainable() const override { return true; }
+  // latent: where Z is drawn at inference ("posterior" on GIRAFFE's
+  // candidates, "prior" p(Z | V_T), or "none" without the PDL); point rule.
+  std::map<std::string, std::string> notes() const override;
   std::shared_ptr<torch::nn::Module> module() override;
 
   struct Parts;  // the stage, graph builders and encoders (rhino.cpp)

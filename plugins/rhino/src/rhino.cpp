@@ -155,6 +155,12 @@ RhinoModel::RhinoModel(const Config& config, Registries& registries)
 }
 
 RhinoModel::~RhinoModel() = default;
+
+std::map<std::string, std::string> RhinoModel::notes() const {
+  const RhinoOptions& o = *options_;
+  return {{"latent", !o.gen.latent ? "none" : (o.gen.from_prior ? "prior" : "posterior")},
+          {"point", "the sample nearest the mean of the K samples"}};
+}
 std::shared_ptr<torch::nn::Module> RhinoModel::module() {
   return net_;
 }

@@ -18,6 +18,7 @@ struct EvaluationInfo {
   std::string model;
   std::string dataset;
   std::string split = "test";
+  std::map<std::string, std::string> model_notes;  // Model::notes()
 };
 
 // The numbers of one protocol; NaN where nothing was observed.
