@@ -68,6 +68,7 @@ data::LoaderOptions loader_options(const Config& table, int64_t default_batch, u
 
 RunPlan read_plan(const Config& c, int64_t future_frames, uint64_t seed) {
   RunPlan plan;
+  plan.seed = seed;
   Config train = c.table("train");
   plan.train = TrainOptions::from_config(train);
   plan.train_loader = loader_options(train, 64, seed, true);
@@ -146,6 +147,9 @@ eval::Evaluation evaluate_model(Model& model, const RunPlan& plan,
                             split_name(split)));
   }
   eval::Evaluation evaluation(plan.horizons, plan.miss_threshold);
+  // The samples a stochastic model draws depend on the seed alone, not on
+  // whether this process trained the model first.
+  torch::manual_seed(plan.seed);
   auto module = model.module();
   if (module) module->eval();
   const bool cuda =

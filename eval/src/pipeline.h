@@ -50,6 +50,7 @@ struct RunPlan {
   eval::Horizons horizons;
   double miss_threshold = 2.0;
   PredictOptions predict;  // [eval] samples
+  uint64_t seed = 0;       // torch's RNG is reset to it before evaluating (sampling models)
 };
 RunPlan read_plan(const Config& model_config, int64_t future_frames, uint64_t seed);
 

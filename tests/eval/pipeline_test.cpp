@@ -199,6 +199,14 @@ stage_run = "giraffe"
   EXPECT_EQ(m.at("best_of_k", "rhino").at("k", "rhino").number, 3);
   EXPECT_FALSE(m.has("intention"));
   EXPECT_EQ(m.at("model_notes", "rhino").at("latent", "rhino").string, "posterior");
+  // Again, from the checkpoints: RHINO's samples are the same bytes (its
+  // sampling is seeded before evaluation, trained in this process or not).
+  const std::string first = slurp(out / "rhino/metrics.json");
+  ASSERT_EQ(t.zoo("run " + experiment("[\"giraffe\", \"rhino\"]").string() + " --out " +
+                  out.string())
+                .code,
+            0);
+  EXPECT_EQ(slurp(out / "rhino/metrics.json"), first);
   EXPECT_NE(r.out.find("| 5.0 s (50) |"), std::string::npos);
 
   Result wrong = t.zoo("run " + experiment("[\"rhino\", \"giraffe\"]").string() + " --out " +
