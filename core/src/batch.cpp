@@ -131,4 +131,18 @@ void Prediction::validate(const Batch& batch) const {
   }
 }
 
+LastObserved last_observed(const Batch& batch) {
+  const at::Tensor& h = batch.history;  // [B, N, T, 4]
+  const int64_t B = h.size(0), N = h.size(1), T = h.size(2);
+  auto opts_long = at::TensorOptions().dtype(at::kLong).device(h.device());
+  LastObserved out;
+  out.index = at::where(batch.history_mask, at::arange(T, opts_long), at::full({}, -1, opts_long))
+                  .amax(-1);  // [B, N]
+  out.seen = out.index >= 0;  // [B, N]
+  auto gather_index = out.index.clamp_min(0).view({B, N, 1, 1}).expand({B, N, 1, 2});
+  out.position = h.slice(-1, 0, 2).gather(2, gather_index).squeeze(2) *
+                 out.seen.unsqueeze(-1).to(h.scalar_type());  // [B, N, 2]
+  return out;
+}
+
 }  // namespace zoo

@@ -34,4 +34,12 @@ struct Batch {
   Batch to(const at::Device& device) const;
 };
 
+// Each agent's last observed history frame: where models anchor a future.
+struct LastObserved {
+  at::Tensor index;     // [B, N] int64, last observed frame, -1 if never observed
+  at::Tensor position;  // [B, N, 2] x, y at that frame; zeros if never observed
+  at::Tensor seen;      // [B, N] bool, observed at least once
+};
+LastObserved last_observed(const Batch& batch);
+
 }  // namespace zoo

@@ -2,8 +2,6 @@
 
 #include <torch/torch.h>
 
-#include "last_observed.h"
-
 namespace zoo::baselines {
 
 ConstantVelocityModel::ConstantVelocityModel(const Config& config)

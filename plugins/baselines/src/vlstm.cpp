@@ -8,8 +8,6 @@
 
 #include <zoo/nn/eval_scope.h>
 
-#include "last_observed.h"
-
 namespace zoo::baselines {
 
 namespace {

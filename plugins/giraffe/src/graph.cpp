@@ -34,20 +34,6 @@ torch::Tensor agent_adjacency(const Batch& batch, const GiraffeOptions& o) {
   return distance_adjacency(positions, batch.agent_mask & seen, o.graph_radius, o.graph_scale);
 }
 
-std::pair<torch::Tensor, torch::Tensor> last_positions(const Batch& batch) {
-  const auto& h = batch.history;  // [B, N, T, 4]
-  const int64_t B = h.size(0), N = h.size(1), T = h.size(2);
-  auto opts_long = torch::TensorOptions().dtype(torch::kLong).device(h.device());
-  auto index =
-      torch::where(batch.history_mask, torch::arange(T, opts_long), torch::full({}, -1, opts_long))
-          .amax(-1);       // [B, N]
-  auto seen = index >= 0;  // [B, N]
-  auto gather = index.clamp_min(0).view({B, N, 1, 1}).expand({B, N, 1, 2});
-  auto position = h.slice(-1, 0, 2).gather(2, gather).squeeze(2) *
-                  seen.unsqueeze(-1).to(h.scalar_type());  // [B, N, 2]
-  return {position, seen};
-}
-
 torch::Tensor distance_adjacency(const torch::Tensor& positions, const torch::Tensor& present,
                                  double radius, double scale) {
   const int64_t N = positions.size(1);

@@ -40,8 +40,11 @@ GiraffeOptions parse_options(const Config& config);
 // ---- the agent graph (graph.cpp) -------------------------------------------
 
 // Each agent's position at its last observed history frame [B, N, 2] (zeros
-// if never seen) and whether it was seen [B, N].
-std::pair<torch::Tensor, torch::Tensor> last_positions(const Batch& batch);
+// if never seen) and whether it was seen [B, N]: zoo::last_observed.
+inline std::pair<torch::Tensor, torch::Tensor> last_positions(const Batch& batch) {
+  LastObserved lo = last_observed(batch);
+  return {lo.position, lo.seen};
+}
 // Distance-based weights among present agents: A_ij = exp(-d_ij / scale) for
 // i != j, both present and d_ij <= radius, else 0. positions [B, N, 2],
 // present [B, N] bool -> [B, N, N].

@@ -62,16 +62,6 @@ struct RhinoNetImpl : torch::nn::Module {
 
 namespace {
 
-// Each agent's last observed position [B, N, 2] (zeros if never seen).
-torch::Tensor last_positions(const Batch& batch) {
-  const int64_t T = batch.history.size(2);
-  auto idx = torch::where(batch.history_mask, torch::arange(T, batch.maneuver.options()),
-                          torch::zeros({}, batch.maneuver.options()))
-                 .amax(-1);  // [B, N]
-  auto index = idx.unsqueeze(-1).unsqueeze(-1).expand({-1, -1, 1, 2});
-  return batch.history.slice(-1, 0, 2).gather(2, index).squeeze(2);  // [B, N, 2]
-}
-
 Config component_table(const Config& config, const std::string& key, const std::string& name) {
   Config t = config.table(key);
   if (!t.has("name")) t.set("name", "\"" + name + "\"");
@@ -196,7 +186,7 @@ static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptio
   const auto& behaviour = sp.extras.at("behavior_features");  // [B, N, 3, Dv]
 
   // History embedding per agent, then the historical relational encoder.
-  auto last = last_positions(batch);                                     // [B, N, 2]
+  auto last = last_observed(batch).position;                             // [B, N, 2]
   auto seen = batch.history_mask.any(-1) & batch.agent_mask;             // [B, N]
   auto observed = batch.history_mask.unsqueeze(-1).to(h.scalar_type());  // [B, N, T, 1]
   auto xy = h.slice(-1, 0, 2) / o.position_scale;
