@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -316,4 +317,65 @@ TEST(Rhino, BadConfigValuesAndBatchesAreOneLineErrors) {
   EXPECT_EQ(error_of([&] { model->predict(other, {}); }),
             "rhino: built for history_frames = 6 and future_frames = 5, got a batch with T = 7, "
             "F = 5 (set model.history_frames / model.future_frames)");
+}
+
+// Every other key of the model and its tables: a bad value is one line
+// naming the file, the dotted key and what was expected.
+TEST(Rhino, EveryConfigKeyRejectsBadValuesInOneLine) {
+  Rhino r;
+  const std::string file = (r.dir.path / "rhino.toml").string();
+  struct Case {
+    const char* table;  // the table header the line goes under
+    const char* line;
+    const char* key;
+    const char* expected;
+  };
+  const std::vector<Case> cases = {
+      {"[model]", "train_samples = 0", "model.train_samples", "expected an integer >= 1, got 0"},
+      {"[model]", "position_scale = 0.0", "model.position_scale", "expected a number > 0, got 0"},
+      {"[model]", "velocity_scale = -1.0", "model.velocity_scale", "expected a number > 0, got -1"},
+      {"[model]", "loss_pred_weight = -1.0", "model.loss_pred_weight",
+       "expected a number >= 0, got -1"},
+      {"[model]", "loss_kl_weight = -0.5", "model.loss_kl_weight",
+       "expected a number >= 0, got -0.5"},
+      {"[model]", "loss_recon_weight = -2.0", "model.loss_recon_weight",
+       "expected a number >= 0, got -2"},
+      {"[model]", "loss_variety_weight = -1.0", "model.loss_variety_weight",
+       "expected a number >= 0, got -1"},
+      {"[model]", "prior_variance = 0.0", "model.prior_variance", "expected a number > 0, got 0"},
+      {"[model]", "loss_agents = 'some'", "model.loss_agents",
+       "expected 'all' or 'target', got 'some'"},
+      {"[model.generator]", "latent = 'yes'", "model.generator.latent",
+       "expected a boolean, got a string"},
+      {"[model.generator]", "latent_layers = 0", "model.generator.latent_layers",
+       "expected an integer >= 1, got 0"},
+      {"[model.history_encoder]", "categories = 0", "model.history_encoder.categories",
+       "expected an integer >= 1, got 0"},
+      {"[model.history_encoder]", "iterations = 0", "model.history_encoder.iterations",
+       "expected an integer >= 1, got 0"},
+      {"[model.history_encoder]", "gumbel_at_eval = 1", "model.history_encoder.gumbel_at_eval",
+       "expected a boolean, got an integer"},
+      {"[model.future_encoder]", "duplicates = 'drop'", "model.future_encoder.duplicates",
+       "expected 'keep' or 'remove', got 'drop'"},
+      {"[model.stage]", "finetune = 'no'", "model.stage.finetune",
+       "expected a boolean, got a string"},
+  };
+  for (const Case& c : cases) {
+    std::string text = r.toml();
+    const std::string header = std::string(c.table) + "\n";
+    text.insert(text.find(header) + header.size(), std::string(c.line) + "\n");
+    EXPECT_EQ(error_of([&] { r.model(text); }), file + ": " + c.key + ": " + c.expected) << c.line;
+  }
+  std::string width = r.toml();
+  width.replace(width.find("latent_width = 16"), 17, "latent_width = 0");
+  EXPECT_EQ(error_of([&] { r.model(width); }),
+            file + ": model.generator.latent_width: expected an integer >= 1, got 0");
+  // [model.inputs] and the stage checkpoint.
+  EXPECT_EQ(error_of([&] { r.model(r.toml("[model.inputs]\nmultimodal = 2\n")); }),
+            file + ": model.inputs.multimodal: expected a boolean, got an integer");
+  std::string missing = r.toml();
+  missing.insert(missing.find("[model.history_encoder]"), "checkpoint = 'nowhere/best.pt'\n");
+  const std::string e = error_of([&] { r.model(missing); });
+  EXPECT_NE(e.find("nowhere/best.pt"), std::string::npos) << e;
+  EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 0) << e;
 }
