@@ -11,6 +11,7 @@ set_target_properties(zoo_plugins_tests PROPERTIES
   BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 add_dependencies(zoo_plugins_tests baselines)
 gtest_discover_tests(zoo_plugins_tests TEST_PREFIX "plugins." DISCOVERY_TIMEOUT 60)
+target_link_libraries(zoo_plugins_tests PRIVATE zoo_baselines_parts)
 if(TARGET zoo_rhino_parts)
   target_link_libraries(zoo_plugins_tests PRIVATE zoo_rhino_parts)
 endif()

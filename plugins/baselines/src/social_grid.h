@@ -1,0 +1,25 @@
+#pragma once
+// The social grid of Deo & Trivedi (2018) around the target, shared by the
+// grid-based baselines (S-LSTM, CS-LSTM): 13 cells of 15 ft (4.572 m) along
+// the road, centred on the target, by 3 lanes (left, the target's, right).
+#include <ATen/core/Tensor.h>
+
+#include <zoo/batch.h>
+
+namespace zoo::baselines {
+
+struct SocialGridOptions {
+  int64_t length = 13;  // cells along the road
+  double cell = 4.572;  // m per cell (15 ft)
+};
+
+// The cell of every slot [B, N] (int64): lane * length + row, with lane 0
+// left, 1 the target's, 2 right (from the slot: left-*, preceding/following,
+// right-*), and row floor(dx / cell + length / 2) for dx the slot's position
+// along the road relative to the target, both at their last observed frame
+// (row 0 is the farthest behind). -1 for the target itself, absent or never
+// observed slots and slots outside the grid. Several in one cell: the
+// nearest to the target wins (ties: the lower slot), the others get -1.
+at::Tensor social_grid_cells(const Batch& batch, const SocialGridOptions& options = {});
+
+}  // namespace zoo::baselines
