@@ -36,3 +36,21 @@ function(zoo_add_plugin name)
     set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   endif()
 endfunction()
+
+# zoo_add_plugin_library(NAME SOURCES a.cpp ... [INCLUDE_DIR dir]): a static
+# library of a plugin's parts, built like the plugin (PIC, hidden symbols,
+# -fno-gnu-unique), for linking into the plugin (zoo_add_plugin LIBRARIES)
+# and into a test that checks those parts directly.
+function(zoo_add_plugin_library name)
+  cmake_parse_arguments(ARG "" "INCLUDE_DIR" "SOURCES" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_link_libraries(${name} PUBLIC zoo::core)
+  if(ARG_INCLUDE_DIR)
+    target_include_directories(${name} PUBLIC ${ARG_INCLUDE_DIR})
+  endif()
+  target_compile_options(${name} PRIVATE -fno-gnu-unique)
+  set_target_properties(${name} PROPERTIES
+    POSITION_INDEPENDENT_CODE ON
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+endfunction()
