@@ -9,7 +9,9 @@ add_library(zoo_core SHARED
   src/config_edit.cpp
   src/error.cpp
   src/json.cpp
+  src/nn/gaussian.cpp
   src/nn/gru.cpp
+  src/nn/lstm.cpp
   src/plugin_loader.cpp
   src/progress.cpp
   src/runtime.cpp

@@ -277,6 +277,9 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     for (auto& group : optimizer.param_groups()) {
       static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
     }
+    // A changed objective (e.g. the end of an MSE pre-training) makes the
+    // earlier epochs' validation loss incomparable: best.pt starts afresh.
+    if (model.begin_epoch(epoch)) state.best = std::numeric_limits<double>::infinity();
     module->train();
     Progress bar(progress_, fmt::format("epoch {}/{}", epoch + 1, options_.epochs),
                  train.num_windows(), "windows");

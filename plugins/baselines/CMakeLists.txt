@@ -1,7 +1,7 @@
 # Pieces the baselines share, as a static library linked into the plugin and
 # into the plugins test suite (which checks them directly).
 zoo_add_plugin_library(zoo_baselines_parts
-  SOURCES src/social_grid.cpp
+  SOURCES src/frame_stride.cpp src/grip.cpp src/social_grid.cpp src/social_lstm.cpp
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 zoo_add_plugin(baselines

@@ -24,6 +24,7 @@ add_executable(zoo_core_tests
   config_test.cpp
   gru_test.cpp
   loader_test.cpp
+  nn_test.cpp
   registry_test.cpp
   text_test.cpp
   trainer_test.cpp)

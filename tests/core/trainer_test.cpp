@@ -134,6 +134,60 @@ TEST(Trainer, LearnsLogsEachTermAndWritesCheckpoints) {
             std::string::npos);
 }
 
+// TinyModel whose loss is scaled up 1000 times from epoch `switch_at` (a
+// new objective, as CS-LSTM's NLL after its MSE pre-training).
+class SwitchingModel : public TinyModel {
+ public:
+  explicit SwitchingModel(int64_t switch_at) : switch_at_(switch_at) {}
+  bool begin_epoch(int64_t epoch) override {
+    scale_ = epoch >= switch_at_ ? 1000.0 : 1.0;
+    started_.push_back(epoch);
+    return epoch == switch_at_;
+  }
+  zoo::LossTerms loss(const zoo::Batch& batch) override {
+    zoo::LossTerms terms = TinyModel::loss(batch);
+    terms["total"] = terms["total"] * scale_;
+    return terms;
+  }
+  std::vector<int64_t> started_;
+
+ private:
+  int64_t switch_at_;
+  double scale_ = 1.0;
+};
+
+TEST(Trainer, ChangedObjectiveStartsTheChoiceOfBestAfresh) {
+  at::set_num_threads(1);
+  Source train(6, 3), val(2, 4);
+  for (bool announce : {true, false}) {
+    zoo::test::TempDir dir;
+    torch::manual_seed(1);
+    SwitchingModel model(announce ? 2 : 99);
+    zoo::Trainer trainer(options(4), dir.path, "abc", nullptr, nullptr);
+    trainer.fit(model, train, &val, false);
+    EXPECT_EQ(model.started_, (std::vector<int64_t>{0, 1, 2, 3}));
+    // Announced, best.pt is the better of epochs 3 and 4 (the loss falls:
+    // 4); without a switch the loss falls every epoch, best.pt is also 4.
+    EXPECT_EQ(zoo::Trainer::inspect(dir.path / "best.pt").epochs, 4);
+  }
+  // A switch the trainer is not told about: the 1000x losses never beat
+  // epoch 2's, and best.pt stays there.
+  class Silent : public SwitchingModel {
+   public:
+    Silent() : SwitchingModel(2) {}
+    bool begin_epoch(int64_t epoch) override {
+      SwitchingModel::begin_epoch(epoch);
+      return false;
+    }
+  };
+  zoo::test::TempDir dir;
+  torch::manual_seed(1);
+  Silent silent;
+  zoo::Trainer trainer(options(4), dir.path, "abc", nullptr, nullptr);
+  trainer.fit(silent, train, &val, false);
+  EXPECT_EQ(zoo::Trainer::inspect(dir.path / "best.pt").epochs, 2);
+}
+
 TEST(Trainer, SameSeedGivesBitIdenticalLosses) {
   at::set_num_threads(1);
   auto run = [] {

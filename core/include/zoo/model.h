@@ -27,6 +27,16 @@ class Model : public Component {
   // Models without parameters keep the default, which throws.
   virtual LossTerms loss(const Batch& batch);
   virtual bool trainable() const { return false; }
+  // Called by the trainer before each training epoch (0-based; also before
+  // the epoch a resumed run continues). A model whose objective changes
+  // during training (CS-LSTM: MSE pre-training, then NLL) switches here,
+  // as a function of `epoch` alone so that a resumed run switches the same
+  // way. It returns true when this epoch's loss is not comparable with the
+  // previous epoch's: the trainer then starts its choice of best.pt afresh.
+  virtual bool begin_epoch(int64_t epoch) {
+    (void)epoch;
+    return false;
+  }
   // How this model's predictions are made, where a result needs saying so
   // (e.g. {"latent": "posterior"} for RHINO's Z); written into every
   // metrics.json as "model_notes" and shown in the reports.

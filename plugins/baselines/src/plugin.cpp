@@ -2,6 +2,8 @@
 #include <zoo/plugin.h>
 
 #include "constant_velocity.h"
+#include "grip.h"
+#include "social_lstm.h"
 #include "vlstm.h"
 
 namespace {
@@ -19,9 +21,29 @@ void register_components(zoo::Registries& registries) {
         return std::make_unique<zoo::baselines::VanillaLstmModel>(config);
       },
       "V-LSTM: LSTM encoder-decoder over each agent's own history (no interaction)");
+  registries.models.add(
+      "slstm",
+      [](const zoo::Config& config, zoo::Registries&) {
+        return std::make_unique<zoo::baselines::SocialLstmModel>(
+            config, zoo::baselines::SocialLstmModel::Kind::SLstm);
+      },
+      "S-LSTM: LSTM encoders, fully connected social pooling over a 13 x 3 grid, LSTM decoder");
+  registries.models.add(
+      "cslstm",
+      [](const zoo::Config& config, zoo::Registries&) {
+        return std::make_unique<zoo::baselines::SocialLstmModel>(
+            config, zoo::baselines::SocialLstmModel::Kind::CsLstm);
+      },
+      "CS-LSTM: convolutional social pooling, 3 x 2 maneuver-based Gaussian decoder");
+  registries.models.add(
+      "grip",
+      [](const zoo::Config& config, zoo::Registries&) {
+        return std::make_unique<zoo::baselines::GripModel>(config);
+      },
+      "GRIP: graph convolution over the window's agents, GRU seq2seq for every agent");
 }
 
 }  // namespace
 
-ZOO_PLUGIN("baselines", "0.1.0", "classic highway baselines (constant velocity, V-LSTM)",
+ZOO_PLUGIN("baselines", "0.1.0", "classic highway baselines (CV, V-LSTM, S-LSTM, CS-LSTM, GRIP)",
            register_components)

@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include <zoo/nn/eval_scope.h>
+#include <zoo/nn/gaussian.h>
 
 namespace zoo::baselines {
 
@@ -171,13 +172,8 @@ LossTerms VanillaLstmModel::loss(const Batch& batch) {
   auto mse = torch::where(mask, error.pow(2).sum(-1), zeros).sum() / count;
   if (!gaussian_) return {{"total", mse}, {"mse", mse}};
 
-  auto d = error / position_scale_;          // [S, F, 2]
-  auto s = r.sigma / position_scale_;        // [S, F, 2]
-  auto one_minus_rho2 = 1.0 - r.rho.pow(2);  // [S, F]
-  auto zx = d.select(-1, 0) / s.select(-1, 0), zy = d.select(-1, 1) / s.select(-1, 1);
-  auto z = zx.pow(2) + zy.pow(2) - 2.0 * r.rho * zx * zy;  // [S, F]
-  auto nll = std::log(2.0 * M_PI) + s.log().sum(-1) + 0.5 * one_minus_rho2.log() +
-             z / (2.0 * one_minus_rho2);  // [S, F]
+  auto nll = zoo::nn::bivariate_nll(error / position_scale_, r.sigma / position_scale_,
+                                    r.rho);  // [S, F]
   auto mean_nll = torch::where(mask, nll, zeros).sum() / count;
   return {{"total", mean_nll}, {"nll", mean_nll}, {"mse", mse.detach()}};
 }

@@ -2,6 +2,8 @@
 // the losses L_pred and L_int.
 #include <cmath>
 
+#include <zoo/nn/gaussian.h>
+
 #include "components.h"
 #include "nets.h"
 
@@ -120,14 +122,8 @@ std::pair<torch::Tensor, torch::Tensor> prediction_losses(const torch::Tensor& m
   if (!o.nll) {
     l_pred = torch::where(mask, error.pow(2).sum(-1), zeros).sum() / count;  // m^2
   } else {  // bivariate Gaussian NLL in position_scale units
-    auto d = error / o.position_scale;
     auto s = (g.slice(-1, 2, 4) / o.position_scale).clamp_min(1e-6);  // [R, F, 2]
-    auto rho = g.select(-1, 4);                                       // [R, F]
-    auto one_minus_rho2 = 1.0 - rho.pow(2);
-    auto zx = d.select(-1, 0) / s.select(-1, 0), zy = d.select(-1, 1) / s.select(-1, 1);
-    auto q = zx.pow(2) + zy.pow(2) - 2.0 * rho * zx * zy;
-    auto nll = std::log(2.0 * M_PI) + s.log().sum(-1) + 0.5 * one_minus_rho2.log() +
-               q / (2.0 * one_minus_rho2);  // [R, F]
+    auto nll = zoo::nn::bivariate_nll(error / o.position_scale, s, g.select(-1, 4));  // [R, F]
     l_pred = torch::where(mask, nll, zeros).sum() / count;
   }
 

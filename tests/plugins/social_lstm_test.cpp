@@ -1,0 +1,312 @@
+// S-LSTM and CS-LSTM of plugins/baselines, loaded as a plugin (the grid
+// placement itself: social_grid_test.cpp).
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "batch_builder.h"
+#include "model_state.h"
+#include "plugin_models.h"
+#include "social_lstm.h"
+#include "test_util.h"
+
+using zoo::test::error_of;
+using zoo::test::put_vehicle;
+
+namespace {
+
+// B windows of T = 12, F = 10 frames: a target changing lane by window
+// (labels L, K, R, K, ...), a preceding vehicle 20 m ahead (grid row 10),
+// a left-alongside one (row 6) and, in slot 2 (following), one 60 m
+// behind: off the 13 x 15 ft grid.
+zoo::Batch small_batch(int64_t B = 4, int64_t T = 12, int64_t F = 10) {
+  zoo::Batch batch = zoo::Batch::empty(B, T, F);
+  for (int64_t b = 0; b < B; ++b) {
+    const float k = static_cast<float>(b);
+    const int64_t label = b % 4 == 0 ? 0 : (b % 4 == 2 ? 2 : 1);
+    const float ay = label == 0 ? 0.8f : (label == 2 ? -0.8f : 0.0f);
+    put_vehicle(batch, b, 0, 0.0f, 0.0f, 20.0f + k, 0.0f, ay);
+    put_vehicle(batch, b, 1, 20.0f, 0.1f, 19.0f - k, 0.0f);
+    put_vehicle(batch, b, 4, 1.0f, 3.6f, 21.0f, -0.1f * k);
+    put_vehicle(batch, b, 2, -60.0f, 0.0f, 22.0f, 0.0f);
+    batch.maneuver[b][0] = label;
+  }
+  return batch;
+}
+
+torch::Tensor target(const zoo::Prediction& p) {
+  return p.point.select(1, 0);
+}
+
+// A few Adam steps, so that a model's outputs depend on its inputs.
+void train_steps(zoo::Model& model, const zoo::Batch& batch, int steps, double lr = 1e-2) {
+  torch::optim::Adam adam(model.module()->parameters(), torch::optim::AdamOptions(lr));
+  for (int i = 0; i < steps; ++i) {
+    adam.zero_grad();
+    model.loss(batch)["total"].backward();
+    adam.step();
+  }
+}
+
+}  // namespace
+
+TEST(SocialLstm, CsLstmFillsSixManeuverModesForTheTargetOnly) {
+  zoo::test::PluginModels p;
+  auto model = p.build("cslstm");
+  EXPECT_EQ(model->name(), "cslstm");
+  EXPECT_TRUE(model->trainable());
+  zoo::Batch batch = small_batch(3);
+  zoo::Prediction out = model->predict(batch, {});
+  out.validate(batch);
+  EXPECT_EQ(out.modes.sizes(), (std::vector<int64_t>{3, 9, 6, 10, 2}));
+  EXPECT_EQ(out.gaussian.sizes(), (std::vector<int64_t>{3, 9, 6, 10, 5}));
+  EXPECT_FALSE(out.point.requires_grad());
+  // Mode probabilities are P(lateral) P(longitudinal): they sum to 1.
+  EXPECT_TRUE(torch::allclose(out.mode_prob.select(1, 0).sum(-1), torch::ones({3})));
+  // The point is the most probable mode's mean.
+  for (int64_t b = 0; b < 3; ++b) {
+    const int64_t best = out.mode_prob[b][0].argmax().item<int64_t>();
+    EXPECT_TRUE(torch::equal(out.point[b][0], out.modes[b][0][best]));
+  }
+  auto sigma = out.gaussian.select(1, 0).slice(-1, 2, 4);
+  EXPECT_GT(sigma.min().item<float>(), 0.0f);
+  EXPECT_LT(out.gaussian.select(1, 0).select(-1, 4).abs().max().item<float>(), 1.0f);
+  // Neighbours (present or not) get no prediction: the model is for the target.
+  for (int64_t n = 1; n < 9; ++n) {
+    EXPECT_EQ(out.point.select(1, n).abs().sum().item<float>(), 0.0f) << "slot " << n;
+    EXPECT_EQ(out.mode_prob.select(1, n).abs().sum().item<float>(), 0.0f) << "slot " << n;
+  }
+  EXPECT_EQ(model->notes().at("point"), "mean of the most probable of 3 x 2 maneuvers");
+}
+
+TEST(SocialLstm, SLstmFillsOneGaussianMode) {
+  zoo::test::PluginModels p;
+  auto model = p.build("slstm");
+  EXPECT_EQ(model->name(), "slstm");
+  zoo::Batch batch = small_batch(2);
+  zoo::Prediction out = model->predict(batch, {});
+  out.validate(batch);
+  EXPECT_EQ(out.modes.sizes(), (std::vector<int64_t>{2, 9, 1, 10, 2}));
+  EXPECT_TRUE(torch::equal(out.modes.select(2, 0), out.point));
+  EXPECT_EQ(out.mode_prob[1][0][0].item<float>(), 1.0f);
+  EXPECT_EQ(model->notes().at("point"), "Gaussian mean");
+  // The interpolated 10 Hz frames sit between the 5 Hz steps the network predicts.
+  auto mean = out.point[0][0];  // [F, 2]
+  EXPECT_TRUE(torch::allclose(mean[2], 0.5 * (mean[1] + mean[3]), 1e-5, 1e-5));
+  EXPECT_TRUE(torch::allclose(mean[0], 0.5 * mean[1], 1e-5, 1e-5));  // from the origin
+}
+
+TEST(SocialLstm, OnlyNeighboursInTheGridChangeTheTargetsPrediction) {
+  zoo::test::PluginModels p;
+  for (const char* name : {"slstm", "cslstm"}) {
+    auto model = p.build(name, "frame_stride = 1\n");
+    zoo::Batch batch = small_batch(2);
+    train_steps(*model, batch, 3);
+    zoo::Prediction before = model->predict(batch, {});
+
+    zoo::Batch off_grid = small_batch(2);  // the far follower moves, still off the grid
+    put_vehicle(off_grid, 0, 2, -45.0f, 0.5f, 30.0f, 0.0f);
+    EXPECT_TRUE(torch::equal(target(before), target(model->predict(off_grid, {})))) << name;
+
+    zoo::Batch in_grid = small_batch(2);  // the preceding vehicle moves within the grid
+    put_vehicle(in_grid, 0, 1, 12.0f, 0.1f, 15.0f, 0.0f);
+    auto moved = target(model->predict(in_grid, {}));
+    EXPECT_FALSE(torch::equal(target(before)[0], moved[0])) << name;
+    EXPECT_TRUE(torch::equal(target(before)[1], moved[1])) << name;  // other window unchanged
+
+    zoo::Batch shadowed = small_batch(2);  // a farther car in the left car's cell loses it
+    put_vehicle(shadowed, 0, 3, 2.0f, 3.6f, 25.0f, 0.0f);
+    EXPECT_TRUE(torch::equal(target(before), target(model->predict(shadowed, {})))) << name;
+  }
+}
+
+TEST(SocialLstm, LongitudinalManeuverIsBrakingBelowFourFifthsOfTheHistorySpeed) {
+  zoo::Batch batch = zoo::Batch::empty(4, 10, 10);
+  put_vehicle(batch, 0, 0, 0.0f, 0.0f, 20.0f, 0.0f);  // constant speed: normal
+  for (int64_t b = 1; b < 4; ++b) put_vehicle(batch, b, 0, 0.0f, 0.0f, 20.0f, 0.0f);
+  // Window 1: the future at 10 m/s (half the history's 20): braking.
+  // Window 2: at 17 m/s (0.85): normal. Window 3: no observed future: normal.
+  for (int64_t f = 0; f < 10; ++f) {
+    batch.future[1][0][f][0] = 10.0f * 0.1f * static_cast<float>(f + 1);
+    batch.future[2][0][f][0] = 17.0f * 0.1f * static_cast<float>(f + 1);
+  }
+  batch.future_mask[3][0] = false;
+  auto label = zoo::baselines::SocialLstmModel::longitudinal_maneuver(batch);
+  EXPECT_TRUE(torch::equal(label, torch::tensor({0, 1, 0, 0}, torch::kLong)));
+  // The ratio is the threshold: at 0.9, 17/20 brakes too.
+  EXPECT_EQ(zoo::baselines::SocialLstmModel::longitudinal_maneuver(batch, 0.9)[2].item<int64_t>(),
+            1);
+}
+
+TEST(SocialLstm, PretrainsWithMseThenSwitchesToNllAndCrossEntropy) {
+  zoo::test::PluginModels p;
+  auto model = p.build("cslstm", "pretrain_epochs = 2\n");
+  zoo::Batch batch = small_batch();
+  EXPECT_FALSE(model->begin_epoch(0));
+  zoo::LossTerms mse_phase = model->loss(batch);
+  EXPECT_TRUE(torch::equal(mse_phase["total"], mse_phase["mse"]));
+  EXPECT_TRUE(mse_phase["total"].requires_grad());
+  EXPECT_FALSE(mse_phase["nll"].requires_grad());  // logged, not trained
+  EXPECT_FALSE(model->begin_epoch(1));
+  EXPECT_TRUE(model->begin_epoch(2));  // the objective changes: a fresh best.pt
+  zoo::LossTerms nll_phase = model->loss(batch);
+  EXPECT_NEAR(nll_phase["total"].item<float>(),
+              (nll_phase["nll"] + nll_phase["lateral_ce"] + nll_phase["longitudinal_ce"])
+                  .item<float>(),
+              1e-5);
+  EXPECT_FALSE(nll_phase["mse"].requires_grad());
+  EXPECT_FALSE(model->begin_epoch(3));
+  // No pre-training: NLL from the first epoch, and no switch.
+  auto direct = p.build("slstm", "pretrain_epochs = 0\n");
+  EXPECT_FALSE(direct->begin_epoch(0));
+  zoo::LossTerms terms = direct->loss(batch);
+  EXPECT_TRUE(torch::equal(terms["total"], terms["nll"]));
+  EXPECT_EQ(terms.count("lateral_ce"), 0u);
+}
+
+TEST(SocialLstm, LossLeavesOutUnobservedFutureFrames) {
+  zoo::test::PluginModels p;
+  auto model = p.build("cslstm", "frame_stride = 1\n");
+  zoo::Batch masked = small_batch(), garbage = small_batch();
+  masked.future_mask[1][0].slice(0, 4, 10) = false;
+  garbage.future_mask[1][0].slice(0, 4, 10) = false;
+  garbage.future[1][0].slice(0, 4, 10) = 1.0e4f;
+  EXPECT_TRUE(torch::equal(model->loss(masked)["mse"], model->loss(garbage)["mse"]));
+  // Neighbours' futures are not the model's to predict.
+  zoo::Batch other = small_batch();
+  other.future[0][1] += 3.0f;
+  EXPECT_TRUE(torch::equal(model->loss(small_batch())["mse"], model->loss(other)["mse"]));
+}
+
+TEST(SocialLstm, OverfitsOneSmallBatch) {
+  zoo::test::PluginModels p;
+  for (const char* name : {"slstm", "cslstm"}) {
+    auto model = p.build(name);
+    zoo::Batch batch = small_batch();
+    torch::optim::Adam adam(model->module()->parameters(), torch::optim::AdamOptions(1e-2));
+    const float first = model->loss(batch)["total"].item<float>();
+    float last = first;
+    for (int step = 0; step < 200; ++step) {
+      adam.zero_grad();
+      auto total = model->loss(batch)["total"];
+      total.backward();
+      adam.step();
+      last = total.item<float>();
+    }
+    std::cout << name << " overfit (MSE phase): " << first << " -> " << last << " (x"
+              << first / last << ") in 200 steps\n";
+    EXPECT_GE(first / last, 10.0f) << name;
+    // The NLL phase learns too: its best value falls well below its first.
+    model->begin_epoch(5);
+    const float nll_first = model->loss(batch)["total"].item<float>();
+    float best = nll_first;
+    for (int step = 0; step < 100; ++step) {
+      adam.zero_grad();
+      auto total = model->loss(batch)["total"];
+      total.backward();
+      adam.step();
+      best = std::min(best, total.item<float>());
+    }
+    EXPECT_TRUE(std::isfinite(best)) << name;
+    EXPECT_LT(best, nll_first - 1.0f) << name;
+  }
+}
+
+TEST(SocialLstm, SaveLoadAndSeedGiveIdenticalPredictions) {
+  zoo::test::PluginModels p;
+  zoo::Batch batch = small_batch();
+  auto trained = p.build("cslstm", "", 1);
+  train_steps(*trained, batch, 5);
+  const std::string bytes = zoo::test::save_state(*trained);
+  auto fresh = p.build("cslstm", "", 2);
+  ASSERT_FALSE(torch::equal(target(trained->predict(batch, {})), target(fresh->predict(batch, {}))));
+  zoo::test::load_state(*fresh, bytes);
+  zoo::Prediction a = trained->predict(batch, {}), b = fresh->predict(batch, {});
+  EXPECT_TRUE(torch::equal(a.gaussian, b.gaussian));
+  EXPECT_TRUE(torch::equal(a.mode_prob, b.mode_prob));
+
+  auto x = p.build("slstm", "", 7), y = p.build("slstm", "", 7), z = p.build("slstm", "", 8);
+  EXPECT_EQ(zoo::test::save_state(*x), zoo::test::save_state(*y));
+  EXPECT_TRUE(torch::equal(x->predict(batch, {}).point, y->predict(batch, {}).point));
+  EXPECT_FALSE(torch::equal(x->predict(batch, {}).point, z->predict(batch, {}).point));
+}
+
+TEST(SocialLstm, PoolingAndManeuversAreSwitchable) {
+  zoo::test::PluginModels p;
+  zoo::Batch batch = small_batch(2);
+  // CS-LSTM without maneuvers (the paper's "CS-LSTM" row) and S-LSTM with conv pooling.
+  auto cs_plain = p.build("cslstm", "maneuvers = false\n");
+  EXPECT_EQ(cs_plain->predict(batch, {}).modes.size(2), 1);
+  EXPECT_EQ(cs_plain->loss(batch).count("lateral_ce"), 0u);
+  auto s_conv = p.build("slstm", "pooling = 'conv'\nmaneuvers = true\n");
+  EXPECT_EQ(s_conv->predict(batch, {}).modes.size(2), 6);
+  // The two poolings have different parameters.
+  auto names = [](zoo::Model& m) {
+    std::string all;
+    for (const auto& item : m.module()->named_parameters()) all += item.key() + " ";
+    return all;
+  };
+  EXPECT_NE(names(*p.build("slstm")).find("pool_fc"), std::string::npos);
+  EXPECT_NE(names(*p.build("cslstm")).find("conv_3x1"), std::string::npos);
+  EXPECT_EQ(names(*p.build("cslstm")).find("pool_fc"), std::string::npos);
+}
+
+TEST(SocialLstm, BadConfigValuesAreOneLineErrors) {
+  zoo::test::PluginModels p;
+  auto error = [&](const char* name, const std::string& keys) {
+    return error_of([&] { p.build(name, keys); });
+  };
+  EXPECT_EQ(error("cslstm", "encoder_hidden = 0\n"),
+            "cslstm.toml: model.encoder_hidden: expected an integer >= 1, got 0");
+  EXPECT_EQ(error("cslstm", "embedding = 0\n"),
+            "cslstm.toml: model.embedding: expected an integer >= 1, got 0");
+  EXPECT_EQ(error("cslstm", "decoder_hidden = -1\n"),
+            "cslstm.toml: model.decoder_hidden: expected an integer >= 1, got -1");
+  EXPECT_EQ(error("cslstm", "dynamics_embedding = 0\n"),
+            "cslstm.toml: model.dynamics_embedding: expected an integer >= 1, got 0");
+  EXPECT_EQ(error("cslstm", "pooling = 'max'\n"),
+            "cslstm.toml: model.pooling: expected 'conv' or 'fc', got 'max'");
+  EXPECT_EQ(error("slstm", "pooling = 'max'\n"),
+            "slstm.toml: model.pooling: expected 'fc' or 'conv', got 'max'");
+  EXPECT_EQ(error("cslstm", "conv_depth = 0\n"),
+            "cslstm.toml: model.conv_depth: expected an integer >= 1, got 0");
+  EXPECT_EQ(error("cslstm", "conv_3x1_depth = 0\n"),
+            "cslstm.toml: model.conv_3x1_depth: expected an integer >= 1, got 0");
+  EXPECT_EQ(error("slstm", "social_embedding = 0\n"),
+            "slstm.toml: model.social_embedding: expected an integer >= 1, got 0");
+  EXPECT_EQ(error("cslstm", "maneuvers = 'yes'\n"),
+            "cslstm.toml: model.maneuvers: expected a boolean, got a string");
+  EXPECT_EQ(error("cslstm", "grid_length = 4\n"),
+            "cslstm.toml: model.grid_length: expected an integer >= 5, got 4");
+  EXPECT_EQ(error("slstm", "grid_length = 0\n"),
+            "slstm.toml: model.grid_length: expected an integer >= 1, got 0");
+  EXPECT_EQ(error("cslstm", "grid_cell = 0\n"),
+            "cslstm.toml: model.grid_cell: expected a number > 0, got 0");
+  EXPECT_EQ(error("cslstm", "pretrain_epochs = -1\n"),
+            "cslstm.toml: model.pretrain_epochs: expected an integer >= 0, got -1");
+  EXPECT_EQ(error("cslstm", "position_scale = -2\n"),
+            "cslstm.toml: model.position_scale: expected a number > 0, got -2");
+  EXPECT_EQ(error("cslstm", "frame_stride = 0\n"),
+            "cslstm.toml: model.frame_stride: expected an integer >= 1, got 0");
+  EXPECT_EQ(error("cslstm", "manuevers = true\n"),
+            "cslstm.toml: model.manuevers: unknown key (did you mean 'model.maneuvers'?)");
+}
+
+TEST(SocialLstm, ShippedConfigsBuildTheModels) {
+  zoo::test::PluginModels p;
+  for (const char* name : {"slstm", "cslstm"}) {
+    for (const char* profile : {"", "quick"}) {
+      zoo::Config c = zoo::Config::load(std::string(ZOO_TEST_SOURCE_DIR "/configs/models/") +
+                                        name + ".toml");
+      if (*profile) c.apply_profile(profile);
+      auto model = p.registries.create_model(c);
+      c.mark_used("train");  // the harness's table: zoo config check covers it (tests/eval)
+      c.check_unused();
+      EXPECT_EQ(model->name(), name);
+      zoo::Batch batch = small_batch(2);
+      model->predict(batch, {}).validate(batch);
+    }
+  }
+}
