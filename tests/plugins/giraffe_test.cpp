@@ -6,32 +6,18 @@
 #include <cmath>
 #include <sstream>
 
-#include <zoo/plugin_loader.h>
-
 #include "batch_builder.h"
 #include "model_state.h"
+#include "plugin_models.h"
 #include "test_util.h"
 
 namespace {
 
-struct Giraffe {
-  zoo::Registries registries;
-  zoo::PluginLoader loader{registries};
-  Giraffe() {
-    torch::set_num_threads(1);
-    loader.load(ZOO_TEST_PLUGIN_DIR);
-  }
-  // A small giraffe built from `keys` (TOML lines of [model]) after manual_seed(seed).
+// A small giraffe built from `keys` (TOML lines of [model]) after manual_seed(seed).
+struct Giraffe : zoo::test::PluginModels {
   std::shared_ptr<zoo::Model> model(const std::string& keys = "", uint64_t seed = 0) {
-    zoo::Config c = zoo::Config::parse(
-        "[model]\nname = 'giraffe'\nhidden = 16\nembedding = 8\n"
-        "latent = 16\ndecoder_hidden = 32\n" +
-            keys,
-        "giraffe.toml");
-    torch::manual_seed(seed);
-    auto m = registries.create_model(c);
-    c.check_unused();
-    return m;
+    return build("giraffe", "hidden = 16\nembedding = 8\nlatent = 16\ndecoder_hidden = 32\n" + keys,
+                 seed);
   }
 };
 

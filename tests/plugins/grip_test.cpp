@@ -43,8 +43,10 @@ std::shared_ptr<zoo::Model> grip(zoo::test::PluginModels& p, const std::string& 
 
 TEST(FrameStride, ReadsEverySecondFrameAndInterpolatesBack) {
   zoo::baselines::FrameStride s{2};
-  EXPECT_TRUE(torch::equal(s.history_frames(7, torch::kCPU), torch::tensor({0, 2, 4, 6}, torch::kLong)));
-  EXPECT_TRUE(torch::equal(s.history_frames(6, torch::kCPU), torch::tensor({1, 3, 5}, torch::kLong)));
+  EXPECT_TRUE(
+      torch::equal(s.history_frames(7, torch::kCPU), torch::tensor({0, 2, 4, 6}, torch::kLong)));
+  EXPECT_TRUE(
+      torch::equal(s.history_frames(6, torch::kCPU), torch::tensor({1, 3, 5}, torch::kLong)));
   EXPECT_EQ(s.future_steps(5), 3);
   EXPECT_TRUE(torch::equal(s.future_frames(5, torch::kCPU), torch::tensor({1, 3}, torch::kLong)));
   // A quantity linear in time, given at steps 1..3 (frames 2, 4, 6 after t),
@@ -52,6 +54,11 @@ TEST(FrameStride, ReadsEverySecondFrameAndInterpolatesBack) {
   auto coarse = torch::tensor({2.0f, 4.0f, 6.0f}).view({1, 3, 1});
   auto fine = s.upsample(coarse, 5);
   EXPECT_TRUE(torch::allclose(fine.flatten(), torch::tensor({1.0f, 2.0f, 3.0f, 4.0f, 5.0f})));
+  // Gradients flow back through the interpolation: each step collects its
+  // weights over the frames (0.5 + 1 + 0.5 for steps 1 and 2; 0.5 for 3).
+  auto leaf = coarse.clone().requires_grad_(true);
+  s.upsample(leaf, 5).sum().backward();
+  EXPECT_TRUE(torch::allclose(leaf.grad().flatten(), torch::tensor({2.0f, 2.0f, 0.5f})));
   zoo::baselines::FrameStride one{1};
   EXPECT_TRUE(torch::equal(one.upsample(coarse, 2), coarse.slice(1, 0, 2)));
 }
@@ -202,7 +209,8 @@ TEST(Grip, BadConfigValuesAreOneLineErrors) {
             "grip.toml: model.channels: expected a non-empty list of integers >= 1");
   EXPECT_EQ(error("channels = [64, 0]\n"),
             "grip.toml: model.channels: expected integers >= 1, got 0");
-  EXPECT_EQ(error("channels = 64\n"), "grip.toml: model.channels: expected an array of integers, got an integer");
+  EXPECT_EQ(error("channels = 64\n"),
+            "grip.toml: model.channels: expected an array of integers, got an integer");
   EXPECT_EQ(error("temporal_kernel = 4\n"),
             "grip.toml: model.temporal_kernel: expected an odd integer (same length out), got 4");
   EXPECT_EQ(error("temporal_kernel = 0\n"),

@@ -125,7 +125,8 @@ TEST(SocialLstm, OnlyNeighboursInTheGridChangeTheTargetsPrediction) {
 TEST(SocialLstm, LongitudinalManeuverIsBrakingBelowFourFifthsOfTheHistorySpeed) {
   zoo::Batch batch = zoo::Batch::empty(4, 10, 10);
   put_vehicle(batch, 0, 0, 0.0f, 0.0f, 20.0f, 0.0f);  // constant speed: normal
-  for (int64_t b = 1; b < 4; ++b) put_vehicle(batch, b, 0, 0.0f, 0.0f, 20.0f, 0.0f);
+  for (int64_t b = 1; b < 4; ++b)
+    put_vehicle(batch, b, 0, 0.0f, 0.0f, 20.0f, 0.0f);
   // Window 1: the future at 10 m/s (half the history's 20): braking.
   // Window 2: at 17 m/s (0.85): normal. Window 3: no observed future: normal.
   for (int64_t f = 0; f < 10; ++f) {
@@ -152,10 +153,10 @@ TEST(SocialLstm, PretrainsWithMseThenSwitchesToNllAndCrossEntropy) {
   EXPECT_FALSE(model->begin_epoch(1));
   EXPECT_TRUE(model->begin_epoch(2));  // the objective changes: a fresh best.pt
   zoo::LossTerms nll_phase = model->loss(batch);
-  EXPECT_NEAR(nll_phase["total"].item<float>(),
-              (nll_phase["nll"] + nll_phase["lateral_ce"] + nll_phase["longitudinal_ce"])
-                  .item<float>(),
-              1e-5);
+  EXPECT_NEAR(
+      nll_phase["total"].item<float>(),
+      (nll_phase["nll"] + nll_phase["lateral_ce"] + nll_phase["longitudinal_ce"]).item<float>(),
+      1e-5);
   EXPECT_FALSE(nll_phase["mse"].requires_grad());
   EXPECT_FALSE(model->begin_epoch(3));
   // No pre-training: NLL from the first epoch, and no switch.
@@ -221,7 +222,8 @@ TEST(SocialLstm, SaveLoadAndSeedGiveIdenticalPredictions) {
   train_steps(*trained, batch, 5);
   const std::string bytes = zoo::test::save_state(*trained);
   auto fresh = p.build("cslstm", "", 2);
-  ASSERT_FALSE(torch::equal(target(trained->predict(batch, {})), target(fresh->predict(batch, {}))));
+  ASSERT_FALSE(
+      torch::equal(target(trained->predict(batch, {})), target(fresh->predict(batch, {}))));
   zoo::test::load_state(*fresh, bytes);
   zoo::Prediction a = trained->predict(batch, {}), b = fresh->predict(batch, {});
   EXPECT_TRUE(torch::equal(a.gaussian, b.gaussian));
@@ -245,12 +247,36 @@ TEST(SocialLstm, PoolingAndManeuversAreSwitchable) {
   // The two poolings have different parameters.
   auto names = [](zoo::Model& m) {
     std::string all;
-    for (const auto& item : m.module()->named_parameters()) all += item.key() + " ";
+    for (const auto& item : m.module()->named_parameters())
+      all += item.key() + " ";
     return all;
   };
   EXPECT_NE(names(*p.build("slstm")).find("pool_fc"), std::string::npos);
   EXPECT_NE(names(*p.build("cslstm")).find("conv_3x1"), std::string::npos);
   EXPECT_EQ(names(*p.build("cslstm")).find("pool_fc"), std::string::npos);
+}
+
+TEST(SocialLstm, DecoderOutputIsAPositionOrADisplacementPerStep) {
+  zoo::test::PluginModels p;
+  zoo::Batch batch = small_batch(1);
+  for (const char* output : {"position", "displacement"}) {
+    auto model =
+        p.build("slstm", std::string("frame_stride = 1\ndecoder_output = '") + output + "'\n");
+    // A head that ignores the LSTM and says mu = (1, 0) scale units (10 m).
+    {
+      torch::NoGradGuard no_grad;
+      for (const auto& item : model->module()->named_parameters()) {
+        if (item.key() == "head.weight") item.value().zero_();
+        if (item.key() == "head.bias")
+          item.value().copy_(torch::tensor({1.0f, 0.0f, 0.0f, 0.0f, 0.0f}));
+      }
+    }
+    auto x = model->predict(batch, {}).point[0][0].select(-1, 0);  // [F] metres
+    for (int64_t f = 0; f < x.size(0); ++f) {
+      const float expected = std::string(output) == "position" ? 10.0f : 10.0f * (f + 1);
+      EXPECT_NEAR(x[f].item<float>(), expected, 1e-4) << output << " frame " << f;
+    }
+  }
 }
 
 TEST(SocialLstm, BadConfigValuesAreOneLineErrors) {
@@ -278,6 +304,9 @@ TEST(SocialLstm, BadConfigValuesAreOneLineErrors) {
             "slstm.toml: model.social_embedding: expected an integer >= 1, got 0");
   EXPECT_EQ(error("cslstm", "maneuvers = 'yes'\n"),
             "cslstm.toml: model.maneuvers: expected a boolean, got a string");
+  EXPECT_EQ(error("cslstm", "decoder_output = 'velocity'\n"),
+            "cslstm.toml: model.decoder_output: expected 'position' or 'displacement', got "
+            "'velocity'");
   EXPECT_EQ(error("cslstm", "grid_length = 4\n"),
             "cslstm.toml: model.grid_length: expected an integer >= 5, got 4");
   EXPECT_EQ(error("slstm", "grid_length = 0\n"),
@@ -298,8 +327,8 @@ TEST(SocialLstm, ShippedConfigsBuildTheModels) {
   zoo::test::PluginModels p;
   for (const char* name : {"slstm", "cslstm"}) {
     for (const char* profile : {"", "quick"}) {
-      zoo::Config c = zoo::Config::load(std::string(ZOO_TEST_SOURCE_DIR "/configs/models/") +
-                                        name + ".toml");
+      zoo::Config c =
+          zoo::Config::load(std::string(ZOO_TEST_SOURCE_DIR "/configs/models/") + name + ".toml");
       if (*profile) c.apply_profile(profile);
       auto model = p.registries.create_model(c);
       c.mark_used("train");  // the harness's table: zoo config check covers it (tests/eval)

@@ -7,30 +7,19 @@
 #include <cmath>
 #include <sstream>
 
-#include <zoo/plugin_loader.h>
-
 #include "batch_builder.h"
 #include "model_state.h"
+#include "plugin_models.h"
 #include "test_util.h"
 
 using zoo::test::error_of;
 
 namespace {
 
-struct Baselines {
-  zoo::Registries registries;
-  zoo::PluginLoader loader{registries};
-  Baselines() {
-    torch::set_num_threads(1);
-    loader.load(ZOO_TEST_PLUGIN_DIR);
-  }
-  // A vlstm built from `keys` (TOML lines of [model]) after torch::manual_seed(seed).
+// vlstm built from `keys` (TOML lines of [model]) after torch::manual_seed(seed).
+struct Baselines : zoo::test::PluginModels {
   std::shared_ptr<zoo::Model> vlstm(const std::string& keys = "", uint64_t seed = 0) {
-    zoo::Config c = zoo::Config::parse("[model]\nname = 'vlstm'\n" + keys, "vlstm.toml");
-    torch::manual_seed(seed);
-    auto model = registries.create_model(c);
-    c.check_unused();
-    return model;
+    return build("vlstm", keys, seed);
   }
 };
 

@@ -28,7 +28,8 @@ at::Tensor FrameStride::upsample(const at::Tensor& coarse, int64_t F) const {
     weights[static_cast<std::size_t>(f * (S + 1) + low)] = 1.0f - w;
     if (w > 0.0f) weights[static_cast<std::size_t>(f * (S + 1) + low + 1)] = w;
   }
-  auto w = at::from_blob(weights.data(), {F, S + 1}, at::kFloat).to(coarse.options());
+  // clone: autograd keeps w for the backward pass, after `weights` is gone.
+  auto w = at::from_blob(weights.data(), {F, S + 1}, at::kFloat).clone().to(coarse.options());
   auto anchored = at::cat({at::zeros_like(coarse.slice(1, 0, 1)), coarse}, 1);  // [R, S + 1, C]
   return at::einsum("fj,rjc->rfc", {w, anchored});                              // [R, F, C]
 }

@@ -31,8 +31,8 @@ struct GraphConvBlockImpl : torch::nn::Module {
   GraphConvBlockImpl(int64_t in, int64_t out, const GripOptions& o, bool residual)
       : hops(o.hops),
         out_channels(out),
-        spatial(register_module(
-            "spatial", torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out * o.hops, 1)))),
+        spatial(register_module("spatial",
+                                torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out * o.hops, 1)))),
         temporal(register_module(
             "temporal",
             torch::nn::Sequential(
@@ -81,8 +81,8 @@ struct GripImpl : torch::nn::Module {
         head(register_module("head", torch::nn::Linear(o.hidden, 2))) {
     int64_t in = kFeatures;
     for (std::size_t i = 0; i < o.channels.size(); ++i) {
-      blocks.push_back(register_module(fmt::format("block{}", i),
-                                       GraphConvBlock(in, o.channels[i], o, i > 0)));
+      blocks.push_back(
+          register_module(fmt::format("block{}", i), GraphConvBlock(in, o.channels[i], o, i > 0)));
       importance.push_back(register_parameter(fmt::format("importance{}", i),
                                               torch::ones({o.hops, o.slots, o.slots})));
       in = o.channels[i];
@@ -137,8 +137,8 @@ GripModel::GripModel(const Config& config) {
   }
   o.temporal_kernel = config.get_int_at_least("temporal_kernel", 1, o.temporal_kernel);
   if (o.temporal_kernel % 2 == 0) {
-    config.fail("temporal_kernel",
-                fmt::format("expected an odd integer (same length out), got {}", o.temporal_kernel));
+    config.fail("temporal_kernel", fmt::format("expected an odd integer (same length out), got {}",
+                                               o.temporal_kernel));
   }
   max_hop_ = config.get_int_at_least("max_hop", 0, 2);
   o.hops = max_hop_ + 1;
@@ -174,12 +174,13 @@ at::Tensor GripModel::hop_operators(const Batch& batch, double distance, int64_t
   for (int64_t k = 1; k <= max_hop; ++k) {
     reach.push_back(((reach.back() + torch::bmm(reach.back(), link)) > 0).to(torch::kFloat));
   }
-  auto all = reach.back();                                  // [B, N, N]
-  auto d = all.sum(-1);                                     // [B, N]
+  auto all = reach.back();  // [B, N, N]
+  auto d = all.sum(-1);     // [B, N]
   auto d_inv = torch::where(d > 0, d.rsqrt(), torch::zeros_like(d));
   auto normalised = d_inv.unsqueeze(2) * all * d_inv.unsqueeze(1);  // D^-1/2 A D^-1/2
   std::vector<torch::Tensor> hops{normalised * reach[0]};
-  for (int64_t k = 1; k <= max_hop; ++k) hops.push_back(normalised * (reach[k] - reach[k - 1]));
+  for (int64_t k = 1; k <= max_hop; ++k)
+    hops.push_back(normalised * (reach[k] - reach[k - 1]));
   return torch::stack(hops, 1);  // [B, K + 1, N, N]
 }
 
@@ -192,20 +193,20 @@ at::Tensor GripModel::forward(const Batch& batch) {
   auto xy = batch.history.index_select(2, frames).slice(-1, 0, 2) / position_scale_;  // [B,N,T',2]
   auto seen = batch.history_mask.index_select(2, frames).unsqueeze(-1).to(xy.scalar_type());
   auto both = seen.slice(2, 1) * seen.slice(2, 0, -1);  // [B, N, T'-1, 1]
-  auto step = torch::cat({torch::zeros_like(xy.slice(2, 0, 1)),
-                          (xy.slice(2, 1) - xy.slice(2, 0, -1)) * both},
-                         2);                                                  // [B, N, T', 2]
-  auto features = torch::cat({step, xy * seen, seen}, -1);                    // [B, N, T', 5]
-  auto A = hop_operators(batch, neighbor_distance_, max_hop_);                // [B, K, N, N]
-  auto first = step.select(2, -1).reshape({B * N, 2});                        // [B N, 2]
-  auto steps = net_->forward(features, A, first, stride_.future_steps(F));   // [B N, S, 2]
-  auto relative = stride_.upsample(steps.cumsum(1), F) * position_scale_;    // [B N, F, 2]
+  auto step = torch::cat(
+      {torch::zeros_like(xy.slice(2, 0, 1)), (xy.slice(2, 1) - xy.slice(2, 0, -1)) * both},
+      2);                                                                   // [B, N, T', 2]
+  auto features = torch::cat({step, xy * seen, seen}, -1);                  // [B, N, T', 5]
+  auto A = hop_operators(batch, neighbor_distance_, max_hop_);              // [B, K, N, N]
+  auto first = step.select(2, -1).reshape({B * N, 2});                      // [B N, 2]
+  auto steps = net_->forward(features, A, first, stride_.future_steps(F));  // [B N, S, 2]
+  auto relative = stride_.upsample(steps.cumsum(1), F) * position_scale_;   // [B N, F, 2]
   auto start = last_observed(batch).position.reshape({B * N, 1, 2});
   return (start + relative).view({B, N, F, 2});
 }
 
 Prediction GripModel::predict(const Batch& batch, const PredictOptions&) {
-  torch::NoGradGuard no_grad;
+  c10::InferenceMode inference;  // no autograd bookkeeping: fewer costs per op
   zoo::nn::EvalScope eval(*net_);
   auto keep = (batch.agent_mask & last_observed(batch).seen).to(batch.history.scalar_type());
   Prediction p;
@@ -219,7 +220,7 @@ LossTerms GripModel::loss(const Batch& batch) {
   const int64_t N = batch.history.size(1);
   auto covered = batch.agent_mask & last_observed(batch).seen;  // [B, N]
   if (!all_agents_) covered = covered & (torch::arange(N, batch.maneuver.options()) == 0);
-  auto mask = batch.future_mask & covered.unsqueeze(-1);  // [B, N, F]
+  auto mask = batch.future_mask & covered.unsqueeze(-1);        // [B, N, F]
   auto error = (forward(batch) - batch.future).pow(2).sum(-1);  // [B, N, F]
   auto count = mask.sum().clamp_min(1).to(error.scalar_type());
   auto mse = torch::where(mask, error, torch::zeros({}, error.options())).sum() / count;

@@ -43,7 +43,7 @@ class GripModel : public Model {
 
   double neighbor_distance_;
   int64_t max_hop_;
-  bool all_agents_;       // loss_agents = "all"
+  bool all_agents_;        // loss_agents = "all"
   double position_scale_;  // metres per network unit
   FrameStride stride_;
   std::shared_ptr<GripImpl> net_;

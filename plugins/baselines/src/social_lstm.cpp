@@ -13,9 +13,9 @@ namespace zoo::baselines {
 
 namespace {
 
-constexpr int64_t kFeatures = 3;  // x, y (target-centred, scaled) and the observed flag
-constexpr int64_t kLanes = 3;     // grid columns: left, own, right
-constexpr int64_t kLateral = 3;   // L, K, R (Batch::maneuver)
+constexpr int64_t kFeatures = 3;      // x, y (target-centred, scaled) and the observed flag
+constexpr int64_t kLanes = 3;         // grid columns: left, own, right
+constexpr int64_t kLateral = 3;       // L, K, R (Batch::maneuver)
 constexpr int64_t kLongitudinal = 2;  // normal, braking
 
 struct SocialLstmOptions {
@@ -28,6 +28,7 @@ struct SocialLstmOptions {
   int64_t conv_3x1_depth = 16;    // second (3 x 1) convolution's channels
   int64_t social_embedding = 80;  // fully connected pooling's width
   bool maneuvers = true;
+  bool displacements = false;  // decoder_output = "displacement"
   int64_t grid_length = 13;
 
   // Width of the pooled social code: conv -> (L - 4) x 1 -> max pool (2, 1)
@@ -51,30 +52,30 @@ struct SocialLstmImpl : torch::nn::Module {
   explicit SocialLstmImpl(const SocialLstmOptions& o)
       : options(o),
         embed(register_module("embed", torch::nn::Linear(kFeatures, o.embedding))),
-        encoder(register_module("encoder",
-                                torch::nn::LSTM(torch::nn::LSTMOptions(o.embedding, o.encoder_hidden)
-                                                    .batch_first(true)))),
-        dynamics(register_module("dynamics",
-                                 torch::nn::Linear(o.encoder_hidden, o.dynamics_embedding))),
+        encoder(register_module(
+            "encoder",
+            torch::nn::LSTM(
+                torch::nn::LSTMOptions(o.embedding, o.encoder_hidden).batch_first(true)))),
+        dynamics(
+            register_module("dynamics", torch::nn::Linear(o.encoder_hidden, o.dynamics_embedding))),
         decoder(register_module(
             "decoder",
-            torch::nn::LSTM(torch::nn::LSTMOptions(
-                                o.code_width() + (o.maneuvers ? kLateral + kLongitudinal : 0),
-                                o.decoder_hidden)
-                                .batch_first(true)))),
+            torch::nn::LSTM(
+                torch::nn::LSTMOptions(
+                    o.code_width() + (o.maneuvers ? kLateral + kLongitudinal : 0), o.decoder_hidden)
+                    .batch_first(true)))),
         head(register_module("head", torch::nn::Linear(o.decoder_hidden, 5))) {
     if (o.conv_pooling) {
-      conv = register_module("conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(
-                                                           o.encoder_hidden, o.conv_depth, 3)));
-      conv_3x1 = register_module(
-          "conv_3x1", torch::nn::Conv2d(torch::nn::Conv2dOptions(o.conv_depth, o.conv_3x1_depth,
-                                                                 {3, 1})));
-      pool = register_module("pool", torch::nn::MaxPool2d(torch::nn::MaxPool2dOptions({2, 1})
-                                                              .padding({1, 0})));
+      conv = register_module(
+          "conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(o.encoder_hidden, o.conv_depth, 3)));
+      conv_3x1 = register_module("conv_3x1", torch::nn::Conv2d(torch::nn::Conv2dOptions(
+                                                 o.conv_depth, o.conv_3x1_depth, {3, 1})));
+      pool = register_module(
+          "pool", torch::nn::MaxPool2d(torch::nn::MaxPool2dOptions({2, 1}).padding({1, 0})));
     } else {
       pool_fc = register_module(
-          "pool_fc", torch::nn::Linear(o.encoder_hidden * kLanes * o.grid_length,
-                                       o.social_embedding));
+          "pool_fc",
+          torch::nn::Linear(o.encoder_hidden * kLanes * o.grid_length, o.social_embedding));
     }
     if (o.maneuvers) {
       lateral = register_module("lateral", torch::nn::Linear(o.code_width(), kLateral));
@@ -89,18 +90,18 @@ struct SocialLstmImpl : torch::nn::Module {
     const int64_t L = options.grid_length, C = kLanes * L;
     // Only the targets and the slots that hold a grid cell run the encoder.
     auto is_target = torch::arange(N, cells.options()).unsqueeze(0) == 0;  // [1, N]
-    auto used = ((cells >= 0) | is_target).flatten();                     // [B N]
+    auto used = ((cells >= 0) | is_target).flatten();                      // [B N]
     auto rows = used.nonzero().squeeze(-1);                                // [R]
-    auto x = leaky(embed(features.flatten(0, 1).index_select(0, rows)));  // [R, T', emb]
-    auto h = std::get<0>(std::get<1>(encoder(x)))[0];                     // h_n [R, He]
+    auto x = leaky(embed(features.flatten(0, 1).index_select(0, rows)));   // [R, T', emb]
+    auto h = std::get<0>(std::get<1>(encoder(x)))[0];                      // h_n [R, He]
     auto all = torch::zeros({B * N, He}, h.options()).index_copy(0, rows, h).view({B, N, He});
 
     auto own = leaky(dynamics(all.select(1, 0)));  // [B, dyn]
     // Social tensor: cell c = lane * L + row of window b at b * C + c.
-    auto flat_cells = cells.flatten();                                          // [B N]
-    auto in_grid = (flat_cells >= 0).nonzero().squeeze(-1);                     // [G]
-    auto window = torch::div(in_grid, N, "floor");                              // [G]
-    auto slot_of = window * C + flat_cells.index_select(0, in_grid);            // [G]
+    auto flat_cells = cells.flatten();                                // [B N]
+    auto in_grid = (flat_cells >= 0).nonzero().squeeze(-1);           // [G]
+    auto window = torch::div(in_grid, N, "floor");                    // [G]
+    auto slot_of = window * C + flat_cells.index_select(0, in_grid);  // [G]
     auto social = torch::zeros({B * C, He}, h.options())
                       .index_copy(0, slot_of, all.flatten(0, 1).index_select(0, in_grid))
                       .view({B, kLanes, L, He})
@@ -118,7 +119,10 @@ struct SocialLstmImpl : torch::nn::Module {
   torch::Tensor decode(const torch::Tensor& input, int64_t steps) {
     auto gates = zoo::nn::lstm_input_gates(decoder, input);  // [R, 4 Hd], once per row
     auto h = zoo::nn::lstm_unroll(decoder, gates, steps);    // [R, S, Hd]
-    return zoo::nn::bivariate_activation(head(h));           // [R, S, 5]
+    auto g = zoo::nn::bivariate_activation(head(h));         // [R, S, 5]
+    if (!options.displacements) return g;
+    // Per-step displacements summed into positions (sigma, rho per step).
+    return torch::cat({g.slice(-1, 0, 2).cumsum(1), g.slice(-1, 2, 5)}, -1);
   }
 
   SocialLstmOptions options;
@@ -141,13 +145,15 @@ SocialLstmModel::SocialLstmModel(const Config& config, Kind kind)
   o.encoder_hidden = config.get_int_at_least("encoder_hidden", 1, o.encoder_hidden);
   o.decoder_hidden = config.get_int_at_least("decoder_hidden", 1, o.decoder_hidden);
   o.dynamics_embedding = config.get_int_at_least("dynamics_embedding", 1, o.dynamics_embedding);
-  o.conv_pooling = config.get_choice("pooling", cs ? std::vector<std::string>{"conv", "fc"}
-                                                   : std::vector<std::string>{"fc", "conv"}) ==
-                   "conv";
+  o.conv_pooling =
+      config.get_choice("pooling", cs ? std::vector<std::string>{"conv", "fc"}
+                                      : std::vector<std::string>{"fc", "conv"}) == "conv";
   o.conv_depth = config.get_int_at_least("conv_depth", 1, o.conv_depth);
   o.conv_3x1_depth = config.get_int_at_least("conv_3x1_depth", 1, o.conv_3x1_depth);
   o.social_embedding = config.get_int_at_least("social_embedding", 1, o.social_embedding);
   o.maneuvers = config.get_bool("maneuvers", cs);
+  o.displacements =
+      config.get_choice("decoder_output", {"position", "displacement"}) == "displacement";
   o.grid_length = config.get_int_at_least("grid_length", o.conv_pooling ? 5 : 1, o.grid_length);
   grid_.length = o.grid_length;
   grid_.cell = config.get_positive("grid_cell", grid_.cell);
@@ -184,7 +190,7 @@ at::Tensor SocialLstmModel::longitudinal_maneuver(const Batch& batch, double bra
   auto fut_mask = batch.future_mask.select(1, 0);    // [B, F]
   auto none = torch::full({}, -1, hist_mask.options().dtype(torch::kLong));
   auto first = torch::where(hist_mask, frames(T, hist_mask), torch::full({}, T, none.options()))
-                   .amin(1);  // [B]
+                   .amin(1);                                                // [B]
   auto last = torch::where(hist_mask, frames(T, hist_mask), none).amax(1);  // [B]
   auto end = torch::where(fut_mask, frames(F, fut_mask), none).amax(1);     // [B]
   auto x_hist = batch.history.select(1, 0).select(-1, 0);                   // [B, T]
@@ -204,7 +210,7 @@ namespace {
 // The network's inputs: the strided history of every slot, target-centred.
 torch::Tensor input_features(const Batch& batch, const FrameStride& stride, double scale) {
   auto frames = stride.history_frames(batch.history_frames(), batch.history.device());
-  auto h = batch.history.index_select(2, frames);                                // [B, N, T', 4]
+  auto h = batch.history.index_select(2, frames);  // [B, N, T', 4]
   auto seen = batch.history_mask.index_select(2, frames).unsqueeze(-1).to(h.scalar_type());
   return torch::cat({h.slice(-1, 0, 2) / scale * seen, seen}, -1);  // [B, N, T', 3]
 }
@@ -218,25 +224,25 @@ torch::Tensor one_hot_float(const torch::Tensor& label, int64_t classes) {
 // Modes, mode index = longitudinal * 3 + lateral (Deo & Trivedi's order):
 // each (lateral, longitudinal) pair decoded from the same code.
 Prediction SocialLstmModel::predict(const Batch& batch, const PredictOptions&) {
-  torch::NoGradGuard no_grad;
+  c10::InferenceMode inference;  // no autograd bookkeeping: fewer costs per op
   zoo::nn::EvalScope eval(*net_);
   const int64_t B = batch.batch_size(), N = batch.history.size(1), F = batch.future_frames();
   const int64_t S = stride_.future_steps(F);
   auto code = net_->encode(input_features(batch, stride_, position_scale_),
                            social_grid_cells(batch, grid_));  // [B, E]
-  torch::Tensor g, prob;                                       // [B, M, F, 5], [B, M]
+  torch::Tensor g, prob;                                      // [B, M, F, 5], [B, M]
   if (maneuvers_) {
     const int64_t M = kLateral * kLongitudinal;
-    auto mode = torch::arange(M, batch.maneuver.options());                       // [M]
-    auto lat = one_hot_float(mode.remainder(kLateral), kLateral);                       // [M, 3]
-    auto lon = one_hot_float(torch::div(mode, kLateral, "floor"), kLongitudinal);       // [M, 2]
+    auto mode = torch::arange(M, batch.maneuver.options());                        // [M]
+    auto lat = one_hot_float(mode.remainder(kLateral), kLateral);                  // [M, 3]
+    auto lon = one_hot_float(torch::div(mode, kLateral, "floor"), kLongitudinal);  // [M, 2]
     auto input = torch::cat({code.unsqueeze(1).expand({B, M, code.size(-1)}),
                              torch::cat({lat, lon}, -1).unsqueeze(0).expand({B, M, 5})},
-                            -1);                                                    // [B, M, E+5]
-    auto raw = net_->decode(input.flatten(0, 1), S);                               // [B M, S, 5]
+                            -1);                      // [B, M, E+5]
+    auto raw = net_->decode(input.flatten(0, 1), S);  // [B M, S, 5]
     g = stride_.upsample(raw, F).view({B, M, F, 5});
-    auto p_lat = torch::softmax(net_->lateral(code), -1);       // [B, 3]
-    auto p_lon = torch::softmax(net_->longitudinal(code), -1);  // [B, 2]
+    auto p_lat = torch::softmax(net_->lateral(code), -1);          // [B, 3]
+    auto p_lon = torch::softmax(net_->longitudinal(code), -1);     // [B, 2]
     prob = (p_lon.unsqueeze(-1) * p_lat.unsqueeze(1)).flatten(1);  // [B, M]: lon * 3 + lat
   } else {
     g = stride_.upsample(net_->decode(code, S), F).unsqueeze(1);  // [B, 1, F, 5]
@@ -248,19 +254,21 @@ Prediction SocialLstmModel::predict(const Batch& batch, const PredictOptions&) {
   auto target = batch.agent_mask.select(1, 0).to(g.scalar_type());  // [B]
   g = g * target.view({B, 1, 1, 1});
   prob = prob * target.view({B, 1});
-  auto best = prob.argmax(-1);                                                  // [B]
-  auto point = g.slice(-1, 0, 2).gather(1, best.view({B, 1, 1, 1}).expand({B, 1, F, 2}))
-                   .squeeze(1);                                                 // [B, F, 2]
+  auto best = prob.argmax(-1);  // [B]
+  auto point = g.slice(-1, 0, 2)
+                   .gather(1, best.view({B, 1, 1, 1}).expand({B, 1, F, 2}))
+                   .squeeze(1);                  // [B, F, 2]
   auto to_slots = [&](const torch::Tensor& t) {  // [B, ...] -> [B, N, ...], slot 0 only
     std::vector<int64_t> shape{B, N - 1};
-    for (int64_t d = 1; d < t.dim(); ++d) shape.push_back(t.size(d));
+    for (int64_t d = 1; d < t.dim(); ++d)
+      shape.push_back(t.size(d));
     return torch::cat({t.unsqueeze(1), torch::zeros(shape, t.options())}, 1);
   };
   Prediction p;
-  p.point = to_slots(point);                          // [B, N, F, 2]
+  p.point = to_slots(point);                           // [B, N, F, 2]
   p.modes = to_slots(g.slice(-1, 0, 2).contiguous());  // [B, N, M, F, 2]
-  p.mode_prob = to_slots(prob);                       // [B, N, M]
-  p.gaussian = to_slots(g);                           // [B, N, M, F, 5]
+  p.mode_prob = to_slots(prob);                        // [B, N, M]
+  p.gaussian = to_slots(g);                            // [B, N, M, F, 5]
   (void)M;
   return p;
 }
@@ -277,11 +285,12 @@ LossTerms SocialLstmModel::loss(const Batch& batch) {
   if (maneuvers_) {
     lateral = batch.maneuver.select(1, 0);
     longitudinal = longitudinal_maneuver(batch);
-    input = torch::cat({code, one_hot_float(lateral, kLateral), one_hot_float(longitudinal, kLongitudinal)},
-                       -1);  // [B, E + 5]
+    input = torch::cat(
+        {code, one_hot_float(lateral, kLateral), one_hot_float(longitudinal, kLongitudinal)},
+        -1);  // [B, E + 5]
   }
-  auto frames = stride_.future_frames(F, code.device());                       // [S']
-  auto g = net_->decode(input, S).slice(1, 0, frames.size(0));                 // [B, S', 5]
+  auto frames = stride_.future_frames(F, code.device());                             // [S']
+  auto g = net_->decode(input, S).slice(1, 0, frames.size(0));                       // [B, S', 5]
   auto truth = batch.future.select(1, 0).index_select(1, frames) / position_scale_;  // [B, S', 2]
   auto mask = batch.future_mask.select(1, 0).index_select(1, frames) &
               batch.agent_mask.select(1, 0).unsqueeze(1);  // [B, S']
@@ -289,7 +298,7 @@ LossTerms SocialLstmModel::loss(const Batch& batch) {
   auto zeros = torch::zeros({}, g.options());
   auto error = truth - g.slice(-1, 0, 2);  // [B, S', 2]
   auto mse = torch::where(mask, error.pow(2).sum(-1), zeros).sum() / count *
-             (position_scale_ * position_scale_);  // m^2
+             (position_scale_ * position_scale_);                                       // m^2
   auto nll_frames = zoo::nn::bivariate_nll(error, g.slice(-1, 2, 4), g.select(-1, 4));  // [B, S']
   auto nll = torch::where(mask, nll_frames, zeros).sum() / count;
   LossTerms terms{{"mse", nll_ ? mse.detach() : mse}, {"nll", nll_ ? nll : nll.detach()}};

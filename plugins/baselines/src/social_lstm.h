@@ -43,11 +43,11 @@ class SocialLstmModel : public Model {
 
  private:
   std::string name_;
-  bool maneuvers_;             // the maneuver-based decoder (6 modes) or one mode
-  int64_t pretrain_epochs_;    // MSE epochs before the NLL
-  bool nll_ = false;           // the objective of the current epoch
-  double position_scale_;      // metres per network unit
-  FrameStride stride_;         // frames of the data per network step
+  bool maneuvers_;           // the maneuver-based decoder (6 modes) or one mode
+  int64_t pretrain_epochs_;  // MSE epochs before the NLL
+  bool nll_ = false;         // the objective of the current epoch
+  double position_scale_;    // metres per network unit
+  FrameStride stride_;       // frames of the data per network step
   SocialGridOptions grid_;
   std::shared_ptr<SocialLstmImpl> net_;
 };

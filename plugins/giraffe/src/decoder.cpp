@@ -122,7 +122,7 @@ std::pair<torch::Tensor, torch::Tensor> prediction_losses(const torch::Tensor& m
   if (!o.nll) {
     l_pred = torch::where(mask, error.pow(2).sum(-1), zeros).sum() / count;  // m^2
   } else {  // bivariate Gaussian NLL in position_scale units
-    auto s = (g.slice(-1, 2, 4) / o.position_scale).clamp_min(1e-6);  // [R, F, 2]
+    auto s = (g.slice(-1, 2, 4) / o.position_scale).clamp_min(1e-6);                  // [R, F, 2]
     auto nll = zoo::nn::bivariate_nll(error / o.position_scale, s, g.select(-1, 4));  // [R, F]
     l_pred = torch::where(mask, nll, zeros).sum() / count;
   }
