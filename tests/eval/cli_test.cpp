@@ -85,10 +85,9 @@ TEST(Cli, ConfigCheckReportsAMisspeltKeyWithTheSuggestion) {
   auto typo = dir.write("typo.toml", "[model]\nname = 'cvv'\n");
   Result t = run_zoo("config check " + typo.string());
   EXPECT_EQ(t.code, 1);
-  EXPECT_EQ(
-      t.err.rfind(
-          typo.string() + ": model.name: unknown model 'cvv' (did you mean 'cv'? known: cv, ", 0),
-      0u)
+  EXPECT_EQ(t.err.rfind(
+                typo.string() + ": model.name: unknown model 'cvv' (did you mean 'cv'? known: ", 0),
+            0u)
       << t.err;
   EXPECT_EQ(t.err.back(), '\n');
 

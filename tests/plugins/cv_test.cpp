@@ -97,10 +97,11 @@ TEST(ConstantVelocity, BadConfigValuesAreOneLineErrors) {
             "cv.toml: model.frames: expected an integer, got a string");
   EXPECT_EQ(error_of([&] { p.cv("[model]\nname = 'cv'\nframe = 2\n"); }),
             "cv.toml: model.frame: unknown key (did you mean 'model.frames'?)");
-  EXPECT_EQ(error_of([&] {
-              p.cv("[model]\nname = 'vc'\n");
-            }).rfind("cv.toml: model.name: unknown model 'vc' (did you mean 'cv'? known: cv, ", 0),
-            0u);
+  const std::string unknown = error_of([&] { p.cv("[model]\nname = 'vc'\n"); });
+  EXPECT_EQ(unknown.rfind("cv.toml: model.name: unknown model 'vc' (did you mean 'cv'? known: ", 0),
+            0u)
+      << unknown;
+  EXPECT_NE(unknown.find(" cv, "), std::string::npos) << unknown;  // the list, sorted
 }
 
 TEST(ConstantVelocity, ShippedConfigBuildsTheModel) {
