@@ -14,7 +14,8 @@ add_executable(zoo
   src/cmd_run.cpp
   src/cmd_train.cpp
   src/pipeline.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/sweep.cpp)
 target_link_libraries(zoo PRIVATE zoo::core zoo_datasets zoo_synthetic zoo_metrics Boost::program_options fmt::fmt)
 set_target_properties(zoo PROPERTIES
   BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}"

@@ -201,6 +201,28 @@ ZOO_CONFIG_LIST_GETTER(int64_t, get_int_list)
 ZOO_CONFIG_LIST_GETTER(double, get_double_list)
 ZOO_CONFIG_LIST_GETTER(std::string, get_string_list)
 
+std::vector<std::string> Config::get_value_texts(const std::string& key) const {
+  mark_used(key);
+  const toml::node* n = state_->find(full(key));
+  if (!n) fail(key, "missing, expected an array");
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, fmt::format("expected an array, got {}", type_name(*n)));
+  std::vector<std::string> out;
+  for (const toml::node& v : *a) {
+    // Formatted as the value of a one-key table, "v = TEXT", then cut.
+    toml::table t;
+    t.insert("v", v);
+    std::ostringstream os;
+    os << toml::toml_formatter(t, toml::format_flags::none);
+    std::string text = os.str();
+    const std::size_t eq = text.find('=');
+    text = text.substr(eq + 1);
+    const auto first = text.find_first_not_of(" \t\n"), last = text.find_last_not_of(" \t\n");
+    out.push_back(first == std::string::npos ? "" : text.substr(first, last - first + 1));
+  }
+  return out;
+}
+
 fs::path Config::get_path(const std::string& key) const {
   fs::path p = get_string(key);
   if (p.empty()) fail(key, "expected a path, got an empty string");

@@ -44,7 +44,8 @@ int run(const Command& self, const std::vector<std::string>& args) {
   configs.model.check_unused();
   configs.dataset.check_unused();
   eval::Evaluation evaluation = evaluate_model(*model, plan, dataset, which, common);
-  const std::string metrics = evaluation.to_json({model->name(), dataset.spec.name, split, model->notes()});
+  const std::string metrics =
+      evaluation.to_json({model->name(), dataset.spec.name, split, model->notes()});
   if (json) {
     std::cout << metrics << "\n";
   } else {

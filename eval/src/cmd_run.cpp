@@ -14,8 +14,14 @@
 //   model = "../models/rhino.toml"
 //   stage_run = "giraffe"             # an earlier run whose best checkpoint is this
 //                                     # model's stage (model.stage.checkpoint)
+//   seeds = [0, 1, 2]                 # (instead of seed) every run per seed, mean +- std
+//   [sweep]                           # one run per value of some keys (sweep.h)
+//   run = "rhino"
+//   key = "model.dim"
+//   values = [64, 128, 256]
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <map>
 
@@ -25,6 +31,7 @@
 #include "commands.h"
 #include "pipeline.h"
 #include "report.h"
+#include "sweep.h"
 
 namespace zoo::cli {
 namespace fs = std::filesystem;
@@ -34,6 +41,8 @@ struct RunSpec {
   std::string name;
   Config model;
   std::string stage_run;  // an earlier run that trains this model's stage
+  uint64_t seed = 0;
+  std::string column;  // the report column it belongs to (runs differing in seed only share one)
 };
 
 // Points model.stage at the finished run `stage` (its best checkpoint and the
@@ -64,21 +73,44 @@ int run(const Command& self, const std::vector<std::string>& args) {
   const uint64_t seed =
       vm["seed"].defaulted() ? static_cast<uint64_t>(e.get_int("seed", 0)) : common.seed;
   e.mark_used("seed");
+  // experiment.seeds = [0, 1, 2]: every run once per seed, "<run>-seed<s>",
+  // reported as mean +- std over the seeds (and instead of `seed`).
+  std::vector<uint64_t> seeds{seed};
+  if (e.has("seeds")) {
+    if (e.has("seed")) e.fail("seeds", "expected either seed or seeds, got both");
+    seeds.clear();
+    for (int64_t s : e.get_int_list("seeds")) {
+      if (s < 0) e.fail("seeds", fmt::format("expected integers >= 0, got {}", s));
+      if (std::find(seeds.begin(), seeds.end(), static_cast<uint64_t>(s)) != seeds.end())
+        e.fail("seeds", fmt::format("seed {} is listed twice", s));
+      seeds.push_back(static_cast<uint64_t>(s));
+    }
+    if (seeds.empty()) e.fail("seeds", "expected at least one seed");
+  }
   Config dataset_config = Config::load(e.get_path("dataset"));
   if (e.has("dataset_overrides")) dataset_config.merge("dataset", e.table("dataset_overrides"));
   e.mark_used("dataset_overrides");
   for (const char* k : {"model", "train", "eval"})
     dataset_config.mark_used(k);
 
+  const Sweep sweep = read_sweep(experiment.table("sweep"));
+  const std::vector<std::string> listed = e.get_string_list("runs");
+  if (!sweep.run.empty() && std::find(listed.begin(), listed.end(), sweep.run) == listed.end())
+    experiment.table("sweep").fail(
+        "run", fmt::format("expected a run listed in experiment.runs, got '{}'", sweep.run));
   std::vector<RunSpec> runs;
-  for (const std::string& run_name : e.get_string_list("runs")) {
+  for (const std::string& run_name : listed) {
     Config r = experiment.table("runs." + run_name);
     if (r.empty()) e.fail("runs", fmt::format("'{}' has no [runs.{}] table", run_name, run_name));
-    Config model = Config::load(r.get_path("model"));
-    if (std::string p = r.get_string("profile", ""); !p.empty()) model.apply_profile(p);
-    if (r.has("overrides")) model.merge("", r.table("overrides"));
-    r.mark_used("overrides");
-    model.mark_used("dataset");
+    // Each run (and each sweep point) reads its own copy of the model config.
+    auto load_model = [&r] {
+      Config model = Config::load(r.get_path("model"));
+      if (std::string p = r.get_string("profile", ""); !p.empty()) model.apply_profile(p);
+      if (r.has("overrides")) model.merge("", r.table("overrides"));
+      r.mark_used("overrides");
+      model.mark_used("dataset");
+      return model;
+    };
     std::string stage_run = r.get_string("stage_run", "");
     if (!stage_run.empty()) {
       bool earlier = false;
@@ -88,14 +120,28 @@ int run(const Command& self, const std::vector<std::string>& args) {
         r.fail("stage_run",
                fmt::format("expected a run listed before '{}', got '{}'", run_name, stage_run));
     }
-    runs.push_back({run_name, model, stage_run});
+    std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>> points{
+        {run_name, {}}};
+    if (run_name == sweep.run) {
+      points.clear();
+      for (const SweepPoint& point : sweep.points)
+        points.push_back({run_name + "-" + point.label, point.assignments});
+    }
+    for (const auto& [column, assignments] : points) {
+      for (uint64_t s : seeds) {
+        Config model = load_model();
+        for (const auto& [key, value] : assignments)
+          model.set(key, value);
+        const std::string suffix = seeds.size() > 1 ? fmt::format("-seed{}", s) : "";
+        runs.push_back(
+            {column + suffix, model, stage_run.empty() ? "" : stage_run + suffix, s, column});
+      }
+    }
   }
   if (runs.empty()) e.fail("runs", "expected at least one run");
   for (const std::string& k : experiment.table("runs").keys()) {
-    bool listed = false;
-    for (const RunSpec& r : runs)
-      listed = listed || r.name == k;
-    if (!listed) experiment.table("runs").fail(k, "a run not listed in experiment.runs");
+    if (std::find(listed.begin(), listed.end(), k) == listed.end())
+      experiment.table("runs").fail(k, "a run not listed in experiment.runs");
   }
   experiment.check_unused();
 
@@ -107,8 +153,8 @@ int run(const Command& self, const std::vector<std::string>& args) {
   std::vector<std::shared_ptr<Model>> models;
   std::vector<RunPlan> plans;
   for (RunSpec& r : runs) {
-    models.push_back(build_model(session, r.model, seed, common.device));
-    plans.push_back(read_plan(r.model, dataset.spec.windows.future, seed));
+    models.push_back(build_model(session, r.model, r.seed, common.device));
+    plans.push_back(read_plan(r.model, dataset.spec.windows.future, r.seed));
     r.model.check_unused();
   }
   std::map<std::string, std::string> hashes;  // run -> training hash
@@ -119,7 +165,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
         throw Error(
             fmt::format("run {}: stage_run '{}' is not a trained model", r.name, r.stage_run));
       attach_stage(r.model, dir / r.stage_run, hashes.at(r.stage_run));
-      models[i] = build_model(session, r.model, seed, common.device);
+      models[i] = build_model(session, r.model, r.seed, common.device);
     }
     Model& model = *models[i];
     const fs::path run_dir = dir / r.name;
@@ -127,19 +173,25 @@ int run(const Command& self, const std::vector<std::string>& args) {
     RunConfigs configs{r.model, dataset_config};
     write_file_atomic(run_dir / "config.toml", resolved_run_config(configs));
     if (model.trainable()) {
-      const std::string hash = training_hash(r.model, dataset, seed);
+      const std::string hash = training_hash(r.model, dataset, r.seed);
       hashes[r.name] = hash;
       TrainOutcome outcome = train_model(model, plans[i], hash, dataset, run_dir, false, common);
       Trainer::load_model(model, outcome.best, hash);
     }
     eval::Evaluation evaluation =
         evaluate_model(model, plans[i], dataset, data::Split::kTest, common);
-    write_file_atomic(run_dir / "metrics.json",
-                      evaluation.to_json({model.name(), dataset.spec.name, "test", model.notes()}) + "\n");
+    write_file_atomic(
+        run_dir / "metrics.json",
+        evaluation.to_json({model.name(), dataset.spec.name, "test", model.notes()}) + "\n");
   }
-  Manifest manifest{name, common.profile, seed, dataset.spec.name, dataset.spec.frame_rate, {}};
-  for (const RunSpec& r : runs)
+  Manifest manifest{name, common.profile, seeds, dataset.spec.name, dataset.spec.frame_rate, {},
+                    {}};
+  for (const RunSpec& r : runs) {
     manifest.runs.push_back(r.name);
+    if (manifest.columns.empty() || manifest.columns.back().first != r.column)
+      manifest.columns.push_back({r.column, {}});
+    manifest.columns.back().second.push_back(r.name);
+  }
   write_manifest(dir, manifest);
   std::cout << write_report(dir);
   info(common, fmt::format("report: {}", (dir / "report.md").string()));

@@ -4,8 +4,8 @@
 
 #include <iostream>
 
-#include <zoo/runtime.h>
 #include <zoo/error.h>
+#include <zoo/runtime.h>
 #include <zoo/text.h>
 #include <zoo/version.h>
 

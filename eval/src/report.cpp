@@ -30,6 +30,19 @@ struct RunMetrics {
   std::string source;
 };
 
+// One report column: a run, or the runs of one configuration over several
+// seeds (shown as mean +- sample standard deviation).
+struct Column {
+  std::string name;
+  std::vector<RunMetrics> runs;
+  const RunMetrics& first() const { return runs.front(); }
+};
+
+struct Stat {
+  double mean = 0, std = 0;
+  std::size_t n = 0;
+};
+
 // The value at key path `keys` ("best_of_k", "rmse", "10"), or nullopt.
 std::optional<double> lookup(const RunMetrics& r, const std::vector<std::string>& keys) {
   const JsonValue* v = &r.json;
@@ -40,9 +53,45 @@ std::optional<double> lookup(const RunMetrics& r, const std::vector<std::string>
   return v->as_number(r.source);
 }
 
+// Over a column's runs; nullopt unless every run has the value.
+std::optional<Stat> lookup(const Column& c, const std::vector<std::string>& keys) {
+  Stat s;
+  std::vector<double> values;
+  for (const RunMetrics& r : c.runs) {
+    std::optional<double> v = lookup(r, keys);
+    if (!v) return std::nullopt;
+    values.push_back(*v);
+  }
+  s.n = values.size();
+  for (double v : values)
+    s.mean += v / static_cast<double>(s.n);
+  if (s.n > 1) {
+    for (double v : values)
+      s.std += (v - s.mean) * (v - s.mean) / static_cast<double>(s.n - 1);
+    s.std = std::sqrt(s.std);
+  }
+  return s;
+}
+
 std::string cell(std::optional<double> v, const char* format = "{:.3f}") {
   if (!v) return "";
   return std::isnan(*v) ? "n/a" : fmt::format(fmt::runtime(format), *v);
+}
+
+// "1.234" for one run, "1.234 ± 0.056" over seeds.
+std::string cell(std::optional<Stat> s, const char* format = "{:.3f}") {
+  if (!s) return "";
+  std::string out = cell(std::optional<double>(s->mean), format);
+  if (s->n > 1) out += " ± " + cell(std::optional<double>(s->std), format);
+  return out;
+}
+
+// The csv cells of a column: the mean, and the std when it has several runs.
+std::string csv_cells(const Column& c, const std::vector<std::string>& keys) {
+  std::optional<Stat> s = lookup(c, keys);
+  std::string out = "," + (s ? cell(std::optional<double>(s->mean), "{:.6g}") : "");
+  if (c.runs.size() > 1) out += "," + (s ? cell(std::optional<double>(s->std), "{:.6g}") : "");
+  return out;
 }
 
 // Horizon keys of a {"10": .., "20": ..} object, in numeric order.
@@ -58,9 +107,9 @@ std::vector<std::string> sorted_horizons(const JsonValue& per_horizon) {
 }
 
 // Horizons (frame numbers) of the first run that has `group`.
-std::vector<std::string> horizons_of(const std::vector<RunMetrics>& runs,
-                                     const std::string& group) {
-  for (const RunMetrics& r : runs) {
+std::vector<std::string> horizons_of(const std::vector<Column>& columns, const std::string& group) {
+  for (const Column& c : columns) {
+    const RunMetrics& r = c.first();
     const JsonValue* g =
         group.empty() ? &r.json : (r.json.has(group) ? &r.json.object.at(group) : nullptr);
     if (g && g->has("rmse")) return sorted_horizons(g->object.at("rmse"));
@@ -69,10 +118,10 @@ std::vector<std::string> horizons_of(const std::vector<RunMetrics>& runs,
 }
 
 // "| horizon | a | b |" and its separator row.
-std::string table_header(const std::vector<RunMetrics>& runs) {
+std::string table_header(const std::vector<Column>& columns) {
   std::string head = "| horizon |", rule = "|---|";
-  for (const RunMetrics& r : runs)
-    head += " " + r.name + " |", rule += "---|";
+  for (const Column& c : columns)
+    head += " " + c.name + " |", rule += "---|";
   return head + "\n" + rule + "\n";
 }
 
@@ -96,9 +145,10 @@ const std::vector<Section> kSections = {
 
 // One row per run: its model and how its predictions were made
 // (metrics.json "model_notes", e.g. where RHINO draws Z).
-void write_run_notes(const std::vector<RunMetrics>& runs, std::ostream& md) {
+void write_run_notes(const std::vector<Column>& columns, std::ostream& md) {
   md << "| run | model | how it predicts |\n|---|---|---|\n";
-  for (const RunMetrics& r : runs) {
+  for (const Column& c : columns) {
+    const RunMetrics& r = c.first();
     std::vector<std::string> notes;
     if (r.json.has("model_notes"))
       for (const auto& [k, v] : r.json.object.at("model_notes").object)
@@ -106,7 +156,7 @@ void write_run_notes(const std::vector<RunMetrics>& runs, std::ostream& md) {
     std::string joined;
     for (const std::string& n : notes)
       joined += (joined.empty() ? "" : "; ") + n;
-    md << "| " << r.name << " | " << r.json.at("model", r.source).string << " | " << joined
+    md << "| " << c.name << " | " << r.json.at("model", r.source).string << " | " << joined
        << " |\n";
   }
   md << "\n";
@@ -114,9 +164,9 @@ void write_run_notes(const std::vector<RunMetrics>& runs, std::ostream& md) {
 
 // The L/K/R accuracy of the models that predict modes, beside each class's
 // share (always answering K scores the share of K).
-void write_intention(const std::vector<RunMetrics>& runs, std::ostream& md, std::ostream& csv) {
-  if (std::none_of(runs.begin(), runs.end(),
-                   [](const RunMetrics& r) { return r.json.has("intention"); }))
+void write_intention(const std::vector<Column>& columns, std::ostream& md, std::ostream& csv) {
+  if (std::none_of(columns.begin(), columns.end(),
+                   [](const Column& c) { return c.first().json.has("intention"); }))
     return;
   std::vector<std::pair<std::string, std::vector<std::string>>> rows = {{"accuracy", {"accuracy"}}};
   for (const char* m : {"L", "K", "R"})
@@ -126,17 +176,17 @@ void write_intention(const std::vector<RunMetrics>& runs, std::ostream& md, std:
   md << "\n\n## Intention: the target's most probable lateral mode (L/K/R) against its "
         "label\n\nAlways answering K would score the share of K.\n\n";
   std::string head = "| |", rule = "|---|";
-  for (const RunMetrics& r : runs)
-    head += " " + r.name + " |", rule += "---|";
+  for (const Column& c : columns)
+    head += " " + c.name + " |", rule += "---|";
   md << head << "\n" << rule << "\n";
   for (const auto& [label, path] : rows) {
     std::vector<std::string> key = path;
     key.insert(key.begin(), "intention");
     md << "| " << label << " |";
     csv << "intention_" << join_key(path) << ",,";
-    for (const RunMetrics& r : runs) {
-      md << " " << cell(lookup(r, key)) << " |";
-      csv << "," << cell(lookup(r, key), "{:.6g}");
+    for (const Column& c : columns) {
+      md << " " << cell(lookup(c, key)) << " |";
+      csv << csv_cells(c, key);
     }
     md << "\n";
     csv << "\n";
@@ -148,10 +198,20 @@ void write_intention(const std::vector<RunMetrics>& runs, std::ostream& md, std:
 void write_manifest(const fs::path& dir, const Manifest& m) {
   JsonWriter w;
   w.begin_object().key("experiment").value(m.experiment).key("profile").value(m.profile);
-  w.key("seed").value(static_cast<int64_t>(m.seed)).key("dataset").value(m.dataset);
+  w.key("seeds").begin_array();
+  for (uint64_t seed : m.seeds)
+    w.value(static_cast<int64_t>(seed));
+  w.end_array().key("dataset").value(m.dataset);
   w.key("frame_rate").value(m.frame_rate).key("runs").begin_array();
   for (const std::string& r : m.runs)
     w.value(r);
+  w.end_array().key("columns").begin_array();
+  for (const auto& [name, runs] : m.columns) {
+    w.begin_object().key("name").value(name).key("runs").begin_array();
+    for (const std::string& r : runs)
+      w.value(r);
+    w.end_array().end_object();
+  }
   w.end_array().end_object();
   write_file_atomic(dir / "manifest.json", w.str() + "\n");
 }
@@ -164,35 +224,62 @@ Manifest read_manifest(const fs::path& dir) {
   Manifest m;
   m.experiment = v.at("experiment", source).string;
   m.profile = v.at("profile", source).string;
-  m.seed = static_cast<uint64_t>(v.at("seed", source).as_number(source));
+  m.seeds.clear();
+  if (v.has("seeds")) {
+    for (const JsonValue& seed : v.at("seeds", source).array)
+      m.seeds.push_back(static_cast<uint64_t>(seed.as_number(source)));
+  } else {  // written before seeds existed
+    m.seeds.push_back(static_cast<uint64_t>(v.at("seed", source).as_number(source)));
+  }
   m.dataset = v.at("dataset", source).string;
   m.frame_rate = v.at("frame_rate", source).as_number(source);
   for (const JsonValue& r : v.at("runs", source).array)
     m.runs.push_back(r.string);
+  if (v.has("columns")) {
+    for (const JsonValue& c : v.at("columns", source).array) {
+      std::vector<std::string> runs;
+      for (const JsonValue& r : c.at("runs", source).array)
+        runs.push_back(r.string);
+      m.columns.push_back({c.at("name", source).string, runs});
+    }
+  }
+  if (m.columns.empty())
+    for (const std::string& r : m.runs)
+      m.columns.push_back({r, {r}});
   return m;
 }
 
 std::string write_report(const fs::path& dir) {
   Manifest m = read_manifest(dir);
-  std::vector<RunMetrics> runs;
-  for (const std::string& name : m.runs) {
-    fs::path file = dir / name / "metrics.json";
-    runs.push_back({name, parse_json(slurp(file), file.string()), file.string()});
+  std::vector<Column> runs;  // the report's columns
+  for (const auto& [name, members] : m.columns) {
+    Column c{name, {}};
+    for (const std::string& run : members) {
+      fs::path file = dir / run / "metrics.json";
+      c.runs.push_back({run, parse_json(slurp(file), file.string()), file.string()});
+    }
+    runs.push_back(std::move(c));
   }
-  const RunMetrics& first = runs.front();
+  const RunMetrics& first = runs.front().first();
+  std::string seeds;
+  for (uint64_t seed : m.seeds)
+    seeds += (seeds.empty() ? "" : ", ") + std::to_string(seed);
   std::ostringstream md, csv;
   md << fmt::format("# {}\n\n", m.experiment);
   md << fmt::format(
-      "Dataset `{}`, split `{}` ({} windows), seed {}, profile `{}`. RMSE at horizon h is the root "
+      "Dataset `{}`, split `{}` ({} windows), {} {}, profile `{}`. RMSE at horizon h is the root "
       "of the mean squared displacement of the target at frame h (not an average up to h), in "
-      "metres; ADE/FDE in metres; miss rate: final displacement above {} m.\n\n",
+      "metres; ADE/FDE in metres; miss rate: final displacement above {} m.{}\n\n",
       m.dataset, first.json.at("split", first.source).string,
-      cell(lookup(first, {"windows"}), "{:.0f}"), m.seed, m.profile.empty() ? "none" : m.profile,
-      cell(lookup(first, {"miss_threshold"}), "{:g}"));
+      cell(lookup(first, {"windows"}), "{:.0f}"), m.seeds.size() > 1 ? "seeds" : "seed", seeds,
+      m.profile.empty() ? "none" : m.profile, cell(lookup(first, {"miss_threshold"}), "{:g}"),
+      m.seeds.size() > 1 ? " Each value is the mean ± the sample standard deviation over the "
+                           "seeds (results.csv: a `NAME std` column beside each mean)."
+                         : "");
   write_run_notes(runs, md);
   csv << "metric,protocol,horizon";
-  for (const RunMetrics& r : runs)
-    csv << "," << r.name;
+  for (const Column& c : runs)
+    csv << "," << c.name << (c.runs.size() > 1 ? "," + c.name + " std" : "");
   csv << "\n";
 
   for (const Section& s : kSections) {
@@ -205,30 +292,30 @@ std::string write_report(const fs::path& dir) {
     md << "## " << s.title << "\n\n" << table_header(runs);
     for (const std::string& h : horizons) {
       md << fmt::format("| {:.1f} s ({}) |", std::stoi(h) / m.frame_rate, h);
-      for (const RunMetrics& r : runs)
-        md << " " << cell(lookup(r, key({"rmse", h}))) << " |";
+      for (const Column& c : runs)
+        md << " " << cell(lookup(c, key({"rmse", h}))) << " |";
       md << "\n";
     }
     for (const auto& [label, name] : std::vector<std::pair<std::string, std::string>>{
              {"ADE", "ade"}, {"FDE", "fde"}, {"miss rate", "miss_rate"}}) {
       md << "| " << label << " |";
-      for (const RunMetrics& r : runs)
-        md << " " << cell(lookup(r, key({name}))) << " |";
+      for (const Column& c : runs)
+        md << " " << cell(lookup(c, key({name}))) << " |";
       md << "\n";
     }
     md << "\n";
     for (const char* metric : {"rmse", "rmse_lat", "rmse_lon"}) {
       for (const std::string& h : horizons) {
         csv << metric << "," << s.protocol << "," << h;
-        for (const RunMetrics& r : runs)
-          csv << "," << cell(lookup(r, key({metric, h})), "{:.6g}");
+        for (const Column& c : runs)
+          csv << csv_cells(c, key({metric, h}));
         csv << "\n";
       }
     }
     for (const char* metric : {"ade", "fde", "miss_rate"}) {
       csv << metric << "," << s.protocol << ",";
-      for (const RunMetrics& r : runs)
-        csv << "," << cell(lookup(r, key({metric})), "{:.6g}");
+      for (const Column& c : runs)
+        csv << csv_cells(c, key({metric}));
       csv << "\n";
     }
   }
@@ -236,8 +323,8 @@ std::string write_report(const fs::path& dir) {
   md << "## Lateral / longitudinal RMSE (m), point prediction\n\n" << table_header(runs);
   for (const std::string& h : lat) {
     md << fmt::format("| {:.1f} s ({}) |", std::stoi(h) / m.frame_rate, h);
-    for (const RunMetrics& r : runs) {
-      md << " " << cell(lookup(r, {"rmse_lat", h})) << " / " << cell(lookup(r, {"rmse_lon", h}))
+    for (const Column& c : runs) {
+      md << " " << cell(lookup(c, {"rmse_lat", h})) << " / " << cell(lookup(c, {"rmse_lon", h}))
          << " |";
     }
     md << "\n";

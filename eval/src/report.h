@@ -4,6 +4,7 @@
 // report RUN_DIR` rebuilds them from finished results alone.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <zoo/json.h>
@@ -13,10 +14,13 @@ namespace zoo::cli {
 struct Manifest {
   std::string experiment;
   std::string profile;  // "" = none
-  uint64_t seed = 0;
+  std::vector<uint64_t> seeds{0};
   std::string dataset;
   double frame_rate = 10.0;
-  std::vector<std::string> runs;  // column order
+  std::vector<std::string> runs;  // every run, in order
+  // The report's columns: a name and the runs it averages (runs differing
+  // in their seed only). Empty: one column per run.
+  std::vector<std::pair<std::string, std::vector<std::string>>> columns;
 };
 
 void write_manifest(const std::filesystem::path& dir, const Manifest& manifest);

@@ -1,8 +1,10 @@
 # The eval suite: every *_test.cpp here (the CLI end to end, metrics, ...).
 file(GLOB ZOO_EVAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(zoo_eval_tests ${ZOO_EVAL_TEST_SOURCES})
-target_include_directories(zoo_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
-target_link_libraries(zoo_eval_tests PRIVATE zoo::core zoo_metrics GTest::gtest_main)
+# sweep.cpp is torch-free and tested directly.
+add_executable(zoo_eval_tests ${ZOO_EVAL_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/eval/src/sweep.cpp)
+target_include_directories(zoo_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common
+  ${PROJECT_SOURCE_DIR}/eval/src)
+target_link_libraries(zoo_eval_tests PRIVATE zoo::core zoo_metrics fmt::fmt GTest::gtest_main)
 target_compile_definitions(zoo_eval_tests PRIVATE
   ZOO_BINARY="$<TARGET_FILE:zoo>"
   ZOO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

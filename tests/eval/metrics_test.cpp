@@ -316,7 +316,7 @@ TEST(Metrics, EvaluationJsonHasTheDesignFields) {
   zoo::Batch batch = make_batch(1);
   zoo::eval::Evaluation point_only(kHorizons);
   point_only.add(point_prediction(batch, {kTwoWindows[0]}), batch);
-  std::string j = point_only.to_json({"rhino", "ngsim", "test"});
+  std::string j = point_only.to_json({"rhino", "ngsim", "test", {}});
   EXPECT_EQ(j.rfind("{\"model\":\"rhino\",\"dataset\":\"ngsim\",\"split\":\"test\",\"windows\":1,"
                     "\"protocol\":\"point\",",
                     0),
@@ -333,7 +333,7 @@ TEST(Metrics, EvaluationJsonHasTheDesignFields) {
   zoo::Prediction p = two_samples(batch);
   p.gaussian = gaussian(batch, 1, {{0, 0, 1, 1, 0}});
   full.add(p, batch);
-  j = full.to_json({"rhino", "ngsim", "test"});
+  j = full.to_json({"rhino", "ngsim", "test", {}});
   EXPECT_NE(j.find("\"best_of_k\":{\"k\":2,\"rmse\":{\"2\":1,\"4\":1},"), std::string::npos) << j;
   EXPECT_NE(j.find("\"mean_of_k\":{\"k\":2,"), std::string::npos) << j;
   EXPECT_NE(j.find("\"nll\":{\"2\":"), std::string::npos) << j;
@@ -375,7 +375,7 @@ TEST(Metrics, IntentionAccuracyWithClassSharesAndRecall) {
 
   zoo::eval::Evaluation e(kHorizons);
   e.add(p, batch);
-  std::string j = e.to_json({"giraffe", "ngsim", "test"});
+  std::string j = e.to_json({"giraffe", "ngsim", "test", {}});
   EXPECT_NE(j.find("\"intention\":{\"windows\":6,\"accuracy\":0.666666"), std::string::npos) << j;
   EXPECT_NE(j.find("\"share\":{\"L\":0.166666"), std::string::npos) << j;
   EXPECT_NE(j.find("\"recall\":{\"L\":1,\"K\":0.666666"), std::string::npos) << j;
@@ -385,7 +385,7 @@ TEST(Metrics, IntentionAccuracyWithClassSharesAndRecall) {
             "intention accuracy: needs prediction.mode_prob [B, N, 3] (L, K, R)");
   zoo::eval::Evaluation point_only(kHorizons);
   point_only.add(no_modes, batch);
-  EXPECT_EQ(point_only.to_json({"cv", "ngsim", "test"}).find("intention"), std::string::npos);
+  EXPECT_EQ(point_only.to_json({"cv", "ngsim", "test", {}}).find("intention"), std::string::npos);
 }
 
 TEST(Metrics, RegisteredMetricsReadTheirConfig) {

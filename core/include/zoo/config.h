@@ -60,6 +60,9 @@ class Config {
   std::vector<std::string> get_string_list(const std::string& key) const;
   std::vector<std::string> get_string_list(const std::string& key,
                                            const std::vector<std::string>& fallback) const;
+  // Each element of the array `key` as TOML text ("[2, 3]", "0.5", "'a'"),
+  // whatever its type: what a sweep sets with set().
+  std::vector<std::string> get_value_texts(const std::string& key) const;
   std::filesystem::path get_path(const std::string& key) const;
   std::filesystem::path get_path(const std::string& key,
                                  const std::filesystem::path& fallback) const;
