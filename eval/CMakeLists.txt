@@ -15,6 +15,8 @@ add_executable(zoo
   src/cmd_train.cpp
   src/pipeline.cpp
   src/report.cpp
+  src/report_columns.cpp
+  src/report_latex.cpp
   src/sweep.cpp)
 target_link_libraries(zoo PRIVATE zoo::core zoo_datasets zoo_synthetic zoo_metrics Boost::program_options fmt::fmt)
 set_target_properties(zoo PROPERTIES

@@ -1,11 +1,12 @@
 #include "report.h"
 
+#include "report_columns.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <optional>
 #include <sstream>
 
 #include <zoo/error.h>
@@ -15,107 +16,6 @@ namespace zoo::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file.string() + ": cannot read (is the run finished?)");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct RunMetrics {
-  std::string name;
-  JsonValue json;
-  std::string source;
-};
-
-// One report column: a run, or the runs of one configuration over several
-// seeds (shown as mean +- sample standard deviation).
-struct Column {
-  std::string name;
-  std::vector<RunMetrics> runs;
-  const RunMetrics& first() const { return runs.front(); }
-};
-
-struct Stat {
-  double mean = 0, std = 0;
-  std::size_t n = 0;
-};
-
-// The value at key path `keys` ("best_of_k", "rmse", "10"), or nullopt.
-std::optional<double> lookup(const RunMetrics& r, const std::vector<std::string>& keys) {
-  const JsonValue* v = &r.json;
-  for (const std::string& k : keys) {
-    if (!v->has(k)) return std::nullopt;
-    v = &v->object.at(k);
-  }
-  return v->as_number(r.source);
-}
-
-// Over a column's runs; nullopt unless every run has the value.
-std::optional<Stat> lookup(const Column& c, const std::vector<std::string>& keys) {
-  Stat s;
-  std::vector<double> values;
-  for (const RunMetrics& r : c.runs) {
-    std::optional<double> v = lookup(r, keys);
-    if (!v) return std::nullopt;
-    values.push_back(*v);
-  }
-  s.n = values.size();
-  for (double v : values)
-    s.mean += v / static_cast<double>(s.n);
-  if (s.n > 1) {
-    for (double v : values)
-      s.std += (v - s.mean) * (v - s.mean) / static_cast<double>(s.n - 1);
-    s.std = std::sqrt(s.std);
-  }
-  return s;
-}
-
-std::string cell(std::optional<double> v, const char* format = "{:.3f}") {
-  if (!v) return "";
-  return std::isnan(*v) ? "n/a" : fmt::format(fmt::runtime(format), *v);
-}
-
-// "1.234" for one run, "1.234 ± 0.056" over seeds.
-std::string cell(std::optional<Stat> s, const char* format = "{:.3f}") {
-  if (!s) return "";
-  std::string out = cell(std::optional<double>(s->mean), format);
-  if (s->n > 1) out += " ± " + cell(std::optional<double>(s->std), format);
-  return out;
-}
-
-// The csv cells of a column: the mean, and the std when it has several runs.
-std::string csv_cells(const Column& c, const std::vector<std::string>& keys) {
-  std::optional<Stat> s = lookup(c, keys);
-  std::string out = "," + (s ? cell(std::optional<double>(s->mean), "{:.6g}") : "");
-  if (c.runs.size() > 1) out += "," + (s ? cell(std::optional<double>(s->std), "{:.6g}") : "");
-  return out;
-}
-
-// Horizon keys of a {"10": .., "20": ..} object, in numeric order.
-std::vector<std::string> sorted_horizons(const JsonValue& per_horizon) {
-  std::vector<std::pair<int, std::string>> h;
-  for (const auto& [k, v] : per_horizon.object)
-    h.emplace_back(std::stoi(k), k);
-  std::sort(h.begin(), h.end());
-  std::vector<std::string> out;
-  for (auto& p : h)
-    out.push_back(p.second);
-  return out;
-}
-
-// Horizons (frame numbers) of the first run that has `group`.
-std::vector<std::string> horizons_of(const std::vector<Column>& columns, const std::string& group) {
-  for (const Column& c : columns) {
-    const RunMetrics& r = c.first();
-    const JsonValue* g =
-        group.empty() ? &r.json : (r.json.has(group) ? &r.json.object.at(group) : nullptr);
-    if (g && g->has("rmse")) return sorted_horizons(g->object.at("rmse"));
-  }
-  return {};
-}
 
 // "| horizon | a | b |" and its separator row.
 std::string table_header(const std::vector<Column>& columns) {
@@ -132,16 +32,6 @@ std::string join_key(const std::vector<std::string>& path) {
     out += (out.empty() ? "" : "_") + p;
   return out;
 }
-
-struct Section {
-  std::string title, group, protocol;  // group "" = the point protocol at the top level
-};
-
-const std::vector<Section> kSections = {
-    {"RMSE (m), point prediction", "", "point"},
-    {"RMSE (m), best of K samples or modes", "best_of_k", "best-of-K"},
-    {"RMSE (m), mean of K samples or modes", "mean_of_k", "mean-of-K"},
-};
 
 // One row per run: its model and how its predictions were made
 // (metrics.json "model_notes", e.g. where RHINO draws Z).
@@ -251,15 +141,7 @@ Manifest read_manifest(const fs::path& dir) {
 
 std::string write_report(const fs::path& dir) {
   Manifest m = read_manifest(dir);
-  std::vector<Column> runs;  // the report's columns
-  for (const auto& [name, members] : m.columns) {
-    Column c{name, {}};
-    for (const std::string& run : members) {
-      fs::path file = dir / run / "metrics.json";
-      c.runs.push_back({run, parse_json(slurp(file), file.string()), file.string()});
-    }
-    runs.push_back(std::move(c));
-  }
+  std::vector<Column> runs = read_columns(dir, m);  // the report's columns
   const RunMetrics& first = runs.front().first();
   std::string seeds;
   for (uint64_t seed : m.seeds)
@@ -282,7 +164,7 @@ std::string write_report(const fs::path& dir) {
     csv << "," << c.name << (c.runs.size() > 1 ? "," + c.name + " std" : "");
   csv << "\n";
 
-  for (const Section& s : kSections) {
+  for (const Section& s : report_sections()) {
     std::vector<std::string> horizons = horizons_of(runs, s.group);
     if (horizons.empty()) continue;
     auto key = [&s](std::vector<std::string> rest) {
@@ -331,6 +213,7 @@ std::string write_report(const fs::path& dir) {
   }
   write_intention(runs, md, csv);
   write_file_atomic(dir / "results.csv", csv.str());
+  write_file_atomic(dir / "tables.tex", latex_tables(m, runs));
   write_file_atomic(dir / "report.md", md.str());
   return md.str();
 }

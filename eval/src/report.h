@@ -1,5 +1,5 @@
 #pragma once
-// Reports of an experiment: report.md and results.csv built from the
+// Reports of an experiment: report.md, results.csv and tables.tex built from the
 // runs' metrics.json files and the experiment's manifest.json, so `zoo
 // report RUN_DIR` rebuilds them from finished results alone.
 #include <filesystem>
@@ -26,7 +26,7 @@ struct Manifest {
 void write_manifest(const std::filesystem::path& dir, const Manifest& manifest);
 Manifest read_manifest(const std::filesystem::path& dir);
 
-// Writes dir/report.md and dir/results.csv from dir/RUN/metrics.json;
+// Writes dir/report.md, dir/results.csv and dir/tables.tex from dir/RUN/metrics.json;
 // returns the report's text.
 std::string write_report(const std::filesystem::path& dir);
 

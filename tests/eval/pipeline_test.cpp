@@ -1,5 +1,6 @@
 // zoo data simulate, train, eval, run, report and bench end to end on a
 // tiny synthetic dataset that the tests configure themselves.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -83,6 +84,17 @@ TEST(Pipeline, RunTrainsEvaluatesReportsAndIsRepeatable) {
   }
   EXPECT_EQ(slurp(out / "results.csv").substr(0, 28), "metric,protocol,horizon,cv,v");
   EXPECT_NE(r.out.find("| 5.0 s (50) |"), std::string::npos) << r.out;
+  // tables.tex: the same numbers as LaTeX, one row per horizon.
+  const std::string tex = slurp(out / "tables.tex");
+  EXPECT_NE(tex.find("\\begin{tabular}{lrr}\n\\toprule\nHorizon & cv & vlstm \\\\"),
+            std::string::npos)
+      << tex;
+  EXPECT_NE(tex.find(fmt::format("5 s & {:.3f} & ", m.at("rmse", "cv").at("50", "cv").number)),
+            std::string::npos)
+      << tex;
+  EXPECT_NE(tex.find("Lateral RMSE (m), point prediction. Dataset tiny, split test"),
+            std::string::npos)
+      << tex;
 
   // Again: the checkpoint is reused and the metrics are the same bytes.
   Result again = t.zoo("run " + t.experiment.string() + " --out " + out.string());
@@ -99,10 +111,12 @@ TEST(Pipeline, RunTrainsEvaluatesReportsAndIsRepeatable) {
   const std::string report = slurp(out / "report.md");
   fs::remove(out / "report.md");
   fs::remove(out / "results.csv");
+  fs::remove(out / "tables.tex");
   Result rebuilt = t.zoo("report " + out.string());
   ASSERT_EQ(rebuilt.code, 0) << rebuilt.err;
   EXPECT_EQ(slurp(out / "report.md"), report);
   EXPECT_TRUE(fs::exists(out / "results.csv"));
+  EXPECT_EQ(slurp(out / "tables.tex"), tex);
 }
 
 // zoo report on hand-written run folders: the intention table appears when

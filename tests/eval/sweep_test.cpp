@@ -224,6 +224,11 @@ TEST(Sweep, SeedsRepeatEveryRunAndTheReportShowsMeanAndStd) {
   const double mean = (a + b) / 2, sd = std::abs(a - b) / std::sqrt(2.0);
   EXPECT_NE(report.find(fmt::format("{:.3f} ± {:.3f}", mean, sd)), std::string::npos) << report;
   EXPECT_NE(report.find(fmt::format("{:.3f} ± 0.000", rmse("cv-seed0"))), std::string::npos);
+  const std::string tex = zoo::test::slurp(out / "tables.tex");
+  EXPECT_NE(tex.find("Horizon & cv & v-encoder\\_hidden=4 & v-encoder\\_hidden=8 \\\\"),
+            std::string::npos)
+      << tex;
+  EXPECT_NE(tex.find(fmt::format("${:.3f} \\pm {:.3f}$", mean, sd)), std::string::npos) << tex;
 
   const std::string log = zoo::test::slurp(out / "v-encoder_hidden=4-seed1" / "train.log");
   ASSERT_EQ(run().code, 0);
