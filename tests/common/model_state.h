@@ -1,6 +1,6 @@
 #pragma once
 // A model's parameters as one in-memory archive, and loaded back (the
-// save -> load tests of the model suites).
+// save -> load tests of the model suites); a few training steps.
 #include <torch/torch.h>
 
 #include <sstream>
@@ -9,6 +9,16 @@
 #include <zoo/model.h>
 
 namespace zoo::test {
+
+// `steps` Adam steps on one batch, so that a model's outputs depend on its inputs.
+inline void train_steps(zoo::Model& model, const zoo::Batch& batch, int steps, double lr = 1e-2) {
+  torch::optim::Adam adam(model.module()->parameters(), torch::optim::AdamOptions(lr));
+  for (int i = 0; i < steps; ++i) {
+    adam.zero_grad();
+    model.loss(batch)["total"].backward();
+    adam.step();
+  }
+}
 
 inline std::string save_state(zoo::Model& model) {
   torch::serialize::OutputArchive archive;

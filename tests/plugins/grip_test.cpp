@@ -122,12 +122,7 @@ TEST(Grip, NeighboursReachTheTargetOnlyThroughTheGraph) {
   zoo::test::PluginModels p;
   auto model = grip(p, "max_hop = 1\n");
   zoo::Batch batch = small_batch(2);
-  torch::optim::Adam adam(model->module()->parameters(), torch::optim::AdamOptions(1e-2));
-  for (int i = 0; i < 3; ++i) {
-    adam.zero_grad();
-    model->loss(batch)["total"].backward();
-    adam.step();
-  }
+  zoo::test::train_steps(*model, batch, 3);
   auto target = [&](const zoo::Batch& b) { return model->predict(b, {}).point.select(1, 0); };
   const auto before = target(batch);
   // BatchNorm uses running statistics in predict, so windows do not mix.
@@ -179,12 +174,7 @@ TEST(Grip, SaveLoadAndSeedGiveIdenticalPredictions) {
   zoo::test::PluginModels p;
   zoo::Batch batch = small_batch();
   auto trained = grip(p, "", 1);
-  torch::optim::Adam adam(trained->module()->parameters(), torch::optim::AdamOptions(1e-2));
-  for (int i = 0; i < 5; ++i) {
-    adam.zero_grad();
-    trained->loss(batch)["total"].backward();
-    adam.step();
-  }
+  zoo::test::train_steps(*trained, batch, 5);
   const std::string bytes = zoo::test::save_state(*trained);  // BatchNorm statistics included
   auto fresh = grip(p, "", 2);
   ASSERT_FALSE(torch::equal(trained->predict(batch, {}).point, fresh->predict(batch, {}).point));

@@ -14,6 +14,7 @@
 
 using zoo::test::error_of;
 using zoo::test::put_vehicle;
+using zoo::test::train_steps;
 
 namespace {
 
@@ -38,16 +39,6 @@ zoo::Batch small_batch(int64_t B = 4, int64_t T = 12, int64_t F = 10) {
 
 torch::Tensor target(const zoo::Prediction& p) {
   return p.point.select(1, 0);
-}
-
-// A few Adam steps, so that a model's outputs depend on its inputs.
-void train_steps(zoo::Model& model, const zoo::Batch& batch, int steps, double lr = 1e-2) {
-  torch::optim::Adam adam(model.module()->parameters(), torch::optim::AdamOptions(lr));
-  for (int i = 0; i < steps; ++i) {
-    adam.zero_grad();
-    model.loss(batch)["total"].backward();
-    adam.step();
-  }
 }
 
 }  // namespace

@@ -179,12 +179,7 @@ TEST(VLstm, SaveLoadGivesBitIdenticalPredictions) {
   Baselines p;
   auto trained = p.vlstm("", 1);
   zoo::Batch batch = small_batch();
-  torch::optim::Adam adam(trained->module()->parameters(), torch::optim::AdamOptions(1e-2));
-  for (int i = 0; i < 5; ++i) {
-    adam.zero_grad();
-    trained->loss(batch)["total"].backward();
-    adam.step();
-  }
+  zoo::test::train_steps(*trained, batch, 5);
   const std::string bytes = save_state(*trained);
   auto fresh = p.vlstm("", 2);
   ASSERT_FALSE(

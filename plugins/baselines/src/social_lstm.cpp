@@ -250,7 +250,6 @@ Prediction SocialLstmModel::predict(const Batch& batch, const PredictOptions&) {
   }
   // Scale units -> metres; rho stays.
   g = torch::cat({g.slice(-1, 0, 4) * position_scale_, g.slice(-1, 4, 5)}, -1);
-  const int64_t M = g.size(1);
   auto target = batch.agent_mask.select(1, 0).to(g.scalar_type());  // [B]
   g = g * target.view({B, 1, 1, 1});
   prob = prob * target.view({B, 1});
@@ -269,7 +268,6 @@ Prediction SocialLstmModel::predict(const Batch& batch, const PredictOptions&) {
   p.modes = to_slots(g.slice(-1, 0, 2).contiguous());  // [B, N, M, F, 2]
   p.mode_prob = to_slots(prob);                        // [B, N, M]
   p.gaussian = to_slots(g);                            // [B, N, M, F, 5]
-  (void)M;
   return p;
 }
 
