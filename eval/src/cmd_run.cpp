@@ -113,9 +113,9 @@ int run(const Command& self, const std::vector<std::string>& args) {
     };
     std::string stage_run = r.get_string("stage_run", "");
     if (!stage_run.empty()) {
-      bool earlier = false;
+      bool earlier = false;  // (by column: with seeds, "giraffe" is giraffe-seed0, -seed1, ...)
       for (const RunSpec& s : runs)
-        earlier = earlier || s.name == stage_run;
+        earlier = earlier || s.column == stage_run;
       if (!earlier)
         r.fail("stage_run",
                fmt::format("expected a run listed before '{}', got '{}'", run_name, stage_run));

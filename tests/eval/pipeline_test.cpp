@@ -216,12 +216,26 @@ stage_run = "giraffe"
   // Again, from the checkpoints: RHINO's samples are the same bytes (its
   // sampling is seeded before evaluation, trained in this process or not).
   const std::string first = slurp(out / "rhino/metrics.json");
-  ASSERT_EQ(t.zoo("run " + experiment("[\"giraffe\", \"rhino\"]").string() + " --out " +
-                  out.string())
-                .code,
-            0);
+  ASSERT_EQ(
+      t.zoo("run " + experiment("[\"giraffe\", \"rhino\"]").string() + " --out " + out.string())
+          .code,
+      0);
   EXPECT_EQ(slurp(out / "rhino/metrics.json"), first);
   EXPECT_NE(r.out.find("| 5.0 s (50) |"), std::string::npos);
+
+  // With seeds, each RHINO gets the GIRAFFE of its own seed.
+  std::string text = slurp(experiment("[\"giraffe\", \"rhino\"]"));
+  text.replace(text.find("\nruns = "), 1, "\nseeds = [0, 1]\n");
+  const fs::path seeded = t.dir.write("seeded.toml", text);
+  const fs::path seeded_out = t.dir.path / "seeded";
+  Result s = t.zoo("run " + seeded.string() + " --out " + seeded_out.string());
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_NE(slurp(seeded_out / "rhino-seed1/config.toml")
+                .find((seeded_out / "giraffe-seed1/checkpoint/best.pt").string()),
+            std::string::npos);
+  EXPECT_NE(slurp(seeded_out / "rhino-seed0/config.toml")
+                .find((seeded_out / "giraffe-seed0/checkpoint/best.pt").string()),
+            std::string::npos);
 
   Result wrong = t.zoo("run " + experiment("[\"rhino\", \"giraffe\"]").string() + " --out " +
                        (t.dir.path / "wrong").string());
