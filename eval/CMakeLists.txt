@@ -5,7 +5,10 @@ add_subdirectory(metrics)
 add_executable(zoo
   src/main.cpp
   src/cli.cpp
+  src/check_scenes.cpp
   src/cmd_bench.cpp
+  src/cmd_check.cpp
+  src/conformance.cpp
   src/cmd_config.cpp
   src/cmd_data.cpp
   src/cmd_demo.cpp

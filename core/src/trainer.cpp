@@ -99,6 +99,23 @@ struct TrainingState {
   TermSums partial;
 };
 
+// Writes `archive` to a temporary file beside `file`, then renames it.
+void write_atomically(torch::serialize::OutputArchive& archive, const fs::path& file) {
+  std::error_code ec;
+  fs::create_directories(file.parent_path(), ec);
+  fs::path tmp =
+      file.parent_path() / fmt::format(".{}.tmp.{}", file.filename().string(), ::getpid());
+  try {
+    archive.save_to(tmp.string());
+  } catch (const std::exception& e) {
+    fs::remove(tmp, ec);
+    throw Error(fmt::format("{}: cannot write checkpoint: {}", file.string(),
+                            std::string(e.what()).substr(0, std::string(e.what()).find('\n'))));
+  }
+  fs::rename(tmp, file, ec);
+  if (ec) throw Error(fmt::format("{}: cannot write checkpoint: {}", file.string(), ec.message()));
+}
+
 void save_checkpoint(const fs::path& file, Model& model, torch::optim::Optimizer& optimizer,
                      const TrainingState& s, const std::string& hash) {
   torch::serialize::OutputArchive archive, model_archive, optimizer_archive;
@@ -119,19 +136,7 @@ void save_checkpoint(const fs::path& file, Model& model, torch::optim::Optimizer
   archive.write("partial_batches", torch::tensor(s.partial.batches));
   archive.write("rng", at::detail::getDefaultCPUGenerator().get_state());
 
-  std::error_code ec;
-  fs::create_directories(file.parent_path(), ec);
-  fs::path tmp =
-      file.parent_path() / fmt::format(".{}.tmp.{}", file.filename().string(), ::getpid());
-  try {
-    archive.save_to(tmp.string());
-  } catch (const std::exception& e) {
-    fs::remove(tmp, ec);
-    throw Error(fmt::format("{}: cannot write checkpoint: {}", file.string(),
-                            std::string(e.what()).substr(0, std::string(e.what()).find('\n'))));
-  }
-  fs::rename(tmp, file, ec);
-  if (ec) throw Error(fmt::format("{}: cannot write checkpoint: {}", file.string(), ec.message()));
+  write_atomically(archive, file);
 }
 
 torch::serialize::InputArchive open_checkpoint(const fs::path& file) {
@@ -211,6 +216,18 @@ void Trainer::load_model(Model& model, const fs::path& checkpoint, const std::st
   auto archive = open_checkpoint(checkpoint);
   check_hash(checkpoint, read_hash(archive), hash);
   load_model_archive(model, archive, checkpoint);
+}
+
+void Trainer::save_model(Model& model, const fs::path& checkpoint, const std::string& hash) {
+  if (!model.module())
+    throw Error(fmt::format("model '{}' has no parameters to save", model.name()));
+  torch::serialize::OutputArchive archive, model_archive;
+  model.module()->save(model_archive);
+  archive.write("model", model_archive);
+  archive.write("epoch", torch::tensor(int64_t{0}));
+  archive.write("batch", torch::tensor(int64_t{0}));
+  archive.write("config_hash", c10::IValue(hash));
+  write_atomically(archive, checkpoint);
 }
 
 Trainer::CheckpointInfo Trainer::inspect(const fs::path& checkpoint) {

@@ -4,10 +4,39 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "zoo/datasets/labels.h"
 
 namespace zoo::data {
+namespace {
+
+// vx, vy of one agent's history by backward differences (collate.h):
+// `sample[f]` is the track's sample at history frame f, -1 if unobserved.
+// Writes h[f * 4 + 2], h[f * 4 + 3] of every observed frame.
+void backward_velocities(const Track& t, const std::vector<int32_t>& sample, double rate,
+                         float* h) {
+  const int64_t T = static_cast<int64_t>(sample.size());
+  int64_t previous = -1;  // the last observed frame before f
+  for (int64_t f = 0; f < T; ++f) {
+    if (sample[static_cast<std::size_t>(f)] < 0) continue;
+    int64_t a = previous, b = f;  // difference from frame a to frame b
+    if (a < 0) {                  // the first observed frame: the next observed one
+      a = f, b = f + 1;
+      while (b < T && sample[static_cast<std::size_t>(b)] < 0)
+        ++b;
+    }
+    previous = f;
+    if (b >= T) continue;  // observed once: vx = vy = 0 (Batch::empty's zeros)
+    const auto i = static_cast<std::size_t>(sample[static_cast<std::size_t>(a)]);
+    const auto j = static_cast<std::size_t>(sample[static_cast<std::size_t>(b)]);
+    const double seconds = static_cast<double>(b - a) / rate;
+    h[f * 4 + 2] = static_cast<float>((t.x[j] - t.x[i]) / seconds);
+    h[f * 4 + 3] = static_cast<float>((t.y[j] - t.y[i]) / seconds);
+  }
+}
+
+}  // namespace
 
 Batch collate(const std::vector<Recording>& recordings, const std::vector<Window>& windows,
               const std::vector<std::size_t>& indices, const WindowOptions& options) {
@@ -25,6 +54,8 @@ Batch collate(const std::vector<Recording>& recordings, const std::vector<Window
   bool* agent_mask = b.agent_mask.data_ptr<bool>();      // [B, N]
   bool* feasible = b.lane_feasible.data_ptr<bool>();     // [B, N, 3]
   int64_t* maneuver = b.maneuver.data_ptr<int64_t>();    // [B, N]
+  const bool backward = options.velocity == VelocitySource::kBackward;
+  std::vector<int32_t> sample_at(static_cast<std::size_t>(T));  // per history frame, -1 = none
 
   for (int64_t bi = 0; bi < B; ++bi) {
     const Window& w = windows[indices[static_cast<std::size_t>(bi)]];
@@ -46,6 +77,7 @@ Batch collate(const std::vector<Recording>& recordings, const std::vector<Window
       while (i > 0 && t.frame[static_cast<std::size_t>(i - 1)] > t_frame - T)
         --i;
       int32_t last_in_window = at_t;
+      std::fill(sample_at.begin(), sample_at.end(), -1);
       for (; i < static_cast<int32_t>(t.size()); ++i) {
         const std::size_t s = static_cast<std::size_t>(i);
         const int64_t offset = t.frame[s] - t_frame;  // -(T-1) .. F
@@ -56,9 +88,12 @@ Batch collate(const std::vector<Recording>& recordings, const std::vector<Window
           float* h = history + (slot * T + f) * 4;
           h[0] = static_cast<float>(t.x[s] - x0);
           h[1] = static_cast<float>(t.y[s] - y0);
-          h[2] = static_cast<float>(t.vx[s]);
-          h[3] = static_cast<float>(t.vy[s]);
+          if (!backward) {
+            h[2] = static_cast<float>(t.vx[s]);
+            h[3] = static_cast<float>(t.vy[s]);
+          }
           history_mask[slot * T + f] = true;
+          sample_at[static_cast<std::size_t>(f)] = i;
         } else {
           const int64_t f = offset - 1;
           future[(slot * F + f) * 2] = static_cast<float>(t.x[s] - x0);
@@ -66,6 +101,7 @@ Batch collate(const std::vector<Recording>& recordings, const std::vector<Window
           future_mask[slot * F + f] = true;
         }
       }
+      if (backward) backward_velocities(t, sample_at, rate, history + slot * T * 4);
       const int lane = t.lane[static_cast<std::size_t>(at_t)];
       maneuver[slot] = static_cast<int64_t>(
           n == 0 ? w.maneuver

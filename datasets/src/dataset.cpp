@@ -13,6 +13,35 @@
 
 namespace zoo::data {
 namespace fs = std::filesystem;
+namespace {
+
+// [dataset.windows] velocity: "backward" (from the history's positions) or
+// "recorded" (the reader's own vx, vy), offered only where the recorded
+// velocities are causal (READERS.md): the simulator's state is, HighD's
+// (offline smoothing of the whole track) and NGSIM's (a scalar v_Vel of
+// undocumented derivation) are not. The simulator keeps its state by default.
+VelocitySource velocity_source(const Config& w, const std::string& format) {
+  const std::string fallback = format == "synthetic" ? "recorded" : "backward";
+  const std::string v = w.get_string("velocity", fallback);
+  if (v == "backward") return VelocitySource::kBackward;
+  if (v != "recorded") {
+    std::string hint = closest_match(v, {"backward", "recorded"});
+    w.fail("velocity", fmt::format("expected backward or recorded, got '{}'{}", v,
+                                   hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+  }
+  if (format != "synthetic") {
+    const char* why = format == "highd"
+                          ? "HighD's xVelocity/yVelocity come from an offline smoothing of the "
+                            "whole track"
+                          : "NGSIM's v_Vel is a scalar speed of undocumented derivation";
+    w.fail("velocity", fmt::format("'recorded' is offered for the synthetic format only ({}, "
+                                   "not known to be causal; datasets/READERS.md): use 'backward'",
+                                   why));
+  }
+  return VelocitySource::kRecorded;
+}
+
+}  // namespace
 
 DatasetSpec DatasetSpec::from_config(const Config& d) {
   DatasetSpec s;
@@ -37,6 +66,7 @@ DatasetSpec DatasetSpec::from_config(const Config& d) {
   if (!(s.windows.behind >= 0)) w.fail("behind", "expected metres >= 0");
   if (!(s.windows.ahead >= 0)) w.fail("ahead", "expected metres >= 0");
   if (!(s.windows.label_seconds > 0)) w.fail("label_seconds", "expected seconds > 0");
+  s.windows.velocity = velocity_source(w, s.format);
 
   Config sp = d.table("split");
   s.split.by_time = sp.get_choice("by", {"vehicle", "time"}) == "time";

@@ -280,8 +280,7 @@ void read_recording(const fs::path& tracks_file, const HighdOptions& options,
     rec.frame_rate = options.frame_rate;
     rec.num_lanes = side.num_lanes;
     rec.lane_markings = side.markings;
-    for (Track& raw : side.tracks) {
-      highd::fill_isolated_frames(raw);
+    for (const Track& raw : side.tracks) {
       Track t = highd::resample(raw, rate, options.frame_rate, options.min_x, options.max_x);
       if (t.size() > 0) rec.tracks.push_back(std::move(t));
     }

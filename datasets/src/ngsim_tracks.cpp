@@ -1,5 +1,5 @@
 // NGSIM rows -> tracks: the shared 10 Hz clock from Global_Time, duplicate
-// rows, the split into (vehicle, time-contiguous run) tracks, velocities.
+// rows, the split into (vehicle, time-contiguous run) tracks.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -14,23 +14,6 @@
 namespace zoo::data::ngsim {
 namespace {
 
-// vx, vy by differences of the raw positions over time, only between
-// adjacent frames: central where both neighbours are adjacent, one-sided
-// where one is. A sample with neither (isolated between gaps) keeps what
-// the caller put in vx (the row's scalar speed, along travel) and vy = 0.
-void fill_velocities(Track& t, double frame_rate) {
-  const std::size_t n = t.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool before = i > 0 && t.frame[i] - t.frame[i - 1] == 1;
-    const bool after = i + 1 < n && t.frame[i + 1] - t.frame[i] == 1;
-    if (!before && !after) continue;
-    const std::size_t a = before ? i - 1 : i, b = after ? i + 1 : i;
-    const double dt = static_cast<double>(t.frame[b] - t.frame[a]) / frame_rate;
-    t.vx[i] = (t.x[b] - t.x[a]) / dt;
-    t.vy[i] = (t.y[b] - t.y[a]) / dt;
-  }
-}
-
 bool same_values(const Row& a, const Row& b) {
   return a.x == b.x && a.y == b.y && a.speed == b.speed && a.lane == b.lane &&
          a.length == b.length && a.width == b.width && a.dropped == b.dropped;
@@ -40,7 +23,9 @@ void append(Track& t, const Row& r) {
   t.frame.push_back(r.frame);
   t.x.push_back(r.x);
   t.y.push_back(r.y);
-  t.vx.push_back(r.speed);  // replaced by fill_velocities unless isolated
+  // The recorded velocity: v_Vel along travel. Windows derive theirs from
+  // the history's positions (collate.h); nothing here reads another frame.
+  t.vx.push_back(r.speed);
   t.vy.push_back(0.0);
   t.lane.push_back(r.lane);
 }
@@ -136,10 +121,8 @@ std::vector<Recording> build_recordings(Rows& in, const NgsimOptions& options, N
   }
   // Tracks are in id order already: sorted by vehicle, runs numbered in time.
   for (Recording& rec : out) {
-    for (Track& t : rec.tracks) {
-      fill_velocities(t, rec.frame_rate);
+    for (const Track& t : rec.tracks)
       stats.samples += static_cast<int64_t>(t.size());
-    }
     stats.tracks += static_cast<int64_t>(rec.tracks.size());
   }
   return out;

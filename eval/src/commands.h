@@ -11,6 +11,7 @@ Command eval_command();
 Command run_command();
 Command report_command();
 Command bench_command();
+Command check_command();
 Command data_simulate_command();
 Command data_stats_command();
 

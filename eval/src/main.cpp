@@ -19,7 +19,7 @@ std::vector<Command> all_commands() {
   using namespace zoo::cli;
   return {plugins_command(), config_check_command(), data_simulate_command(), data_stats_command(),
           train_command(),   eval_command(),         run_command(),           report_command(),
-          bench_command(),   demo_command()};
+          bench_command(),   check_command(),        demo_command()};
 }
 
 void print_usage(std::ostream& out, const std::vector<Command>& commands) {

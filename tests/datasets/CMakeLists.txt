@@ -10,6 +10,7 @@ if(ZOO_DATASETS_TEST_SOURCES)
   endforeach()
   find_package(ZLIB REQUIRED)
   target_link_libraries(zoo_datasets_tests PRIVATE zoo::core GTest::gtest_main ZLIB::ZLIB)
+  target_compile_definitions(zoo_datasets_tests PRIVATE ZOO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(zoo_datasets_tests PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests
     BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")

@@ -126,6 +126,33 @@ TEST(Dataset, EveryKeyHasItsCheck) {
   zoo::Config no_name = zoo::Config::parse("[dataset]\nformat = 'synthetic'\n", "n.toml");
   EXPECT_EQ(error_of([&] { open_dataset(no_name.table("dataset"), cache.path, nullptr); }),
             "n.toml: dataset.name: missing, expected a string");
+  EXPECT_EQ(bad("velocity = 'forward'\n"),
+            "tiny.toml: dataset.windows.velocity: expected backward or recorded, got 'forward'");
+  EXPECT_EQ(bad("velocity = 'recordd'\n"),
+            "tiny.toml: dataset.windows.velocity: expected backward or recorded, got 'recordd' "
+            "(did you mean 'recorded'?)");
+  for (const char* format : {"ngsim", "highd"}) {
+    zoo::Config c = zoo::Config::parse(std::string("[dataset]\nname = 'x'\nformat = '") + format +
+                                           "'\nfiles = ['x.csv']\n[dataset.windows]\n"
+                                           "velocity = 'recorded'\n",
+                                       "v.toml");
+    const std::string e = error_of([&] { DatasetSpec::from_config(c.table("dataset")); });
+    EXPECT_EQ(e.rfind("v.toml: dataset.windows.velocity: 'recorded' is offered for the synthetic "
+                      "format only (",
+                      0),
+              0u)
+        << e;
+    EXPECT_NE(e.find("not known to be causal"), std::string::npos) << e;
+    c = zoo::Config::parse(std::string("[dataset]\nname = 'x'\nformat = '") + format + "'\n",
+                           "v.toml");
+    EXPECT_EQ(DatasetSpec::from_config(c.table("dataset")).windows.velocity,
+              VelocitySource::kBackward);
+  }
+  EXPECT_EQ(DatasetSpec::from_config(small().table("dataset")).windows.velocity,
+            VelocitySource::kRecorded);  // the simulator's state
+  EXPECT_EQ(
+      DatasetSpec::from_config(small("velocity = 'backward'\n").table("dataset")).windows.velocity,
+      VelocitySource::kBackward);
   zoo::Config typo = small("strid = 3\n");
   open_dataset(typo.table("dataset"), cache.path, nullptr);
   EXPECT_EQ(

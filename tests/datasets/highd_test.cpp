@@ -127,9 +127,9 @@ TEST(Highd, RoundTripFromTheSimulator) {
   EXPECT_GT(checked, 10000u);
 }
 
-TEST(Highd, ResamplesTo10HzByInterpolation) {
-  // x = frame^2 (not linear, so interpolation is visible); the lane changes
-  // at recorded frame 4 and the preceding id at frame 9.
+TEST(Highd, ResamplesTo10HzFromFramesAtOrBeforeEachTime) {
+  // x = frame^2 (not linear, so the rule is visible); the lane changes at
+  // recorded frame 4 and the preceding id at frame 9.
   std::vector<Row> rows;
   for (int64_t f = 1; f <= 11; ++f) {
     NeighbourIds n = {f < 9 ? 5 : 6, 0, 0, 0, 0, 0, 0, 0};
@@ -145,23 +145,46 @@ TEST(Highd, ResamplesTo10HzByInterpolation) {
   const auto& t = recs[0].tracks[0];
   // Output frame k is at 0.1 k s = recorded frame 1 + 2.5 k.
   ASSERT_EQ(t.frame, (std::vector<int64_t>{0, 1, 2, 3, 4}));
+  // Between two recorded frames: the earlier one moved on along the
+  // difference to the frame before it, never towards the frame after.
   auto x_at = [](double f) {
-    const double lo = std::floor(f), hi = std::ceil(f);
-    return lo * lo + (f - lo) * (hi * hi - lo * lo) + 2.0;  // + half the box length
+    const double lo = std::floor(f);
+    return lo * lo + (f - lo) * (lo * lo - (lo - 1) * (lo - 1)) + 2.0;  // + half the box length
   };
   const std::vector<double> u = {1.0, 3.5, 6.0, 8.5, 11.0};
   for (std::size_t k = 0; k < 5; ++k) {
     EXPECT_NEAR(t.x[k], x_at(u[k]), 1e-9) << k;
-    EXPECT_NEAR(t.y[k], 24.0 - (18.0 + 0.1 * u[k] + 1.0), 1e-9) << k;
-    EXPECT_NEAR(t.vx[k], 25.0 + u[k], 1e-9) << k;
+    EXPECT_NEAR(t.y[k], 24.0 - (18.0 + 0.1 * u[k] + 1.0), 1e-9) << k;  // linear: exact
+    EXPECT_NEAR(t.vx[k], 25.0 + std::floor(u[k]), 1e-9) << k;          // held
     EXPECT_NEAR(t.vy[k], -0.1, 1e-12) << k;
   }
-  // Nearest recorded frame, the earlier one on a tie: 3.5 -> 3, 8.5 -> 8.
+  // Lane and neighbours of the recorded frame at or before: 3.5 -> 3, 8.5 -> 8.
   EXPECT_EQ(t.lane, (std::vector<int>{1, 1, 0, 0, 0}));
   std::vector<int64_t> preceding;
   for (const NeighbourIds& n : t.neighbours)
     preceding.push_back(n[0]);
   EXPECT_EQ(preceding, (std::vector<int64_t>{5, 5, 5, 5, 6}));
+}
+
+TEST(Highd, TrackEndsAndStartsAt10HzFromThePastOnly) {
+  // x = 10 f. Recorded 1..8: 8.5 is half an interval after the last frame,
+  // so it is there (whether the vehicle is still there cannot come from
+  // frames after 8.5); recorded 3..11: 3.5 has no frame before 3 to move on
+  // from, so the track starts at 6.
+  std::vector<Row> rows;
+  for (int64_t f = 1; f <= 8; ++f)
+    rows.push_back({f, 1, 10.0 * double(f), 20.0, 0.0, 0.0, 5});
+  TempDir dir;
+  write_set(dir, rows, {{1, 2}});
+  const zoo::data::Track t = only_track(dir, 10.0);
+  ASSERT_EQ(t.frame, (std::vector<int64_t>{0, 1, 2, 3}));
+  EXPECT_NEAR(t.x[3], 87.0, 1e-9);
+  rows.clear();
+  for (int64_t f = 3; f <= 11; ++f)
+    rows.push_back({f, 1, 10.0 * double(f), 20.0, 0.0, 0.0, 5});
+  TempDir late;
+  write_set(late, rows, {{1, 2}});
+  EXPECT_EQ(only_track(late, 10.0).frame, (std::vector<int64_t>{2, 3, 4}));
 }
 
 TEST(Highd, BothCarriagewaysInTheRoadFrame) {
@@ -243,27 +266,24 @@ std::vector<Row> with_frames(const std::vector<int64_t>& frames) {
   return rows;
 }
 
-TEST(Highd, FillsOneMissingFrame) {
+TEST(Highd, LeavesMissingFramesAsGaps) {
+  // Filling a hole would decide from the frame after it that the vehicle is
+  // there: a missing recorded frame is a gap (the window builder masks it).
   TempDir dir;
   write_set(dir, with_frames({1, 2, 4, 5}), {{1, 2}});
-  const zoo::data::Track t = only_track(dir, 25.0);
-  ASSERT_EQ(t.frame, (std::vector<int64_t>{0, 1, 2, 3, 4}));
-  EXPECT_NEAR(t.x[2], 32.0, 1e-9);  // between 22 and 42
-  EXPECT_NEAR(t.vx[2], 53.0, 1e-9);
-  EXPECT_EQ(t.lane[2], 0);           // the lane of the frame before
-  EXPECT_EQ(t.neighbours[2][0], 2);  // and its neighbours
-}
-
-TEST(Highd, LeavesLongerGapsAsGaps) {
-  TempDir dir;
-  write_set(dir, with_frames({1, 2, 5, 6}), {{1, 2}});
-  EXPECT_EQ(only_track(dir, 25.0).frame, (std::vector<int64_t>{0, 1, 4, 5}));
-  // At 10 Hz: recorded 1, (3.5 in the gap), (6 missing), 8.5, 11.
+  EXPECT_EQ(only_track(dir, 25.0).frame, (std::vector<int64_t>{0, 1, 3, 4}));
+  TempDir longer;
+  write_set(longer, with_frames({1, 2, 5, 6}), {{1, 2}});
+  EXPECT_EQ(only_track(longer, 25.0).frame, (std::vector<int64_t>{0, 1, 4, 5}));
+  // At 10 Hz: recorded 1, 3.5 (half an interval after 3), (6 is three
+  // intervals after 3: no sample), 8.5, 11.
   TempDir dir10;
   write_set(dir10, with_frames({1, 2, 3, 7, 8, 9, 10, 11}), {{1, 2}});
   const zoo::data::Track t = only_track(dir10, 10.0);
-  EXPECT_EQ(t.frame, (std::vector<int64_t>{0, 3, 4}));
-  EXPECT_NEAR(t.x[1], 87.0, 1e-9);
+  EXPECT_EQ(t.frame, (std::vector<int64_t>{0, 1, 3, 4}));
+  EXPECT_NEAR(t.x[1], 37.0, 1e-9);  // 32 moved on by half of 32 - 22
+  EXPECT_EQ(t.lane[1], 0);          // the lane of frame 3
+  EXPECT_NEAR(t.x[2], 87.0, 1e-9);
 }
 
 TEST(Highd, KeepsTheStraightSegment) {

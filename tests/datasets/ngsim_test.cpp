@@ -103,24 +103,17 @@ TEST(Ngsim, OriginalExportFeetToMetresAndLaneIds) {
   EXPECT_EQ(t.lane, (std::vector<int>{0, 2}));  // Lane_ID 1 = leftmost -> 0
 }
 
-TEST(Ngsim, VelocitiesFromPositionDifferences) {
+TEST(Ngsim, TracksKeepTheRecordedSpeedAlongTravel) {
+  // No frame's velocity reads another frame in the reader: vx = v_Vel,
+  // vy = 0 (windows derive theirs from their own history, collate.h).
   TempDir dir;
-  // Frames 0, 1, 2 (x 0, 1, 3 after the centre shift), a gap, frame 5 alone
-  // (keeps its speed along x), a gap, frames 8, 9.
   std::string text = kMetricHeader;
   text += metric(1, 1, 0, 1.0, 2.25) + metric(1, 2, 100, 1.1, 3.25) + metric(1, 3, 200, 1.3, 5.25);
   text += metric(1, 6, 500, 1.3, 9.0, 12.5);
-  text += metric(1, 9, 800, 1.3, 12.0) + metric(1, 10, 900, 1.3, 14.0);
   const Track t = read_one(dir.write("v.csv", text)).tracks.at(0);
-  ASSERT_EQ(t.frame, (std::vector<int64_t>{0, 1, 2, 5, 8, 9}));
-  EXPECT_NEAR(t.vx[0], 10.0, 1e-9);  // forward
-  EXPECT_NEAR(t.vx[1], 15.0, 1e-9);  // central: 3 m in 0.2 s
-  EXPECT_NEAR(t.vx[2], 20.0, 1e-9);  // backward
-  EXPECT_NEAR(t.vy[1], -1.5, 1e-9);  // local_x +0.3 m in 0.2 s -> y to the right
-  EXPECT_NEAR(t.vx[3], 12.5, 1e-9);  // isolated: v_Vel
-  EXPECT_EQ(t.vy[3], 0.0);
-  EXPECT_NEAR(t.vx[4], 20.0, 1e-9);  // not across the gap
-  EXPECT_NEAR(t.vx[5], 20.0, 1e-9);
+  ASSERT_EQ(t.frame, (std::vector<int64_t>{0, 1, 2, 5}));
+  EXPECT_EQ(t.vx, (std::vector<double>{10.0, 10.0, 10.0, 12.5}));
+  EXPECT_EQ(t.vy, (std::vector<double>(4, 0.0)));
 }
 
 TEST(Ngsim, FramesFromGlobalTimeAcrossUnsortedFilesWithFrameIdRestart) {

@@ -243,6 +243,59 @@ TEST(Collate, TargetCentredTensorsMasksAndLabels) {
   EXPECT_FALSE(b.history_mask[0][2].any().item<bool>());
 }
 
+TEST(Collate, HistoryVelocitiesAreBackwardDifferencesOfTheHistory) {
+  // x = f^2 / 10 (so forward, central and backward differences differ) and
+  // a recorded vx of 99 that only VelocitySource::kRecorded reads.
+  auto curved = [](Track t) {
+    const double x0 = t.x[0], y0 = t.y[0];
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double f = static_cast<double>(t.frame[i]);
+      t.x[i] = x0 + f * f / 10.0;
+      t.y[i] = y0 + 0.05 * f;
+      t.vx[i] = 99.0;
+    }
+    return t;
+  };
+  Track gappy = curved(track(2, 0, 12, 130.0, 10, 1));
+  for (std::size_t i : {6u, 5u}) {  // frames 5 and 6 missing
+    gappy.frame.erase(gappy.frame.begin() + i), gappy.x.erase(gappy.x.begin() + i);
+    gappy.y.erase(gappy.y.begin() + i), gappy.vx.erase(gappy.vx.begin() + i);
+    gappy.vy.erase(gappy.vy.begin() + i), gappy.lane.erase(gappy.lane.begin() + i);
+  }
+  Recording r = road({curved(track(1, 0, 12, 100.0, 20, 1)), gappy,
+                      curved(track(3, 7, 5, 101.0, 25, 0))});  // left-alongside: appears at t
+  WindowOptions w = small_windows();
+  w.history = 5;  // t = frame 7: history frames 3..7
+  w.future = 2;
+  auto windows = build_windows(r, w, SplitOptions{});
+  std::size_t at7 = 0;
+  while (r.tracks[static_cast<std::size_t>(windows[at7].target)].id != 1 ||
+         windows[at7].sample != 7)
+    ++at7;
+  zoo::Batch b = collate({r}, windows, {at7}, w);
+  auto vx = [&](int slot, int f) { return b.history[0][slot][f][2].item<double>(); };
+  // Target: the first history frame (3) takes the next difference (3 -> 4),
+  // the others the backward one, f -> (f^2 - (f-1)^2) / 10 / 0.1 s.
+  EXPECT_NEAR(vx(0, 0), 16.0 - 9.0, 1e-4);
+  for (int f = 1; f < 5; ++f) {
+    const double frame = 3.0 + f;
+    EXPECT_NEAR(vx(0, f), frame * frame - (frame - 1) * (frame - 1), 1e-4) << f;
+  }
+  EXPECT_NEAR(b.history[0][0][4][3].item<double>(), 0.5, 1e-5);
+  // Preceding, frames 5 and 6 missing: frame 7 differs to frame 4 over 0.3 s.
+  EXPECT_FALSE(b.history_mask[0][1][2].item<bool>());
+  EXPECT_NEAR(vx(1, 4), (49.0 - 16.0) / 3.0, 1e-4);
+  // Seen once (at t): no difference to take, vx = vy = 0.
+  ASSERT_TRUE(b.agent_mask[0][4].item<bool>());
+  EXPECT_EQ(vx(4, 4), 0.0);
+  EXPECT_EQ(b.history[0][4][4][3].item<double>(), 0.0);
+  // kRecorded: the tracks' own vx.
+  w.velocity = VelocitySource::kRecorded;
+  zoo::Batch recorded = collate({r}, windows, {at7}, w);
+  EXPECT_EQ(recorded.history[0][0][4][2].item<double>(), 99.0);
+  EXPECT_EQ(recorded.history[0][4][4][2].item<double>(), 99.0);
+}
+
 TEST(Stats, CountsVehiclesWindowsLabelsNeighboursAndLaneChanges) {
   std::vector<Track> t = {track(1, 0, 12, 0.0, 20, 1, 3.6, {{6, 0}}),  // one change left
                           track(2, 0, 12, 30.0, 10, 1),                // preceding it

@@ -5,7 +5,9 @@ add_executable(zoo_eval_tests ${ZOO_EVAL_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/eva
   ${PROJECT_SOURCE_DIR}/eval/src/svg.cpp ${PROJECT_SOURCE_DIR}/eval/src/scene_figures.cpp)
 target_include_directories(zoo_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common
   ${PROJECT_SOURCE_DIR}/eval/src)
-target_link_libraries(zoo_eval_tests PRIVATE zoo::core zoo_metrics fmt::fmt GTest::gtest_main)
+find_package(ZLIB REQUIRED)  # cv_reference_test reads the shipped sample itself
+target_link_libraries(zoo_eval_tests PRIVATE zoo::core zoo_metrics fmt::fmt GTest::gtest_main
+  ZLIB::ZLIB)
 target_compile_definitions(zoo_eval_tests PRIVATE
   ZOO_BINARY="$<TARGET_FILE:zoo>"
   ZOO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -13,5 +15,16 @@ target_compile_definitions(zoo_eval_tests PRIVATE
 set_target_properties(zoo_eval_tests PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests
   BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
-add_dependencies(zoo_eval_tests zoo baselines fixture_good)
+add_dependencies(zoo_eval_tests zoo baselines fixture_good fixture_flawed)
 gtest_discover_tests(zoo_eval_tests TEST_PREFIX "eval." DISCOVERY_TIMEOUT 60)
+
+# Every shipped model passes zoo check (DESIGN §8), in its quick profile
+# (every model but cv has one; the ablations inherit rhino's).
+foreach(model cv vlstm slstm cslstm grip giraffe rhino rhino-wo-hg rhino-wo-mm rhino-wo-pdl)
+  set(profile --profile quick)
+  if(model STREQUAL "cv")
+    set(profile)
+  endif()
+  add_test(NAME check.${model}
+    COMMAND zoo check ${PROJECT_SOURCE_DIR}/configs/models/${model}.toml ${profile} --threads 1)
+endforeach()

@@ -32,4 +32,10 @@ if ZOO_PLUGIN_PATH="$work/build" "$zoo" config check \
   echo "misspelt key accepted"; exit 1
 fi
 grep -q "did you mean 'model.hidden'" "$work/err" || { cat "$work/err"; exit 1; }
-echo "sdk: installed zoo lists and runs the out-of-tree template"
+# The conformance check, as a third-party author runs it on their plugin.
+if ! ZOO_PLUGIN_PATH="$work/build" "$zoo" check "$src/examples/plugin-template/config/template.toml" \
+    --threads 1 > "$work/check.log" 2>&1; then
+  cat "$work/check.log"; exit 1
+fi
+grep -q "template-linear: 8 of 8 properties passed" "$work/check.log" || { cat "$work/check.log"; exit 1; }
+echo "sdk: installed zoo lists, runs and checks the out-of-tree template"

@@ -41,6 +41,14 @@ class Model : public Component {
   // (e.g. {"latent": "posterior"} for RHINO's Z); written into every
   // metrics.json as "model_notes" and shown in the reports.
   virtual std::map<std::string, std::string> notes() const { return {}; }
+  // Properties of the conformance check (`zoo check`, DESIGN §8) that this
+  // model breaks on purpose, by the check's property name ("causality",
+  // "masked slots", "batch size", "determinism", "save/load", "edge
+  // scenes", "gradients", "prediction"), each with the reason its README
+  // gives. zoo check reports such a property as an exception with the
+  // reason and the measured number instead of failing. Empty: every
+  // property must pass.
+  virtual std::map<std::string, std::string> check_exceptions() const { return {}; }
 };
 
 }  // namespace zoo

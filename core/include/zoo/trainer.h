@@ -84,6 +84,11 @@ class Trainer {
   static void load_model(Model& model, const std::filesystem::path& checkpoint,
                          const std::string& config_hash = {});
 
+  // Writes `model`'s parameters and buffers as a checkpoint that
+  // load_model() reads (no optimizer state; 0 epochs), atomically.
+  static void save_model(Model& model, const std::filesystem::path& checkpoint,
+                         const std::string& config_hash = {});
+
  private:
   TrainOptions options_;
   std::filesystem::path dir_;

@@ -42,14 +42,18 @@ at::Tensor LinearMotionModel::forward(const zoo::Batch& batch) {
     throw zoo::Error(fmt::format("template-linear: built for {} future frames, the batch has {}",
                                  future_frames_, batch.future_frames()));
   }
-  auto recent = batch.history.slice(2, T - frames_, T);           // [B, N, frames, 4]
-  auto last_xy = batch.history.select(2, T - 1).slice(-1, 0, 2);  // [B, N, 2]
+  // Only observed frames count (zoo check feeds garbage to the others):
+  // positions relative to each agent's last observed one, unobserved zeroed.
+  const zoo::LastObserved last = zoo::last_observed(batch);  // position [B, N, 2]
+  auto recent = batch.history.slice(2, T - frames_, T);      // [B, N, frames, 4]
+  auto observed = batch.history_mask.slice(2, T - frames_, T).unsqueeze(-1).to(recent.dtype());
   auto relative =
-      torch::cat({recent.slice(-1, 0, 2) - last_xy.unsqueeze(2), recent.slice(-1, 2, 4)},
-                 -1);  // [B, N, frames, 4]
+      torch::cat({recent.slice(-1, 0, 2) - last.position.unsqueeze(2), recent.slice(-1, 2, 4)},
+                 -1) *
+      observed;  // [B, N, frames, 4]
   auto hidden = torch::relu(net_->encode(relative.reshape({B, N, frames_ * 4})));  // [B, N, H]
   auto offsets = net_->decode(hidden).view({B, N, future_frames_, 2});             // [B, N, F, 2]
-  return last_xy.unsqueeze(2) + offsets;
+  return last.position.unsqueeze(2) + offsets;
 }
 
 zoo::Prediction LinearMotionModel::predict(const zoo::Batch& batch, const zoo::PredictOptions&) {

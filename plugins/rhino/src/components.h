@@ -71,6 +71,8 @@ class RhinoModel : public Model {
   // latent: where Z is drawn at inference ("posterior" on GIRAFFE's
   // candidates, "prior" p(Z | V_T), or "none" without the PDL); point rule.
   std::map<std::string, std::string> notes() const override;
+  // w/o PDL (latent = false): K equal samples, the same for every seed.
+  std::map<std::string, std::string> check_exceptions() const override;
   std::shared_ptr<torch::nn::Module> module() override;
 
   struct Parts;  // the stage, graph builders and encoders (rhino.cpp)

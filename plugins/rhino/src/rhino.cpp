@@ -151,6 +151,13 @@ std::map<std::string, std::string> RhinoModel::notes() const {
   return {{"latent", !o.gen.latent ? "none" : (o.gen.from_prior ? "prior" : "posterior")},
           {"point", "the sample nearest the mean of the K samples"}};
 }
+std::map<std::string, std::string> RhinoModel::check_exceptions() const {
+  if (options_->gen.latent) return {};
+  return {{"determinism",
+           "w/o PDL has no latent Z: its K samples are one deterministic future repeated, so "
+           "another seed gives the same samples (plugins/rhino/README.md)"}};
+}
+
 std::shared_ptr<torch::nn::Module> RhinoModel::module() {
   return net_;
 }

@@ -13,6 +13,14 @@ namespace zoo::data {
 // the target's position at t (x along travel, y to the left); a neighbour's
 // frames that its track lacks are masked; every slot's maneuver label and
 // feasibility come from its own lanes at t and t + label_seconds.
+//
+// Causality (DESIGN §2): the history side (history, history_mask,
+// agent_mask, lane_feasible) reads only samples at or before t. With
+// VelocitySource::kBackward the velocity of history frame f is the
+// difference to the previous observed history frame (across a gap if need
+// be), divided by the time between them; the first observed frame takes
+// the difference to the next observed history frame (which is <= t); an
+// agent observed in one history frame only gets vx = vy = 0.
 Batch collate(const std::vector<Recording>& recordings, const std::vector<Window>& windows,
               const std::vector<std::size_t>& indices, const WindowOptions& options);
 

@@ -13,6 +13,12 @@
 
 namespace zoo::data {
 
+// Where the history's vx, vy come from (DESIGN §2 Causality; READERS.md).
+enum class VelocitySource : uint8_t {
+  kBackward = 0,  // differences of the window's own history positions (collate.h)
+  kRecorded = 1,  // the track's vx, vy as the reader gave them (only where they are causal)
+};
+
 struct WindowOptions {
   int history = 30;            // T frames, up to and including t
   int future = 50;             // F frames after t
@@ -20,6 +26,7 @@ struct WindowOptions {
   double behind = 100.0;       // m: neighbours at most this far behind the target
   double ahead = 150.0;        // m: and this far ahead (and at most one lane away)
   double label_seconds = 4.0;  // maneuver: lane at t vs lane at t + this (clamped to F)
+  VelocitySource velocity = VelocitySource::kBackward;
 };
 
 enum class Split : uint8_t { kTrain = 0, kVal = 1, kTest = 2 };

@@ -18,7 +18,7 @@ struct WindowSet {
 };
 
 // Bump when the window rules or the file layout change: old caches rebuild.
-inline constexpr int kWindowBuilderVersion = 3;
+inline constexpr int kWindowBuilderVersion = 4;  // 4: causal HighD resampling (issue 14)
 
 // Writes atomically (temporary file + rename); throws zoo::Error.
 void save_window_set(const std::filesystem::path& file, const WindowSet& set,
