@@ -1,20 +1,27 @@
+// Each scene is a small Recording (one per window) that goes through the
+// datasets' own collate(): masks, backward-difference velocities, labels and
+// feasibility come out exactly as they do for real data.
 #include "check_scenes.h"
-
-#include <torch/torch.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 
+#include <zoo/datasets/collate.h>
+#include <zoo/datasets/labels.h>
 #include <zoo/slots.h>
 
 namespace zoo::check {
 namespace {
 
+using data::Recording;
+using data::Track;
+
 constexpr double kLane = 3.66;  // m
 constexpr int kLanes = 3;
 
-// One agent's motion in the target's frame at t (t = 0 is the last history frame).
+// One agent's motion in the target's frame at t (t = 0 is the last history
+// frame), in a road frame whose y = 0 is the target lane's centre.
 struct Motion {
   double x0 = 0, y0 = 0;      // position at t
   double v = 25, a = 0;       // speed and acceleration along x
@@ -24,8 +31,7 @@ struct Motion {
 };
 
 double position_x(const Motion& m, double t) {
-  // Braking stops at rest.
-  const double stop = m.a < 0 ? -m.v / m.a : 1e30;
+  const double stop = m.a < 0 ? -m.v / m.a : 1e30;  // braking stops at rest
   const double s = std::min(t, stop);
   return m.x0 + m.v * s + 0.5 * m.a * s * s;
 }
@@ -35,42 +41,23 @@ double position_y(const Motion& m, double t) {
   return m.y0 + m.lane_change * tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
 }
 
-// Writes agent `slot` of window `w`: history (backward-difference
-// velocities), masks and the future.
-void put(Batch& b, int64_t w, int slot, const Motion& m, const SceneShape& s) {
-  auto h = b.history.accessor<float, 4>();
-  auto hm = b.history_mask.accessor<bool, 3>();
-  auto fu = b.future.accessor<float, 4>();
-  auto fm = b.future_mask.accessor<bool, 3>();
-  const int64_t T = s.history, F = s.future;
-  b.agent_mask[w][slot] = true;
-  for (int64_t i = 0; i < T + F; ++i) {
-    const double t = static_cast<double>(i - (T - 1)) * s.dt;
-    const auto x = static_cast<float>(position_x(m, t)), y = static_cast<float>(position_y(m, t));
-    if (i >= T) {
-      fu[w][slot][i - T][0] = x, fu[w][slot][i - T][1] = y, fm[w][slot][i - T] = true;
+// The track of `m` over frames 0 .. T+F-1 (t = frame T-1) around a target
+// in `lane`, without its unobserved history frames.
+Track track_of(const Motion& m, int lane, const SceneShape& s, int64_t id) {
+  Track t;
+  t.id = id, t.length = 4.5, t.width = 1.8;
+  for (int64_t f = 0; f < s.history + s.future; ++f) {
+    if (f < s.history && (f < m.first_seen || std::count(m.gaps.begin(), m.gaps.end(), f)))
       continue;
-    }
-    if (i < m.first_seen || std::count(m.gaps.begin(), m.gaps.end(), i)) continue;
-    h[w][slot][i][0] = x, h[w][slot][i][1] = y, hm[w][slot][i] = true;
+    const double time = static_cast<double>(f - (s.history - 1)) * s.dt;
+    const double y = position_y(m, time);
+    t.frame.push_back(f);
+    t.x.push_back(position_x(m, time));
+    t.y.push_back(y);
+    t.vx.push_back(m.v), t.vy.push_back(0.0);  // not read: velocities come from positions
+    t.lane.push_back(lane - static_cast<int>(std::lround(y / kLane)));
   }
-  // Velocities: the difference to the previous observed frame, the first
-  // observed frame to the next one.
-  int64_t previous = -1;
-  for (int64_t f = 0; f < T; ++f) {
-    if (!hm[w][slot][f]) continue;
-    int64_t a = previous, c = f;
-    if (a < 0) {
-      a = f, c = f + 1;
-      while (c < T && !hm[w][slot][c])
-        ++c;
-    }
-    previous = f;
-    if (c >= T) continue;
-    const float seconds = static_cast<float>(static_cast<double>(c - a) * s.dt);
-    h[w][slot][f][2] = (h[w][slot][c][0] - h[w][slot][a][0]) / seconds;
-    h[w][slot][f][3] = (h[w][slot][c][1] - h[w][slot][a][1]) / seconds;
-  }
+  return t;
 }
 
 // Lateral and longitudinal place of each slot: lane offset (+1 = left) and
@@ -82,7 +69,12 @@ struct Place {
 constexpr Place kPlaces[kNumSlots] = {{0, 0},  {0, 1},  {0, -1}, {1, 1},  {1, 0},
                                       {1, -1}, {-1, 1}, {-1, 0}, {-1, -1}};
 
-// The motion of slot n around a target in `lane` (0 = leftmost) at `speed`.
+bool slot_has_lane(int n, int lane) {
+  const int own = lane - kPlaces[n].lane;
+  return own >= 0 && own < kLanes;
+}
+
+// The motion of slot n's vehicle around a target at `speed`.
 Motion neighbour(int n, double speed, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Motion m;
@@ -94,27 +86,59 @@ Motion neighbour(int n, double speed, std::mt19937_64& rng) {
   return m;
 }
 
-void set_lane(Batch& b, int64_t w, int lane) {
-  b.lane_feasible[w][0][static_cast<int>(Maneuver::kLeft)] = lane > 0;
-  b.lane_feasible[w][0][static_cast<int>(Maneuver::kRight)] = lane < kLanes - 1;
-  for (int n = 1; n < kNumSlots; ++n) {
-    const int own = lane - kPlaces[n].lane;  // lanes count to the right
-    b.lane_feasible[w][n][static_cast<int>(Maneuver::kLeft)] = own > 0;
-    b.lane_feasible[w][n][static_cast<int>(Maneuver::kRight)] = own < kLanes - 1;
+// Scenes under construction: one recording and one window per scene.
+class Scenes {
+ public:
+  explicit Scenes(const SceneShape& shape) : shape_(shape) {}
+  // A new scene whose target, in `lane`, moves as `target`.
+  void begin(int lane, const Motion& target) {
+    Recording& r = recordings_.emplace_back();
+    r.frame_rate = 1.0 / shape_.dt;
+    r.num_lanes = kLanes;
+    lane_ = lane;
+    data::Window& w = windows_.emplace_back();
+    w.recording = static_cast<int32_t>(recordings_.size() - 1);
+    w.target = 0;
+    w.neighbours.fill(-1);
+    r.tracks.push_back(track_of(target, lane, shape_, 1));
+    const Track& t = r.tracks[0];
+    w.sample = static_cast<int32_t>(data::find_sample(t, shape_.history - 1));
+    // The label rule's 4 s ahead (clamped to F), from the target's lanes.
+    const auto ahead =
+        std::min<std::size_t>(static_cast<std::size_t>(shape_.future),
+                              static_cast<std::size_t>(std::lround(4.0 / shape_.dt)));
+    const std::size_t later = static_cast<std::size_t>(w.sample) + ahead;
+    w.maneuver = data::maneuver_label(t.lane[static_cast<std::size_t>(w.sample)], t.lane[later]);
   }
-}
+  void add(int slot, const Motion& m) {
+    Recording& r = recordings_.back();
+    windows_.back().neighbours[static_cast<std::size_t>(slot - 1)] =
+        static_cast<int32_t>(r.tracks.size());
+    r.tracks.push_back(track_of(m, lane_, shape_, static_cast<int64_t>(r.tracks.size()) + 1));
+  }
+  Batch collate() const {
+    data::WindowOptions o;
+    o.history = static_cast<int>(shape_.history);
+    o.future = static_cast<int>(shape_.future);
+    std::vector<std::size_t> all(windows_.size());
+    for (std::size_t i = 0; i < all.size(); ++i)
+      all[i] = i;
+    return data::collate(recordings_, windows_, all, o);
+  }
 
-bool slot_has_lane(int n, int lane) {
-  const int own = lane - kPlaces[n].lane;
-  return own >= 0 && own < kLanes;
-}
+ private:
+  SceneShape shape_;
+  int lane_ = 0;
+  std::vector<Recording> recordings_;
+  std::vector<data::Window> windows_;
+};
 
 }  // namespace
 
 Batch scene_batch(int64_t B, const SceneShape& shape, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  Batch b = Batch::empty(B, shape.history, shape.future, shape.dt);
+  Scenes scenes(shape);
   for (int64_t w = 0; w < B; ++w) {
     const int lane = static_cast<int>(rng() % kLanes);
     Motion target;
@@ -123,61 +147,55 @@ Batch scene_batch(int64_t B, const SceneShape& shape, uint64_t seed) {
     if (u(rng) < 0.125) {  // a lane change to a side that has a lane
       const bool left = lane > 0 && (lane == kLanes - 1 || u(rng) < 0.5);
       target.lane_change = left ? kLane : -kLane;
-      b.maneuver[w][0] = static_cast<int64_t>(left ? Maneuver::kLeft : Maneuver::kRight);
     }
-    put(b, w, 0, target, shape);
+    scenes.begin(lane, target);
     for (int n = 1; n < kNumSlots; ++n) {
       if (!slot_has_lane(n, lane) || u(rng) > 0.6) continue;
       Motion m = neighbour(n, target.v, rng);
       if (u(rng) < 0.2)
         m.first_seen = static_cast<int64_t>(u(rng) * static_cast<double>(shape.history - 1));
-      put(b, w, n, m, shape);
+      scenes.add(n, m);
     }
-    set_lane(b, w, lane);
   }
-  b.validate();
-  return b;
+  return scenes.collate();
 }
 
 std::vector<EdgeScene> edge_scenes(const SceneShape& shape) {
   std::mt19937_64 rng(7);
   // A target at `speed` in `lane`, with a vehicle in every slot that has a
   // lane when `neighbours`.
-  auto scene = [&](const std::string& name, int lane, double speed, bool neighbours) {
-    EdgeScene e{name, Batch::empty(1, shape.history, shape.future, shape.dt)};
+  auto scene = [&](int lane, double speed, bool neighbours) {
+    Scenes s(shape);
     Motion target;
     target.v = speed;
-    put(e.batch, 0, 0, target, shape);
+    s.begin(lane, target);
     for (int n = 1; n < kNumSlots && neighbours; ++n)
-      if (slot_has_lane(n, lane)) put(e.batch, 0, n, neighbour(n, speed, rng), shape);
-    set_lane(e.batch, 0, lane);
-    return e;
+      if (slot_has_lane(n, lane)) s.add(n, neighbour(n, speed, rng));
+    return s;
   };
   std::vector<EdgeScene> out;
-  out.push_back(scene("target alone", 1, 25.0, false));
-  EdgeScene still = scene("stationary target", 1, 0.0, false);
+  out.push_back({"target alone", scene(1, 25.0, false).collate()});
+  Scenes still = scene(1, 0.0, false);
   Motion queue;  // a stopped vehicle 8 m ahead
   queue.x0 = 8.0, queue.v = 0.0;
-  put(still.batch, 0, static_cast<int>(Slot::kPreceding), queue, shape);
-  out.push_back(std::move(still));
-  out.push_back(scene("leftmost lane", 0, 25.0, true));
-  out.push_back(scene("rightmost lane", kLanes - 1, 25.0, true));
-  out.push_back(scene("every slot filled", 1, 25.0, true));
-  EdgeScene gaps{"history with gaps", Batch::empty(1, shape.history, shape.future, shape.dt)};
+  still.add(static_cast<int>(Slot::kPreceding), queue);
+  out.push_back({"stationary target", still.collate()});
+  out.push_back({"leftmost lane", scene(0, 25.0, true).collate()});
+  out.push_back({"rightmost lane", scene(kLanes - 1, 25.0, true).collate()});
+  out.push_back({"every slot filled", scene(1, 25.0, true).collate()});
+  // Every third history frame missing, the target's too (it keeps t);
+  // slot 5 misses the four frames before t.
+  Scenes gaps(shape);
   for (int n = 0; n < kNumSlots; ++n) {
     Motion m = n == 0 ? Motion{} : neighbour(n, 25.0, rng);
-    // Every third frame missing (the target keeps its last one); slot 5
-    // misses its last five frames, t included.
-    for (int64_t f = 0; f < shape.history; ++f) {
-      if (n == 0 && f == shape.history - 1) continue;
+    for (int64_t f = 0; f + 1 < shape.history; ++f)
       if ((f + n) % 3 == 0 || (n == 5 && f >= shape.history - 5)) m.gaps.push_back(f);
-    }
-    put(gaps.batch, 0, n, m, shape);
+    if (n == 0)
+      gaps.begin(1, m);
+    else
+      gaps.add(n, m);
   }
-  set_lane(gaps.batch, 0, 1);
-  out.push_back(std::move(gaps));
-  for (EdgeScene& e : out)
-    e.batch.validate();
+  out.push_back({"history with gaps", gaps.collate()});
   return out;
 }
 

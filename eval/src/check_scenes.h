@@ -20,8 +20,9 @@ struct SceneShape {
 // with probability 0.6 at the slot's place (slots on a side without a lane
 // stay empty), a fifth of the neighbours entering the scene during the
 // history (their first frames unobserved), about one target in eight
-// changing lanes over the future, and labels and feasibility that fit.
-// Velocities are backward differences, as the readers make them. Seeded;
+// changing lanes over the future. Each window is a small recording that
+// goes through the datasets' collate(), so masks, velocities (backward
+// differences), labels and feasibility are what real data gives. Seeded;
 // the same seed gives the same batch.
 Batch scene_batch(int64_t B, const SceneShape& shape, uint64_t seed);
 
@@ -32,7 +33,7 @@ struct EdgeScene {
 
 // A target alone, a stationary target, a target in the leftmost and in the
 // rightmost lane, every neighbour slot filled, and a history with gaps
-// (every agent missing frames, the target too).
+// (every agent missing every third frame, the target too, but not t).
 std::vector<EdgeScene> edge_scenes(const SceneShape& shape);
 
 }  // namespace zoo::check
