@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <torch/torch.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -27,6 +28,15 @@ std::string number(double v) {
   return std::isinf(v) ? "inf" : fmt::format("{:.3g}", v);
 }
 
+// The tensor fields of a prediction (extras left out), by name.
+constexpr std::array<std::pair<const char*, at::Tensor Prediction::*>, 5> kFields = {{
+    {"point", &Prediction::point},
+    {"modes", &Prediction::modes},
+    {"mode_prob", &Prediction::mode_prob},
+    {"samples", &Prediction::samples},
+    {"gaussian", &Prediction::gaussian},
+}};
+
 // Predicts with torch seeded by `seed`, the module in eval mode.
 Prediction predict(Model& model, const Batch& batch, uint64_t seed, int64_t samples = 0) {
   if (auto m = model.module()) m->eval();
@@ -46,10 +56,8 @@ Batch window(const Batch& b, int64_t i) {
 }
 Prediction window(const Prediction& p, int64_t i) {
   Prediction w;
-  for (auto [to, from] : {std::pair{&w.point, &p.point}, std::pair{&w.modes, &p.modes},
-                          std::pair{&w.mode_prob, &p.mode_prob}, std::pair{&w.samples, &p.samples},
-                          std::pair{&w.gaussian, &p.gaussian}})
-    if (from->defined()) *to = from->narrow(0, i, 1);
+  for (auto [name, field] : kFields)
+    if ((p.*field).defined()) w.*field = (p.*field).narrow(0, i, 1);
   return w;
 }
 
@@ -268,10 +276,8 @@ Measured prediction(Model& model, const Batch& b, uint64_t seed) {
   const Prediction p = predict(model, b, seed);
   std::string problem = contract_problem(p, b);
   std::vector<std::string> fields;
-  for (auto [name, t] : {std::pair{"point", &p.point}, std::pair{"modes", &p.modes},
-                         std::pair{"mode_prob", &p.mode_prob}, std::pair{"samples", &p.samples},
-                         std::pair{"gaussian", &p.gaussian}})
-    if (t->defined()) fields.push_back(fmt::format("{} {}", name, shape(*t)));
+  for (auto [name, field] : kFields)
+    if ((p.*field).defined()) fields.push_back(fmt::format("{} {}", name, shape(p.*field)));
   if (problem.empty() && samples_of(p)) {
     const int64_t K = predict(model, b, seed, 5).samples.size(2);
     if (K != 5) problem = fmt::format("PredictOptions::samples = 5 gave K = {}", K);
@@ -284,12 +290,11 @@ Measured prediction(Model& model, const Batch& b, uint64_t seed) {
 
 double max_difference(const Prediction& a, const Prediction& b, const at::Tensor& agents) {
   double worst = 0.0;
-  for (auto [x, y] : {std::pair{&a.point, &b.point}, std::pair{&a.modes, &b.modes},
-                      std::pair{&a.mode_prob, &b.mode_prob}, std::pair{&a.samples, &b.samples},
-                      std::pair{&a.gaussian, &b.gaussian}}) {
-    if (!x->defined() && !y->defined()) continue;
-    if (x->defined() != y->defined() || x->sizes() != y->sizes()) return kInf;
-    auto d = (*x - *y).abs().flatten(2).nan_to_num(kInf, kInf, kInf).amax(-1);  // [B, N]
+  for (auto [name, field] : kFields) {
+    const at::Tensor &x = a.*field, &y = b.*field;
+    if (!x.defined() && !y.defined()) continue;
+    if (x.defined() != y.defined() || x.sizes() != y.sizes()) return kInf;
+    auto d = (x - y).abs().flatten(2).nan_to_num(kInf, kInf, kInf).amax(-1);  // [B, N]
     auto picked = d.index({agents});
     if (picked.numel()) worst = std::max(worst, picked.max().item<double>());
   }
