@@ -132,8 +132,8 @@ Measured causality(Model& model, const Batch& b, uint64_t seed) {
   Batch noisy = b;
   torch::manual_seed(seed + 101);
   noisy.future = torch::randn_like(b.future) * 30.0;
-  noisy.future_mask = torch::rand(b.future_mask.sizes()) < 0.5;
-  noisy.maneuver = torch::randint(0, kNumManeuvers, b.maneuver.sizes(), torch::kLong);
+  noisy.future_mask = torch::rand(b.future_mask.sizes(), b.future.options()) < 0.5;
+  noisy.maneuver = torch::randint(0, kNumManeuvers, b.maneuver.sizes(), b.maneuver.options());
   const double d =
       max_difference(predict(model, b, seed), predict(model, noisy, seed), b.agent_mask);
   return {d == 0.0, fmt::format("future, future_mask and maneuver replaced by noise: "
@@ -150,7 +150,7 @@ Measured masked_slots(Model& model, const Batch& b, uint64_t seed) {
   g.history = torch::where(hidden.unsqueeze(-1), (torch::rand_like(b.history) - 0.5) * 2e4,
                            b.history);  // +-1e4 m and m/s
   // Absent slots' L and R feasibility at random (K stays feasible: the contract).
-  auto coin = torch::rand(b.lane_feasible.sizes()) < 0.5;
+  auto coin = torch::rand(b.lane_feasible.sizes(), b.history.options()) < 0.5;
   coin.select(-1, static_cast<int64_t>(Maneuver::kKeep)).fill_(true);
   g.lane_feasible = torch::where(absent.unsqueeze(-1), coin, b.lane_feasible);
   const double d = max_difference(predict(model, b, seed), predict(model, g, seed), b.agent_mask);
