@@ -257,6 +257,39 @@ TEST(Trainer, ResumeErrors) {
   EXPECT_EQ(e.rfind(junk.string() + ": not a zoo checkpoint", 0), 0u) << e;
 }
 
+TEST(Trainer, SaveModelWritesACheckpointThatLoadModelReads) {
+  zoo::test::TempDir dir;
+  TinyModel trained, fresh;
+  {
+    torch::NoGradGuard no_grad;
+    trained.module()->parameters()[0].fill_(0.75);
+    trained.module()->parameters()[1].fill_(-2.0);
+  }
+  zoo::Trainer::save_model(trained, dir.path / "sub/model.pt", "h1");
+  EXPECT_FALSE(torch::equal(fresh.module()->parameters()[0], trained.module()->parameters()[0]));
+  zoo::Trainer::load_model(fresh, dir.path / "sub/model.pt", "h1");
+  for (std::size_t i = 0; i < 2; ++i)
+    EXPECT_TRUE(torch::equal(fresh.module()->parameters()[i], trained.module()->parameters()[i]));
+  const auto info = zoo::Trainer::inspect(dir.path / "sub/model.pt");
+  EXPECT_EQ(info.epochs, 0);
+  EXPECT_EQ(info.config_hash, "h1");
+  EXPECT_NE(error_of([&] {
+              zoo::Trainer::load_model(fresh, dir.path / "sub/model.pt", "h2");
+            }).find("trained with config hash h1, this config has h2"),
+            std::string::npos);
+  // Nothing half-written beside it.
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path / "sub"))
+    files += e.is_regular_file();
+  EXPECT_EQ(files, 1u);
+  // An unwritable place is one line naming the file.
+  dir.write("blocker", "a file where a folder should be");
+  EXPECT_EQ(error_of([&] {
+              zoo::Trainer::save_model(trained, dir.path / "blocker/model.pt");
+            }).rfind((dir.path / "blocker/model.pt").string() + ": cannot write checkpoint", 0),
+            0u);
+}
+
 TEST(Trainer, NonFiniteLossIsAnErrorNamingTheBatch) {
   zoo::test::TempDir dir;
   TinyModel model;
