@@ -35,8 +35,22 @@ std::vector<Pair> pairs(const Manifest& m, const std::vector<Column>& columns) {
   return out;
 }
 
-std::vector<std::string> our_horizon_keys(const Manifest& m, const std::vector<Column>& columns) {
-  const Section* s = section_of(m.published.protocol);
+// "RMSE" or "lateral RMSE".
+std::string metric_name(const std::string& metric) {
+  return metric == "rmse_lat" ? "lateral RMSE" : "RMSE";
+}
+
+// A column's name in a table header: with its protocol where it is not the file's.
+std::string header_name(const Manifest& m, const Pair& p) {
+  return p.published->protocol == m.published.protocol
+             ? p.ours->name
+             : fmt::format("{} ({})", p.ours->name, p.published->protocol);
+}
+
+// Our metric's key at each of the file's horizons under `protocol`.
+std::vector<std::string> our_horizon_keys(const Manifest& m, const std::vector<Column>& columns,
+                                          const std::string& protocol) {
+  const Section* s = section_of(protocol);
   std::vector<std::string> ours = horizons_of(columns, s->group), keys;
   for (double seconds : m.published.horizons) {
     std::string key;
@@ -47,9 +61,12 @@ std::vector<std::string> our_horizon_keys(const Manifest& m, const std::vector<C
   return keys;
 }
 
-std::optional<Stat> ours_at(const Manifest& m, const Column& c, const std::string& h) {
+std::optional<Stat> ours_at(const Manifest& m, const Pair& p, const std::vector<Column>& columns,
+                            std::size_t i) {
+  const std::string h = our_horizon_keys(m, columns, p.published->protocol)[i];
   if (h.empty()) return std::nullopt;
-  const Section* s = section_of(m.published.protocol);
+  const Section* s = section_of(p.published->protocol);
+  const Column& c = *p.ours;
   std::vector<std::string> key{m.published.metric, h};
   if (!s->group.empty()) key.insert(key.begin(), s->group);
   return lookup(c, key);
@@ -72,7 +89,7 @@ Published read_published(const fs::path& file) {
   p.file =
       !ec && !relative.empty() && *relative.begin() != ".." ? relative.string() : file.string();
   p.dataset = t.get_string("dataset");
-  p.metric = t.get_choice("metric", {"rmse"});
+  p.metric = t.get_choice("metric", {"rmse", "rmse_lat"});
   p.protocol = t.get_choice("protocol", {"point", "best-of-K"});
   p.horizons = t.get_double_list("horizons");
   if (p.horizons.empty()) t.fail("horizons", "expected at least one horizon (seconds)");
@@ -84,7 +101,8 @@ Published read_published(const fs::path& file) {
   for (const std::string& name : columns.keys()) {
     Config c = columns.table(name);
     PublishedColumn column{name, c.get_string("label"), c.get_string("source"),
-                           c.get_double_list("values")};
+                           c.get_double_list("values"), p.protocol};
+    if (c.has("protocol")) column.protocol = c.get_choice("protocol", {"point", "best-of-K"});
     if (column.values.size() != p.horizons.size())
       c.fail("values", fmt::format("expected {} values (one per horizon), got {}",
                                    p.horizons.size(), column.values.size()));
@@ -105,7 +123,7 @@ void write_published_json(JsonWriter& w, const Published& p) {
   w.end_array().key("columns").begin_array();
   for (const PublishedColumn& c : p.columns) {
     w.begin_object().key("column").value(c.column).key("label").value(c.label);
-    w.key("source").value(c.source).key("values").begin_array();
+    w.key("source").value(c.source).key("protocol").value(c.protocol).key("values").begin_array();
     for (double v : c.values)
       w.value(v);
     w.end_array().end_object();
@@ -126,7 +144,10 @@ Published read_published_json(const JsonValue& v, const std::string& source) {
     PublishedColumn column{c.at("column", source).string,
                            c.at("label", source).string,
                            c.at("source", source).string,
-                           {}};
+                           {},
+                           c.has("protocol") ? c.at("protocol", source).string : p.protocol};
+    if (!section_of(column.protocol))
+      throw Error(source + ": published.columns.protocol: unknown " + column.protocol);
     for (const JsonValue& x : c.at("values", source).array)
       column.values.push_back(x.as_number(source));
     p.columns.push_back(std::move(column));
@@ -137,23 +158,24 @@ Published read_published_json(const JsonValue& v, const std::string& source) {
 std::string published_markdown(const Manifest& m, const std::vector<Column>& columns) {
   const std::vector<Pair> both = pairs(m, columns);
   if (both.empty()) return "";
-  const std::vector<std::string> keys = our_horizon_keys(m, columns);
   std::ostringstream md;
   md << fmt::format(
-      "## Published figures beside ours\n\nRMSE (m), {} prediction: zoo's value on `{}`, the "
-      "published one on {} (from `{}`) and the difference, zoo minus published. The datasets "
-      "differ unless those two names are the same data.\n\n",
-      section_of(m.published.protocol)->protocol, m.dataset, m.published.dataset, m.published.file);
+      "## Published figures beside ours\n\n{} (m), {} prediction (a column that names another "
+      "protocol scores ours by it): zoo's value on `{}`, the published one on {} (from `{}`) "
+      "and the difference, zoo minus published. The datasets differ unless those two names are "
+      "the same data.\n\n",
+      metric_name(m.published.metric), m.published.protocol, m.dataset, m.published.dataset,
+      m.published.file);
   std::string head = "| horizon |", rule = "|---|";
   for (const Pair& p : both) {
-    head += fmt::format(" {} | {} published | Δ |", p.ours->name, p.published->label);
+    head += fmt::format(" {} | {} published | Δ |", header_name(m, p), p.published->label);
     rule += "---|---|---|";
   }
   md << head << "\n" << rule << "\n";
-  for (std::size_t i = 0; i < keys.size(); ++i) {
+  for (std::size_t i = 0; i < m.published.horizons.size(); ++i) {
     md << fmt::format("| {:g} s |", m.published.horizons[i]);
     for (const Pair& p : both) {
-      std::optional<Stat> ours = ours_at(m, *p.ours, keys[i]);
+      std::optional<Stat> ours = ours_at(m, p, columns, i);
       md << fmt::format(" {} | {:.2f} | {} |", cell(ours), p.published->values[i],
                         signed_cell(ours, p.published->values[i]));
     }
@@ -167,26 +189,33 @@ std::string published_markdown(const Manifest& m, const std::vector<Column>& col
 }
 
 void published_csv(const Manifest& m, const std::vector<Column>& columns, std::ostream& csv) {
-  if (pairs(m, columns).empty()) return;
-  const std::vector<std::string> keys = our_horizon_keys(m, columns);
+  const std::vector<Pair> both = pairs(m, columns);
+  if (both.empty()) return;
+  // Rows per protocol (the file's first), each with the columns scored by it.
+  std::vector<std::string> protocols{m.published.protocol};
+  for (const Pair& p : both)
+    if (std::find(protocols.begin(), protocols.end(), p.published->protocol) == protocols.end())
+      protocols.push_back(p.published->protocol);
   for (const bool difference : {false, true}) {
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      csv << (difference ? "difference_" : "published_") << m.published.metric << ","
-          << m.published.protocol << ","
-          << (keys[i].empty() ? fmt::format("{:g}s", m.published.horizons[i]) : keys[i]);
-      for (const Column& c : columns) {
-        std::string value;
-        for (const PublishedColumn& p : m.published.columns) {
-          if (p.column != c.name) continue;
-          std::optional<Stat> ours = ours_at(m, c, keys[i]);
-          if (!difference)
-            value = fmt::format("{:g}", p.values[i]);
-          else if (ours && !std::isnan(ours->mean))
-            value = fmt::format("{:.6g}", ours->mean - p.values[i]);
+    for (const std::string& protocol : protocols) {
+      const std::vector<std::string> keys = our_horizon_keys(m, columns, protocol);
+      for (std::size_t i = 0; i < keys.size(); ++i) {
+        csv << (difference ? "difference_" : "published_") << m.published.metric << "," << protocol
+            << "," << (keys[i].empty() ? fmt::format("{:g}s", m.published.horizons[i]) : keys[i]);
+        for (const Column& c : columns) {
+          std::string value;
+          for (const Pair& p : both) {
+            if (p.ours != &c || p.published->protocol != protocol) continue;
+            std::optional<Stat> ours = ours_at(m, p, columns, i);
+            if (!difference)
+              value = fmt::format("{:g}", p.published->values[i]);
+            else if (ours && !std::isnan(ours->mean))
+              value = fmt::format("{:.6g}", ours->mean - p.published->values[i]);
+          }
+          csv << "," << value << (c.runs.size() > 1 ? "," : "");
         }
-        csv << "," << value << (c.runs.size() > 1 ? "," : "");
+        csv << "\n";
       }
-      csv << "\n";
     }
   }
 }
@@ -195,26 +224,26 @@ std::string published_latex(const Manifest& m, const std::vector<Column>& column
                             const std::string& about) {
   const std::vector<Pair> both = pairs(m, columns);
   if (both.empty()) return "";
-  const std::vector<std::string> keys = our_horizon_keys(m, columns);
   const std::size_t n = both.size();
   std::ostringstream tex;
-  tex << "\\begin{table}[t]\n\\centering\n\\caption{RMSE (m), " << m.published.protocol
-      << " prediction: zoo beside the published figures (" << latex_escape(m.published.dataset)
-      << "; sources in " << latex_escape(m.published.file) << "). " << about << "}\n";
+  tex << "\\begin{table}[t]\n\\centering\n\\caption{" << metric_name(m.published.metric) << " (m), "
+      << m.published.protocol << " prediction: zoo beside the published figures ("
+      << latex_escape(m.published.dataset) << "; sources in " << latex_escape(m.published.file)
+      << "). " << about << "}\n";
   tex << "\\begin{tabular}{l" << std::string(n, 'r') << std::string(n, 'r') << "}\n\\toprule\n";
   tex << fmt::format(
       " & \\multicolumn{{{}}}{{c}}{{zoo}} & \\multicolumn{{{}}}{{c}}{{published}} \\\\\n", n, n);
   tex << fmt::format("\\cmidrule(lr){{2-{}}}\\cmidrule(lr){{{}-{}}}\nHorizon", n + 1, n + 2,
                      2 * n + 1);
   for (const Pair& p : both)
-    tex << " & " << latex_escape(p.ours->name);
+    tex << " & " << latex_escape(header_name(m, p));
   for (const Pair& p : both)
     tex << " & " << latex_escape(p.published->label);
   tex << " \\\\\n\\midrule\n";
-  for (std::size_t i = 0; i < keys.size(); ++i) {
+  for (std::size_t i = 0; i < m.published.horizons.size(); ++i) {
     tex << fmt::format("{:g} s", m.published.horizons[i]);
     for (const Pair& p : both) {
-      std::optional<Stat> ours = ours_at(m, *p.ours, keys[i]);
+      std::optional<Stat> ours = ours_at(m, p, columns, i);
       tex << " & " << (ours ? cell(std::optional<double>(ours->mean)) : "--");
     }
     for (const Pair& p : both)

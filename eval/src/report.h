@@ -18,12 +18,13 @@ struct PublishedColumn {
   std::string label;           // the paper's name for the model ("CS-LSTM")
   std::string source;          // paper and table
   std::vector<double> values;  // one per horizon
+  std::string protocol;        // "point" | "best-of-K": the file's unless the column names one
 };
 struct Published {
-  std::string file;     // configs/paper/... it was read from
-  std::string dataset;  // what the paper evaluated on
-  std::string metric = "rmse";
-  std::string protocol = "point";
+  std::string file;                      // configs/paper/... it was read from
+  std::string dataset;                   // what the paper evaluated on
+  std::string metric = "rmse";           // or "rmse_lat" (lateral)
+  std::string protocol = "point";        // each column's unless it names its own
   std::vector<double> horizons;          // seconds
   std::vector<PublishedColumn> columns;  // empty: nothing published
 };

@@ -98,6 +98,51 @@ TEST(Published, FiguresSitBesideTheirColumnWithTheDifference) {
   EXPECT_EQ(slurp(out / "tables.tex"), tex);
 }
 
+TEST(Published, LateralMetricAndAColumnsOwnProtocol) {
+  PublishedFixture f;
+  f.dir.write("lateral.toml", R"toml([published]
+dataset = "d"
+metric = "rmse_lat"
+protocol = "point"
+horizons = [1, 5]
+[published.columns.cv]
+label = "CV (paper)"
+source = "s"
+values = [0.1, 0.9]
+[published.columns.cv2]
+label = "CV sampled"
+source = "s"
+protocol = "best-of-K"
+values = [0.2, 0.8]
+)toml");
+  const fs::path out = f.dir.path / "runs";
+  Result r = f.run(f.experiment("lateral.toml"), out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  zoo::JsonValue m = zoo::parse_json(slurp(out / "cv/metrics.json"), "cv");
+  const double lat5 = m.at("rmse_lat", "cv").at("50", "cv").number;
+  const std::string md = slurp(out / "report.md");
+  EXPECT_NE(md.find("lateral RMSE (m), point prediction"), std::string::npos) << md;
+  // cv2's column names its protocol; CV has no best-of-K figures, so its cell is empty.
+  EXPECT_NE(md.find("| horizon | cv | CV (paper) published | Δ | cv2 (best-of-K) | CV sampled "
+                    "published | Δ |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find(fmt::format("| 5 s | {:.3f} | 0.90 | {:+.2f} |  | 0.80 |  |", lat5, lat5 - 0.9)),
+      std::string::npos)
+      << md;
+  const std::string csv = slurp(out / "results.csv");
+  EXPECT_NE(csv.find("published_rmse_lat,point,50,0.9,\n"), std::string::npos) << csv;
+  // (no best-of-K horizons of ours: the row names the published horizon)
+  EXPECT_NE(csv.find("published_rmse_lat,best-of-K,5s,,0.8\n"), std::string::npos) << csv;
+  EXPECT_NE(slurp(out / "tables.tex").find("\\caption{lateral RMSE (m), point prediction"),
+            std::string::npos);
+  // zoo report rebuilds the same from the manifest.
+  fs::remove(out / "report.md");
+  ASSERT_EQ(run_zoo("report " + out.string() + " --quiet").code, 0);
+  EXPECT_EQ(slurp(out / "report.md"), md);
+}
+
 TEST(Published, BadFilesAreOneLineErrorsNamingTheKey) {
   PublishedFixture f;
   struct Case {
@@ -117,6 +162,7 @@ TEST(Published, BadFilesAreOneLineErrorsNamingTheKey) {
        "published.columns.cv.values: expected finite values >= 0, got -2"},
       {head + column + "values = [1, \"x\"]\n", "published.columns.cv.values"},
       {head + column + "values = [1, 2]\ncolour = \"red\"\n", "published.columns.cv.colour"},
+      {head + column + "values = [1, 2]\nprotocol = \"best\"\n", "published.columns.cv.protocol"},
       {head, "published.columns: expected a table per report column"},
       {"[published]\nhorizons = [1]\n" + column + "values = [1]\n", "published.dataset"},
   };
