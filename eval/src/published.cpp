@@ -40,6 +40,15 @@ std::string metric_name(const std::string& metric) {
   return metric == "rmse_lat" ? "lateral RMSE" : "RMSE";
 }
 
+// Decimals to print published values with: 3 when the file has a value
+// with a third decimal (the sensitivity tables), else 2.
+int decimals(const Published& p) {
+  for (const PublishedColumn& c : p.columns)
+    for (double v : c.values)
+      if (std::abs(v * 100 - std::round(v * 100)) > 1e-6) return 3;
+  return 2;
+}
+
 // A column's name in a table header: with its protocol where it is not the file's.
 std::string header_name(const Manifest& m, const Pair& p) {
   return p.published->protocol == m.published.protocol
@@ -72,9 +81,9 @@ std::optional<Stat> ours_at(const Manifest& m, const Pair& p, const std::vector<
   return lookup(c, key);
 }
 
-std::string signed_cell(std::optional<Stat> ours, double published) {
+std::string signed_cell(std::optional<Stat> ours, double published, int decimals) {
   if (!ours || std::isnan(ours->mean)) return "";
-  return fmt::format("{:+.2f}", ours->mean - published);
+  return fmt::format("{:+.{}f}", ours->mean - published, decimals);
 }
 
 }  // namespace
@@ -176,8 +185,9 @@ std::string published_markdown(const Manifest& m, const std::vector<Column>& col
     md << fmt::format("| {:g} s |", m.published.horizons[i]);
     for (const Pair& p : both) {
       std::optional<Stat> ours = ours_at(m, p, columns, i);
-      md << fmt::format(" {} | {:.2f} | {} |", cell(ours), p.published->values[i],
-                        signed_cell(ours, p.published->values[i]));
+      md << fmt::format(" {} | {:.{}f} | {} |", cell(ours), p.published->values[i],
+                        decimals(m.published),
+                        signed_cell(ours, p.published->values[i], decimals(m.published)));
     }
     md << "\n";
   }
@@ -247,7 +257,7 @@ std::string published_latex(const Manifest& m, const std::vector<Column>& column
       tex << " & " << (ours ? cell(std::optional<double>(ours->mean)) : "--");
     }
     for (const Pair& p : both)
-      tex << fmt::format(" & {:.2f}", p.published->values[i]);
+      tex << fmt::format(" & {:.{}f}", p.published->values[i], decimals(m.published));
     tex << " \\\\\n";
   }
   tex << "\\bottomrule\n\\end{tabular}\n\\end{table}\n\n";

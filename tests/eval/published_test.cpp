@@ -181,6 +181,20 @@ TEST(Published, BadFilesAreOneLineErrorsNamingTheKey) {
   EXPECT_NE(missing.err.find("nowhere.toml"), std::string::npos) << missing.err;
 }
 
+// Every shipped file of published figures reads (configs/paper/*.toml).
+TEST(Published, EveryShippedFileReads) {
+  PublishedFixture f;
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(kSource + "/configs/paper")) {
+    if (e.path().extension() != ".toml") continue;
+    Result r =
+        f.run(f.experiment(e.path().string()), f.dir.path / ("runs-" + std::to_string(files)));
+    EXPECT_EQ(r.code, 0) << e.path() << ": " << r.err;
+    ++files;
+  }
+  EXPECT_GE(files, 11);
+}
+
 // The shipped file reads, and every column it names is a model zoo has.
 TEST(Published, ShippedBaselineFiguresMatchTheComparisonRuns) {
   PublishedFixture f;
@@ -192,5 +206,6 @@ TEST(Published, ShippedBaselineFiguresMatchTheComparisonRuns) {
   const std::string comparison = slurp(kSource + "/configs/experiments/comparison.toml");
   for (const char* column : {"cv", "vlstm", "slstm", "cslstm", "grip"})
     EXPECT_NE(comparison.find(fmt::format("[runs.{}]", column)), std::string::npos) << column;
-  EXPECT_NE(comparison.find("published = \"../paper/ngsim-baselines.toml\""), std::string::npos);
+  EXPECT_NE(comparison.find("published = \"../paper/wu-comparison-ngsim.toml\""),
+            std::string::npos);
 }

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -175,6 +176,13 @@ TEST(Sweep, ShippedSensitivityExperimentsSweepThePapersValues) {
                                                                                           : c.keys;
       EXPECT_EQ(s.points.front().assignments.size(), keys) << c.file << " " << profile;
       EXPECT_EQ(e.get_string("runs.rhino.stage_run"), "giraffe") << c.file;
+      // Its published file (the paper's table) has a column per point.
+      zoo::Config published = zoo::Config::load(e.get_path("experiment.published"));
+      std::vector<std::string> columns = published.table("published.columns").keys(), runs;
+      for (const std::string& label : c.labels)
+        runs.push_back("rhino-" + label);
+      std::sort(columns.begin(), columns.end()), std::sort(runs.begin(), runs.end());
+      EXPECT_EQ(columns, runs) << c.file;
     }
   }
 }
