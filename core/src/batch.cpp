@@ -9,6 +9,7 @@
 
 #include "zoo/error.h"
 #include "zoo/prediction.h"
+#include "zoo/select.h"
 #include "zoo/text.h"
 
 namespace zoo {
@@ -98,6 +99,25 @@ Batch Batch::to(const at::Device& device) const {
                         &out.agent_mask, &out.lane_feasible, &out.maneuver}) {
     if (t->defined()) *t = t->to(device);
   }
+  return out;
+}
+
+Batch select_windows(const Batch& batch, const at::Tensor& rows) {
+  Batch out = batch;
+  for (at::Tensor* t : {&out.history, &out.history_mask, &out.future, &out.future_mask,
+                        &out.agent_mask, &out.lane_feasible, &out.maneuver}) {
+    if (t->defined()) *t = t->index_select(0, rows);
+  }
+  return out;
+}
+
+Prediction select_windows(const Prediction& prediction, const at::Tensor& rows) {
+  Prediction out = prediction;
+  for (at::Tensor* t : {&out.modes, &out.mode_prob, &out.samples, &out.point, &out.gaussian}) {
+    if (t->defined()) *t = t->index_select(0, rows);
+  }
+  for (auto& [name, t] : out.extras)
+    if (t.defined()) t = t.index_select(0, rows);
   return out;
 }
 

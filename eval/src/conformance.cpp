@@ -11,6 +11,7 @@
 #include <set>
 
 #include <zoo/error.h>
+#include <zoo/select.h>
 #include <zoo/trainer.h>
 
 namespace zoo::check {
@@ -46,19 +47,9 @@ Prediction predict(Model& model, const Batch& batch, uint64_t seed, int64_t samp
   return model.predict(batch, options);
 }
 
-// Window i of a batch, or of a prediction, as a batch of one.
-Batch window(const Batch& b, int64_t i) {
-  Batch w = b;
-  for (at::Tensor* t : {&w.history, &w.history_mask, &w.future, &w.future_mask, &w.agent_mask,
-                        &w.lane_feasible, &w.maneuver})
-    *t = t->narrow(0, i, 1);
-  return w;
-}
-Prediction window(const Prediction& p, int64_t i) {
-  Prediction w;
-  for (auto [name, field] : kFields)
-    if ((p.*field).defined()) w.*field = (p.*field).narrow(0, i, 1);
-  return w;
+// Window i of a batch, as the rows of select_windows().
+at::Tensor only(const Batch& b, int64_t i) {
+  return torch::full({1}, i, b.maneuver.options());
 }
 
 bool samples_of(const Prediction& p) {
@@ -170,9 +161,9 @@ Measured batch_size(Model& model, const Batch& b, uint64_t seed) {
       samples_of(all) ? std::vector<int64_t>{0} : std::vector<int64_t>{0, B / 3, B - 1};
   double worst = 0.0;
   for (int64_t i : which) {
-    const Batch one = window(b, i);
-    worst =
-        std::max(worst, max_difference(predict(model, one, seed), window(all, i), one.agent_mask));
+    const Batch one = select_windows(b, only(b, i));
+    worst = std::max(worst, max_difference(predict(model, one, seed),
+                                           select_windows(all, only(b, i)), one.agent_mask));
   }
   return {worst <= kBatchTolerance,
           fmt::format("{} alone vs in a batch of {}: differ by {} m (tolerance {})",

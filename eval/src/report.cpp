@@ -85,6 +85,45 @@ void write_intention(const std::vector<Column>& columns, std::ostream& md, std::
   }
 }
 
+// RMSE by the target's maneuver label (DESIGN §7 breakdowns): per protocol
+// the runs have, rows label x horizon; results.csv rows rmse_L, rmse_K, rmse_R.
+void write_breakdown(const std::vector<Column>& columns, double frame_rate, std::ostream& md,
+                     std::ostream& csv) {
+  const RunMetrics& first = columns.front().first();
+  if (!first.json.has("by_maneuver")) return;  // metrics.json from before the breakdown
+  std::string counts;
+  for (const char* m : {"L", "K", "R"})
+    counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", m,
+                          cell(lookup(first, {"by_maneuver", m, "windows"}), "{:.0f}"));
+  for (const Section& s : report_sections()) {
+    const std::vector<std::string> horizons = horizons_of(columns, s.group);
+    if (horizons.empty()) continue;
+    md << "\n\n## " << s.title
+       << ", by the target's maneuver\n\nL / R: the target is in a lane "
+          "to the left / right of its lane at t at t + 4 s (the label rule), K: in the same "
+          "lane; windows: "
+       << counts << ".\n\n";
+    std::string head = "| maneuver, horizon |", rule = "|---|";
+    for (const Column& c : columns)
+      head += " " + c.name + " |", rule += "---|";
+    md << head << "\n" << rule << "\n";
+    for (const char* m : {"L", "K", "R"}) {
+      for (const std::string& h : horizons) {
+        std::vector<std::string> key{"by_maneuver", m, "rmse", h};
+        if (!s.group.empty()) key.insert(key.begin() + 2, s.group);
+        md << fmt::format("| {}, {:.1f} s ({}) |", m, std::stoi(h) / frame_rate, h);
+        csv << "rmse_" << m << "," << s.protocol << "," << h;
+        for (const Column& c : columns) {
+          md << " " << cell(lookup(c, key)) << " |";
+          csv << csv_cells(c, key);
+        }
+        md << "\n";
+        csv << "\n";
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void write_manifest(const fs::path& dir, const Manifest& m) {
@@ -232,6 +271,7 @@ std::string write_report(const fs::path& dir) {
     }
     md << "\n";
   }
+  write_breakdown(runs, m.frame_rate, md, csv);
   write_intention(runs, md, csv);
   const auto figures = report_figures(m, runs);
   md << "\n## Figures\n\n";

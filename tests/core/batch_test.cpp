@@ -4,6 +4,7 @@
 #include <zoo/batch.h>
 #include <zoo/error.h>
 #include <zoo/prediction.h>
+#include <zoo/select.h>
 
 #include "test_util.h"
 
@@ -114,4 +115,25 @@ TEST(Batch, MovesEveryTensorToADevice) {
   zoo::Batch b = valid_batch().to(torch::kCPU);
   EXPECT_NO_THROW(b.validate());
   EXPECT_TRUE(b.maneuver.device().is_cpu());
+}
+
+TEST(Batch, SelectWindowsKeepsTheRowsInTheirOrder) {
+  zoo::Batch b = zoo::Batch::empty(3, 2, 4);
+  b.history = torch::arange(3).view({3, 1, 1, 1}).expand_as(b.history).to(torch::kFloat);
+  b.maneuver.select(1, 0).copy_(torch::tensor({0, 1, 2}));
+  zoo::Prediction p;
+  p.point = torch::arange(3).view({3, 1, 1, 1}).expand({3, zoo::kNumSlots, 4, 2}).to(torch::kFloat);
+  p.extras["embeddings"] = torch::arange(3).view({3, 1, 1}).expand({3, zoo::kNumSlots, 5});
+  const auto rows = torch::tensor({2, 0}, torch::kLong);
+  const zoo::Batch s = zoo::select_windows(b, rows);
+  EXPECT_EQ(s.batch_size(), 2);
+  EXPECT_EQ(s.history[0][4][1][3].item<float>(), 2.0f);
+  EXPECT_EQ(s.history[1][0][0][0].item<float>(), 0.0f);
+  EXPECT_EQ(s.maneuver[0][0].item<int64_t>(), 2);
+  s.validate();
+  const zoo::Prediction q = zoo::select_windows(p, rows);
+  EXPECT_EQ(q.point[0][0][0][0].item<float>(), 2.0f);
+  EXPECT_EQ(q.extras.at("embeddings")[1][3][4].item<int64_t>(), 0);
+  EXPECT_FALSE(q.samples.defined());
+  q.validate(s);
 }

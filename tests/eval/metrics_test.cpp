@@ -345,6 +345,47 @@ TEST(Metrics, EvaluationJsonHasTheDesignFields) {
       << j;
 }
 
+// Four windows labelled L, K, K, R: each label's windows scored on their own.
+TEST(Metrics, BreakdownByTheTargetsManeuver) {
+  zoo::Batch batch = make_batch(4);
+  const int64_t labels[] = {0, 1, 1, 2};
+  for (int64_t b = 0; b < 4; ++b)
+    batch.maneuver[b][0] = labels[b];
+  batch.maneuver[0][3] = 2;  // a neighbour's label changes nothing
+  const std::vector<Errors> errors = {{{0, 0}, {3, 4}, {0, 1}, {6, 8}},   // L: 5 at 2, 10 at 4
+                                      {{0, 0}, {0, 0}, {0, 0}, {3, 4}},   // K: 0, 5
+                                      {{0, 0}, {6, 8}, {0, 0}, {0, 0}},   // K: 10, 0
+                                      {{0, 0}, {0, 0}, {0, 0}, {0, 0}}};  // R: 0, 0
+  zoo::eval::Evaluation e(kHorizons);
+  e.add(point_prediction(batch, errors), batch);
+  const zoo::eval::EvaluationScores s = e.scores();
+  ASSERT_TRUE(s.by_maneuver[0] && s.by_maneuver[1] && s.by_maneuver[2]);
+  EXPECT_EQ(s.by_maneuver[0]->point.windows, 1);
+  EXPECT_EQ(s.by_maneuver[1]->point.windows, 2);
+  EXPECT_EQ(s.by_maneuver[2]->point.windows, 1);
+  EXPECT_NEAR(s.by_maneuver[0]->point.rmse.at(4), 10.0, 1e-9);
+  EXPECT_NEAR(s.by_maneuver[1]->point.rmse.at(2), std::sqrt(100.0 / 2), 1e-9);
+  EXPECT_NEAR(s.by_maneuver[1]->point.rmse.at(4), std::sqrt(25.0 / 2), 1e-9);
+  EXPECT_NEAR(s.by_maneuver[2]->point.rmse.at(4), 0.0, 1e-9);
+  EXPECT_NEAR(s.point.rmse.at(4), std::sqrt((100.0 + 25.0) / 4), 1e-9);  // all four
+  EXPECT_FALSE(s.by_maneuver[1]->best_of_k);
+  const std::string j = e.to_json({"m", "d", "test", {}});
+  EXPECT_NE(j.find("\"by_maneuver\":{\"L\":{\"windows\":1,\"rmse\":{\"2\":5,\"4\":10},"),
+            std::string::npos)
+      << j;
+  EXPECT_NE(j.find("\"R\":{\"windows\":1,\"rmse\":{\"2\":0,\"4\":0},"), std::string::npos) << j;
+  // With samples, each label has its best-of-K too; a label without windows is left out.
+  zoo::Batch one = make_batch(1);
+  one.maneuver[0][0] = 2;
+  zoo::eval::Evaluation k(kHorizons);
+  k.add(two_samples(one), one);
+  const auto ks = k.scores();
+  EXPECT_FALSE(ks.by_maneuver[0]);
+  ASSERT_TRUE(ks.by_maneuver[2] && ks.by_maneuver[2]->best_of_k);
+  EXPECT_NEAR(ks.by_maneuver[2]->best_of_k->rmse.at(4), 1.0, 1e-9);
+  EXPECT_EQ(k.to_json({"m", "d", "test", {}}).find("\"L\":{"), std::string::npos);
+}
+
 // Six windows: labels L, K, K, K, R, R; guesses L, K, K, L, K, R; a seventh
 // window without an observed future is not scored.
 TEST(Metrics, IntentionAccuracyWithClassSharesAndRecall) {

@@ -1,6 +1,9 @@
 #include "zoo/eval/evaluation.h"
 
+#include <ATen/ATen.h>
+
 #include "zoo/json.h"
+#include "zoo/select.h"
 #include "zoo/slots.h"
 
 namespace zoo::eval {
@@ -21,16 +24,32 @@ ProtocolScores protocol_scores(const DisplacementSums& sums, const Horizons& hor
   return s;
 }
 
+Evaluation::Sums::Sums(double miss_threshold)
+    : point(Protocol::kPoint, miss_threshold),
+      best(Protocol::kBestOfK, miss_threshold),
+      mean(Protocol::kMeanOfK, miss_threshold) {}
+
+void Evaluation::Sums::add(const Prediction& prediction, const Batch& batch) {
+  point.add(prediction, batch);
+  if (candidate_count(prediction) > 0) {
+    best.add(prediction, batch);
+    mean.add(prediction, batch);
+  }
+}
+
 Evaluation::Evaluation(Horizons horizons, double miss_threshold)
     : horizons_(std::move(horizons)),
       point_(Protocol::kPoint, miss_threshold),
       best_(Protocol::kBestOfK, miss_threshold),
-      mean_(Protocol::kMeanOfK, miss_threshold) {
+      mean_(Protocol::kMeanOfK, miss_threshold),
+      by_maneuver_(kNumManeuvers, Sums(miss_threshold)) {
   check_horizons(horizons_);
 }
 
 void Evaluation::reset() {
   point_.reset(), best_.reset(), mean_.reset(), nll_.reset(), intention_.reset();
+  for (Sums& s : by_maneuver_)
+    s.point.reset(), s.best.reset(), s.mean.reset();
 }
 
 void Evaluation::add(const Prediction& prediction, const Batch& batch) {
@@ -43,6 +62,13 @@ void Evaluation::add(const Prediction& prediction, const Batch& batch) {
   if (prediction.gaussian.defined()) nll_.add(prediction, batch);
   if (prediction.mode_prob.defined() && prediction.mode_prob.size(2) == kNumManeuvers)
     intention_.add(prediction, batch);
+  const at::Tensor label = batch.maneuver.select(1, 0);  // [B] the target's
+  for (int m = 0; m < kNumManeuvers; ++m) {
+    const at::Tensor rows = (label == m).nonzero().squeeze(-1);  // [R]
+    if (rows.numel() > 0)
+      by_maneuver_[static_cast<std::size_t>(m)].add(select_windows(prediction, rows),
+                                                    select_windows(batch, rows));
+  }
 }
 
 EvaluationScores Evaluation::scores() const {
@@ -62,6 +88,16 @@ EvaluationScores Evaluation::scores() const {
     s.nll = n;
   }
   if (intention_.windows() > 0) s.intention = intention_.scores();
+  for (std::size_t m = 0; m < by_maneuver_.size(); ++m) {
+    const Sums& sums = by_maneuver_[m];
+    if (sums.point.windows() == 0) continue;
+    ManeuverScores ms{protocol_scores(sums.point, horizons_), std::nullopt, std::nullopt};
+    if (sums.best.k() > 0) {
+      ms.best_of_k = protocol_scores(sums.best, horizons_);
+      ms.mean_of_k = protocol_scores(sums.mean, horizons_);
+    }
+    s.by_maneuver[m] = ms;
+  }
   return s;
 }
 
@@ -133,6 +169,18 @@ std::string Evaluation::to_json(const EvaluationInfo& info) const {
     per_class("recall", s.intention->recall);
     w.end_object();
   }
+  w.key("by_maneuver").begin_object();
+  for (std::size_t m = 0; m < s.by_maneuver.size(); ++m) {
+    if (!s.by_maneuver[m]) continue;
+    const ManeuverScores& ms = *s.by_maneuver[m];
+    w.key(std::string(kManeuverNames[m])).begin_object();
+    w.key("windows").value(ms.point.windows);
+    write_errors(w, ms.point);
+    write_candidates(w, "best_of_k", ms.best_of_k);
+    write_candidates(w, "mean_of_k", ms.mean_of_k);
+    w.end_object();
+  }
+  w.end_object();
   w.end_object();
   return w.str();
 }

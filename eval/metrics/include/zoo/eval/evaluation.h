@@ -2,10 +2,14 @@
 // Evaluation: every metric of DESIGN §7 at once, as used by `zoo eval` and
 // `zoo run`. Feed it (prediction, batch) pairs, then read scores() or write
 // the metrics.json object with to_json(). Definitions: eval/metrics/README.md.
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include <zoo/slots.h>
 
 #include "zoo/eval/displacement.h"
 #include "zoo/eval/horizons.h"
@@ -35,14 +39,23 @@ struct NllScores {
   double mean = 0;                    // over every observed frame
 };
 
+// The scores of the windows whose target has one maneuver label (L, K or
+// R over its future): the breakdown of DESIGN §7.
+struct ManeuverScores {
+  ProtocolScores point;
+  std::optional<ProtocolScores> best_of_k, mean_of_k;  // when samples or modes were given
+};
+
 struct EvaluationScores {
   int64_t windows = 0;  // windows scored (point protocol)
   double miss_threshold = 2.0;
   ProtocolScores point;
-  std::optional<ProtocolScores> best_of_k;  // when samples or modes were given
-  std::optional<ProtocolScores> mean_of_k;  // same
-  std::optional<NllScores> nll;             // when gaussian was given
-  std::optional<IntentionScores> intention; // when mode_prob has M = 3 (L, K, R)
+  std::optional<ProtocolScores> best_of_k;   // when samples or modes were given
+  std::optional<ProtocolScores> mean_of_k;   // same
+  std::optional<NllScores> nll;              // when gaussian was given
+  std::optional<IntentionScores> intention;  // when mode_prob has M = 3 (L, K, R)
+  // By the target's label (index = Maneuver): empty for a label without windows.
+  std::array<std::optional<ManeuverScores>, kNumManeuvers> by_maneuver;
 };
 
 class Evaluation {
@@ -60,12 +73,21 @@ class Evaluation {
   // miss_threshold, rmse/rmse_lat/rmse_lon {"h": m}, ade, fde, miss_rate,
   // best_of_k / mean_of_k {k, rmse, rmse_lat, rmse_lon, ade, fde, miss_rate}
   // when present, nll {"h": nats, "mean": nats} when present, intention
-  // {windows, accuracy, share {L, K, R}, recall {L, K, R}} when present.
+  // {windows, accuracy, share {L, K, R}, recall {L, K, R}} when present,
+  // by_maneuver {"L" | "K" | "R": {windows, rmse, ..., miss_rate, best_of_k,
+  // mean_of_k}} for each label with windows.
   std::string to_json(const EvaluationInfo& info) const;
 
  private:
+  // The point, best-of-K and mean-of-K sums of one set of windows.
+  struct Sums {
+    DisplacementSums point, best, mean;
+    explicit Sums(double miss_threshold);
+    void add(const Prediction& prediction, const Batch& batch);
+  };
   Horizons horizons_;
   DisplacementSums point_, best_, mean_;
+  std::vector<Sums> by_maneuver_;  // kNumManeuvers, by the target's label
   NllSums nll_;
   IntentionSums intention_;
 };

@@ -1,0 +1,17 @@
+#pragma once
+// Some windows of a batch, and of a prediction made for it.
+#include <ATen/core/Tensor.h>
+
+#include "zoo/batch.h"
+#include "zoo/prediction.h"
+
+namespace zoo {
+
+// The windows `rows` (int64 [R], indices into B, on the tensors' device) of
+// every tensor of `batch`, in that order.
+Batch select_windows(const Batch& batch, const at::Tensor& rows);
+
+// The same rows of every field `prediction` fills, extras included.
+Prediction select_windows(const Prediction& prediction, const at::Tensor& rows);
+
+}  // namespace zoo
