@@ -99,8 +99,8 @@ void write_breakdown(const std::vector<Column>& columns, double frame_rate, std:
     const std::vector<std::string> horizons = horizons_of(columns, s.group);
     if (horizons.empty()) continue;
     md << "\n\n## " << s.title
-       << ", by the target's maneuver\n\nL / R: the target is in a lane "
-          "to the left / right of its lane at t at t + 4 s (the label rule), K: in the same "
+       << ", by the target's maneuver\n\nL / R: at t + 4 s the target is "
+          "in a lane to the left / right of its lane at t (the label rule), K: in the same "
           "lane; windows: "
        << counts << ".\n\n";
     std::string head = "| maneuver, horizon |", rule = "|---|";
