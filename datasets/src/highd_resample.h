@@ -11,7 +11,7 @@ namespace zoo::data::highd {
 // time only:
 // - an output time on a recorded frame is that frame;
 // - an output time less than one recorded interval after a recorded frame f
-//   (and after the track's second frame) is f moved on along the backward
+//   (f not the track's first frame) is f moved on along the backward
 //   difference of f and the frame before it: x = x_f + s (x_f - x_{f-1}) /
 //   (f - (f-1)), s the fraction of the interval; vx, vy, lane and
 //   neighbours are those of f;
