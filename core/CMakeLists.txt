@@ -12,6 +12,7 @@ add_library(zoo_core SHARED
   src/nn/gaussian.cpp
   src/nn/gru.cpp
   src/nn/lstm.cpp
+  src/nn/rollout.cpp
   src/plugin_loader.cpp
   src/progress.cpp
   src/runtime.cpp

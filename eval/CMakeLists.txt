@@ -5,6 +5,7 @@ add_subdirectory(metrics)
 add_executable(zoo
   src/main.cpp
   src/cli.cpp
+  src/bootstrap.cpp
   src/check_scenes.cpp
   src/cmd_bench.cpp
   src/cmd_check.cpp
@@ -24,7 +25,9 @@ add_executable(zoo
   src/report_columns.cpp
   src/report_figures.cpp
   src/report_datasets.cpp
+  src/report_intervals.cpp
   src/report_latex.cpp
+  src/report_training.cpp
   src/scene_figures.cpp
   src/svg.cpp
   src/sweep.cpp)

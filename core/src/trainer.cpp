@@ -62,6 +62,8 @@ TrainOptions TrainOptions::from_config(const Config& c) {
   o.lr_step = c.get_int_at_least("lr_step", 1, o.lr_step);
   o.grad_clip = c.get_double("grad_clip", o.grad_clip);
   o.weight_decay = c.get_non_negative("weight_decay", o.weight_decay);
+  o.patience = c.get_int_at_least("patience", 0, o.patience);
+  o.min_delta = c.get_non_negative("min_delta", o.min_delta);
   if (!(o.lr_decay > 0 && o.lr_decay <= 1)) {
     c.fail("lr_decay", fmt::format("expected a number in (0, 1], got {}", o.lr_decay));
   }
@@ -96,8 +98,27 @@ struct TrainingState {
   int64_t epoch = 0;  // epochs completed
   int64_t batch = 0;  // batches of the current epoch completed
   double best = std::numeric_limits<double>::infinity();
+  int64_t best_epoch = 0;  // 1-based epoch of `best`; the phase's start epoch after a reset
+  bool stopped = false;    // early stopped: no epoch is left to run
   TermSums partial;
+  std::vector<CurvePoint> curve;  // every completed epoch
 };
+
+// The curve as a [E, 4] double tensor (epoch, train, val, lr) and back.
+torch::Tensor curve_tensor(const std::vector<CurvePoint>& curve) {
+  std::vector<double> v;
+  for (const CurvePoint& p : curve)
+    v.insert(v.end(), {static_cast<double>(p.epoch), p.train, p.val, p.lr});
+  return torch::tensor(v, torch::kDouble).view({static_cast<int64_t>(curve.size()), 4});
+}
+std::vector<CurvePoint> curve_points(const torch::Tensor& t) {
+  std::vector<CurvePoint> out;
+  const torch::Tensor c = t.contiguous();
+  const double* d = c.data_ptr<double>();
+  for (int64_t i = 0; i < c.size(0); ++i, d += 4)
+    out.push_back({static_cast<int64_t>(d[0]), d[1], d[2], d[3]});
+  return out;
+}
 
 // Writes `archive` to a temporary file beside `file`, then renames it.
 void write_atomically(torch::serialize::OutputArchive& archive, const fs::path& file) {
@@ -126,6 +147,9 @@ void save_checkpoint(const fs::path& file, Model& model, torch::optim::Optimizer
   archive.write("epoch", torch::tensor(s.epoch));
   archive.write("batch", torch::tensor(s.batch));
   archive.write("best", torch::tensor(s.best, torch::kDouble));
+  archive.write("best_epoch", torch::tensor(s.best_epoch));
+  archive.write("stopped", torch::tensor(static_cast<int64_t>(s.stopped)));
+  archive.write("curve", curve_tensor(s.curve));
   archive.write("config_hash", c10::IValue(hash));
   std::vector<std::string> names;
   std::vector<double> sums;
@@ -200,6 +224,20 @@ std::string terms_string(const std::map<std::string, double>& terms) {
   return join(parts, " ");
 }
 
+// The mean loss terms over the validation split, without gradients.
+std::map<std::string, double> validation_terms(Model& model, BatchSource& val,
+                                               const torch::Device& device, int64_t epoch) {
+  model.module()->eval();
+  torch::NoGradGuard no_grad;
+  TermSums sums;
+  for (int64_t b = 0; b < val.num_batches(); ++b) {
+    Batch batch = val.batch(b, 0);
+    if (device != torch::kCPU) batch = batch.to(device);
+    sums.add(to_doubles(model.loss(batch), epoch, b));
+  }
+  return sums.mean();
+}
+
 }  // namespace
 
 Trainer::Trainer(TrainOptions options, fs::path dir, std::string config_hash,
@@ -239,6 +277,11 @@ Trainer::CheckpointInfo Trainer::inspect(const fs::path& checkpoint) {
   archive.read("batch", batch);
   info.epochs = epoch.item<int64_t>();
   info.batch = batch.item<int64_t>();
+  torch::Tensor best_epoch, stopped, curve;  // absent from checkpoints before early stopping
+  if (archive.try_read("best_epoch", best_epoch)) info.best_epoch = best_epoch.item<int64_t>();
+  if (archive.try_read("stopped", stopped)) info.stopped_early = stopped.item<int64_t>() != 0;
+  if (archive.try_read("curve", curve) && curve.dim() == 2 && curve.size(1) == 4)
+    info.curve = curve_points(curve.to(torch::kDouble));
   return info;
 }
 
@@ -269,6 +312,11 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     state.epoch = tensor("epoch").item<int64_t>();
     state.batch = tensor("batch").item<int64_t>();
     state.best = tensor("best").item<double>();
+    torch::Tensor best_epoch, stopped, curve;  // absent from checkpoints before early stopping
+    if (archive.try_read("best_epoch", best_epoch)) state.best_epoch = best_epoch.item<int64_t>();
+    if (archive.try_read("stopped", stopped)) state.stopped = stopped.item<int64_t>() != 0;
+    if (archive.try_read("curve", curve) && curve.dim() == 2 && curve.size(1) == 4)
+      state.curve = curve_points(curve.to(torch::kDouble));
     state.partial.batches = tensor("partial_batches").item<int64_t>();
     torch::Tensor sums = tensor("partial_sums");
     c10::IValue names;
@@ -288,15 +336,26 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
   const torch::Device device = module->parameters().front().device();
   TrainResult result;
   InterruptGuard guard;
-  for (int64_t epoch = state.epoch; epoch < options_.epochs; ++epoch) {
+  auto finish = [&](TrainResult r) {
+    r.completed_epochs = state.epoch;
+    r.best_val = state.best;
+    r.best_epoch = state.best_epoch;
+    r.stopped_early = state.stopped;
+    return r;
+  };
+  for (int64_t epoch = state.epoch; epoch < options_.epochs && !state.stopped; ++epoch) {
     const double lr =
         options_.lr * std::pow(options_.lr_decay, static_cast<double>(epoch / options_.lr_step));
     for (auto& group : optimizer.param_groups()) {
       static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
     }
     // A changed objective (e.g. the end of an MSE pre-training) makes the
-    // earlier epochs' validation loss incomparable: best.pt starts afresh.
-    if (model.begin_epoch(epoch)) state.best = std::numeric_limits<double>::infinity();
+    // earlier epochs' validation loss incomparable: best.pt (and the
+    // patience count) start afresh.
+    if (model.begin_epoch(epoch)) {
+      state.best = std::numeric_limits<double>::infinity();
+      state.best_epoch = epoch;
+    }
     module->train();
     Progress bar(progress_, fmt::format("epoch {}/{}", epoch + 1, options_.epochs),
                  train.num_windows(), "windows");
@@ -307,9 +366,7 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
         save_checkpoint(last, model, optimizer, state, config_hash_);
         bar.finish("interrupted: saved " + last.string());
         result.interrupted = true;
-        result.completed_epochs = epoch;
-        result.best_val = state.best;
-        return result;
+        return finish(result);
       }
       Batch batch = train.batch(b, epoch);
       if (device != torch::kCPU) batch = batch.to(device);
@@ -334,37 +391,38 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     entry.seconds = bar.elapsed_seconds();
     entry.windows_per_second =
         static_cast<double>(train.num_windows()) / std::max(1e-9, entry.seconds);
+    if (val && val->num_batches() > 0) entry.val = validation_terms(model, *val, device, epoch);
 
-    if (val && val->num_batches() > 0) {
-      module->eval();
-      torch::NoGradGuard no_grad;
-      TermSums sums;
-      for (int64_t b = 0; b < val->num_batches(); ++b) {
-        Batch batch = val->batch(b, 0);
-        if (device != torch::kCPU) batch = batch.to(device);
-        sums.add(to_doubles(model.loss(batch), epoch, b));
-      }
-      entry.val = sums.mean();
-    }
     const double score = entry.val.empty() ? entry.train["total"] : entry.val["total"];
     state.epoch = epoch + 1, state.batch = 0, state.partial = TermSums{};
-    if (score < state.best) {
+    state.curve.push_back({entry.epoch, entry.train["total"],
+                           entry.val.empty() ? std::nan("") : entry.val["total"], lr});
+    const bool improved = score < state.best - options_.min_delta;
+    if (improved) {
       state.best = score;
+      state.best_epoch = entry.epoch;
       save_checkpoint(best_file, model, optimizer, state, config_hash_);
     }
+    // Patience counts the epochs of the model's last objective only.
+    const int64_t without = entry.epoch - state.best_epoch;
+    state.stopped = options_.patience > 0 && epoch >= model.final_objective_epoch() &&
+                    without >= options_.patience && state.epoch < options_.epochs;
     save_checkpoint(last, model, optimizer, state, config_hash_);
     if (log_) {
-      *log_ << fmt::format("epoch {} lr={:.3g} train {} | val {} | {:.1f}s {:.0f} windows/s\n",
+      *log_ << fmt::format("epoch {} lr={:.3g} train {} | val {} | {:.1f}s {:.0f} windows/s{}\n",
                            entry.epoch, lr, terms_string(entry.train),
                            entry.val.empty() ? "-" : terms_string(entry.val), entry.seconds,
-                           entry.windows_per_second)
-            << std::flush;
+                           entry.windows_per_second, improved ? " | best" : "");
+      if (state.stopped)
+        *log_ << fmt::format(
+            "# early stop after epoch {}: {} epochs without an improvement of more than {:g}; "
+            "best epoch {} ({:.6g})\n",
+            entry.epoch, without, options_.min_delta, state.best_epoch, state.best);
+      *log_ << std::flush;
     }
     result.epochs.push_back(entry);
   }
-  result.completed_epochs = state.epoch;
-  result.best_val = state.best;
-  return result;
+  return finish(result);
 }
 
 }  // namespace zoo

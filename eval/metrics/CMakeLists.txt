@@ -9,7 +9,9 @@ add_library(zoo_metrics SHARED
   src/metrics.cpp
   src/nll.cpp
   src/protocol.cpp
-  src/target.cpp)
+  src/smoothness.cpp
+  src/target.cpp
+  src/window_errors.cpp)
 add_library(zoo::metrics ALIAS zoo_metrics)
 target_include_directories(zoo_metrics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

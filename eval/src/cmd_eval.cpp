@@ -43,9 +43,9 @@ int run(const Command& self, const std::vector<std::string>& args) {
   RunPlan plan = read_plan(configs.model, dataset.spec.windows.future, common.seed);
   configs.model.check_unused();
   configs.dataset.check_unused();
-  eval::Evaluation evaluation = evaluate_model(*model, plan, dataset, which, common);
+  const ScoredSplit scored = evaluate_model(*model, plan, dataset, which, common);
   const std::string metrics =
-      evaluation.to_json({model->name(), dataset.spec.name, split, model->notes()});
+      scored.evaluation.to_json({model->name(), dataset.spec.name, split, model->notes(), {}});
   if (json) {
     std::cout << metrics << "\n";
   } else {

@@ -64,6 +64,44 @@ void attach_stage(Config& model, const fs::path& stage_dir, const std::string& s
   model.set("model.stage.checkpoint_hash", quoted(stage_hash));
 }
 
+// experiment.intervals: the pairs of columns the report's intervals table
+// shows (report_intervals.h); every name must be a column of the experiment.
+//   [experiment.intervals]
+//   baselines = ["cv", "vlstm"]     # each other column against the best of these
+//   resamples = 1000                # paired bootstrap resamples (seeded)
+//   seed = 0
+//   [experiment.intervals.against]  # a column against each listed column
+//   rhino = ["rhino-wo-hg", "rhino-wo-mm"]
+Comparisons read_comparisons(const Config& e, const std::vector<RunSpec>& runs) {
+  Comparisons c;
+  const Config t = e.table("intervals");
+  std::vector<std::string> columns;
+  for (const RunSpec& r : runs)
+    if (columns.empty() || columns.back() != r.column) columns.push_back(r.column);
+  auto check = [&](const Config& table, const std::string& key, const std::string& name) {
+    if (std::find(columns.begin(), columns.end(), name) == columns.end())
+      table.fail(key, fmt::format("expected a column of the experiment ({}), got '{}'",
+                                  fmt::join(columns, ", "), name));
+  };
+  c.baselines = t.get_string_list("baselines", {});
+  for (const std::string& b : c.baselines)
+    check(t, "baselines", b);
+  c.resamples = t.get_int_at_least("resamples", 10, c.resamples);
+  c.seed = static_cast<uint64_t>(t.get_int_at_least("seed", 0, 0));
+  const Config against = t.table("against");
+  for (const std::string& a : columns) {  // in column order
+    if (!against.has(a)) continue;
+    for (const std::string& b : against.get_string_list(a)) {
+      check(against, a, b);
+      if (b == a) against.fail(a, fmt::format("'{}' against itself", a));
+      c.pairs.emplace_back(a, b);
+    }
+  }
+  for (const std::string& k : against.keys())
+    check(against, k, k);
+  return c;
+}
+
 // The parent of an experiment on several datasets: one child per dataset
 // into dir/<dataset name>, then the manifest and the report by dataset.
 int run_per_dataset(const std::vector<std::string>& args, const std::vector<fs::path>& files,
@@ -149,7 +187,8 @@ int run(const Command& self, const std::vector<std::string>& args) {
     if (files.empty()) e.fail("datasets", "expected at least one dataset config");
     if (dataset_index < 0)
       return run_per_dataset(args, files, out.empty() ? fs::path("runs") / name : fs::path(out),
-                             Manifest{name, common.profile, seeds, "", 0, {}, {}, {}, {}}, common);
+                             Manifest{name, common.profile, seeds, "", 0, {}, {}, {}, {}, {}},
+                             common);
     if (dataset_index >= static_cast<int>(files.size()))
       throw UsageError(fmt::format("--dataset-index: expected 0 .. {}, got {}", files.size() - 1,
                                    dataset_index));
@@ -215,6 +254,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
     if (std::find(listed.begin(), listed.end(), k) == listed.end())
       experiment.table("runs").fail(k, "a run not listed in experiment.runs");
   }
+  const Comparisons comparisons = read_comparisons(e, runs);
   experiment.check_unused();
 
   const fs::path dir = out.empty() ? fs::path("runs") / name : fs::path(out);
@@ -265,17 +305,16 @@ int run(const Command& self, const std::vector<std::string>& args) {
     const fs::path run_dir = dir / r.name;
     info(common, fmt::format("run {} ({}/{}): model {}", r.name, i + 1, runs.size(), model.name()));
     write_file_atomic(run_dir / "config.toml", resolved_run_config({r.model, dataset_config}));
+    eval::EvaluationInfo about{model.name(), dataset.spec.name, "test", model.notes(), {}};
     if (model.trainable()) {
       adopt_trained_checkpoint(run_dir, hashes[i], plans[i].train.epochs, runs_root, common);
       TrainOutcome outcome =
           train_model(model, plans[i], hashes[i], dataset, run_dir, false, common);
       Trainer::load_model(model, outcome.best, hashes[i]);
+      about.training = training_summary(run_dir / "checkpoint" / "last.pt", plans[i].train);
     }
-    eval::Evaluation evaluation =
-        evaluate_model(model, plans[i], dataset, data::Split::kTest, common);
-    write_file_atomic(
-        run_dir / "metrics.json",
-        evaluation.to_json({model.name(), dataset.spec.name, "test", model.notes()}) + "\n");
+    write_run_results(run_dir, evaluate_model(model, plans[i], dataset, data::Split::kTest, common),
+                      about);
   };
   if (!only.empty()) {
     for (std::size_t i = 0; i < runs.size(); ++i)
@@ -313,7 +352,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
       execute(i);
   }
   Manifest manifest{name, common.profile, seeds, dataset.spec.name, dataset.spec.frame_rate, {},
-                    {},   published,      {}};
+                    {},   published,      {},    comparisons};
   for (const RunSpec& r : runs) {
     manifest.runs.push_back(r.name);
     if (manifest.columns.empty() || manifest.columns.back().first != r.column)

@@ -9,6 +9,7 @@
 #include <zoo/datasets/loader.h>
 #include <zoo/error.h>
 #include <zoo/progress.h>
+#include <zoo/runtime.h>
 #include <zoo/text.h>
 
 namespace zoo::cli {
@@ -100,7 +101,7 @@ TrainOutcome train_model(Model& model, const RunPlan& plan, const std::string& h
   std::error_code ec;
   if (!resume && fs::exists(checkpoints / "last.pt", ec)) {
     Trainer::CheckpointInfo found = Trainer::inspect(checkpoints / "last.pt");
-    if (found.config_hash == hash && found.epochs >= plan.train.epochs &&
+    if (found.config_hash == hash && found.finished(plan.train.epochs) &&
         fs::exists(out.best, ec)) {
       info(common,
            fmt::format("{}: reusing the trained checkpoint of this config", checkpoints.string()));
@@ -133,7 +134,27 @@ TrainOutcome train_model(Model& model, const RunPlan& plan, const std::string& h
     throw Error(fmt::format("interrupted: saved {}; run the same command again to continue",
                             (checkpoints / "last.pt").string()));
   }
+  log << fmt::format("# trained: {} of at most {} epochs ({}), best epoch {}\n",
+                     out.result.completed_epochs, plan.train.epochs,
+                     out.result.stopped_early
+                         ? fmt::format("early stop, patience {}", plan.train.patience)
+                         : "the maximum reached",
+                     out.result.best_epoch);
   return out;
+}
+
+eval::TrainingSummary training_summary(const fs::path& checkpoint, const TrainOptions& options) {
+  const Trainer::CheckpointInfo info = Trainer::inspect(checkpoint);
+  eval::TrainingSummary t;
+  t.max_epochs = options.epochs;
+  t.epochs = info.epochs;
+  t.best_epoch = info.best_epoch;
+  t.stopped_early = info.stopped_early;
+  t.patience = options.patience;
+  t.min_delta = options.min_delta;
+  for (const CurvePoint& p : info.curve)
+    t.curve.push_back({p.epoch, p.train, p.val, p.lr});
+  return t;
 }
 
 namespace {
@@ -145,7 +166,7 @@ bool complete_checkpoint(const fs::path& dir, const std::string& hash, int64_t e
   if (!fs::exists(last, ec) || !fs::exists(dir / "checkpoint" / "best.pt", ec)) return false;
   try {
     Trainer::CheckpointInfo found = Trainer::inspect(last);
-    return found.config_hash == hash && found.epochs >= epochs && found.batch == 0;
+    return found.config_hash == hash && found.finished(epochs);
   } catch (const Error&) {
     return false;  // an unreadable candidate is no candidate
   }
@@ -177,17 +198,18 @@ fs::path adopt_trained_checkpoint(const fs::path& dir, const std::string& hash, 
   return {};
 }
 
-eval::Evaluation evaluate_model(Model& model, const RunPlan& plan,
-                                const data::OpenedDataset& dataset, data::Split split,
-                                const CommonOptions& common) {
-  data::WindowLoader source(
-      dataset.set, data::split_indices(dataset.set, split, plan.eval_loader.max_windows, 0),
-      dataset.spec.windows, plan.eval_loader);
+ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::OpenedDataset& dataset,
+                           data::Split split, const CommonOptions& common) {
+  const std::vector<std::size_t> indices =
+      data::split_indices(dataset.set, split, plan.eval_loader.max_windows, 0);
+  data::WindowLoader source(dataset.set, indices, dataset.spec.windows, plan.eval_loader);
   if (source.num_windows() == 0) {
     throw Error(fmt::format("dataset {}: the {} split has no windows", dataset.spec.name,
                             split_name(split)));
   }
-  eval::Evaluation evaluation(plan.horizons, plan.miss_threshold);
+  ScoredSplit scored{eval::Evaluation(plan.horizons, plan.miss_threshold),
+                     std::vector<int64_t>(indices.begin(), indices.end())};
+  eval::Evaluation& evaluation = scored.evaluation;
   // The samples a stochastic model draws depend on the seed alone, not on
   // whether this process trained the model first.
   torch::manual_seed(plan.seed);
@@ -212,7 +234,14 @@ eval::Evaluation evaluate_model(Model& model, const RunPlan& plan,
     bar.update(done);
   }
   bar.finish();
-  return evaluation;
+  return scored;
+}
+
+void write_run_results(const fs::path& dir, const ScoredSplit& scored,
+                       const eval::EvaluationInfo& info) {
+  write_file_atomic(dir / "window_errors.csv",
+                    scored.evaluation.window_errors().to_csv(scored.windows));
+  write_file_atomic(dir / "metrics.json", scored.evaluation.to_json(info) + "\n");
 }
 
 std::string split_name(data::Split split) {

@@ -77,10 +77,26 @@ std::filesystem::path adopt_trained_checkpoint(const std::filesystem::path& dir,
                                                const std::filesystem::path& runs_root,
                                                const CommonOptions& common);
 
+// How the training in `checkpoint` (a last.pt) went, for metrics.json.
+eval::TrainingSummary training_summary(const std::filesystem::path& checkpoint,
+                                       const TrainOptions& options);
+
+// A model's scores on a split, and which windows they cover (indices in
+// the dataset's window set, in the order they were scored).
+struct ScoredSplit {
+  eval::Evaluation evaluation;
+  std::vector<int64_t> windows;
+};
+
 // Scores `model` on `split`.
-eval::Evaluation evaluate_model(Model& model, const RunPlan& plan,
-                                const data::OpenedDataset& dataset, data::Split split,
-                                const CommonOptions& common);
+ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::OpenedDataset& dataset,
+                           data::Split split, const CommonOptions& common);
+
+// A run's results, each written atomically: dir/metrics.json and, beside
+// it, dir/window_errors.csv (eval::WindowErrors: what `zoo report`'s paired
+// bootstrap reads).
+void write_run_results(const std::filesystem::path& dir, const ScoredSplit& scored,
+                       const eval::EvaluationInfo& info);
 
 std::string split_name(data::Split split);
 data::Split parse_split(const std::string& name);

@@ -3,6 +3,8 @@
 #include "published.h"
 #include "report_columns.h"
 #include "report_figures.h"
+#include "report_intervals.h"
+#include "report_training.h"
 
 #include <fmt/format.h>
 
@@ -151,6 +153,15 @@ void write_manifest(const fs::path& dir, const Manifest& m) {
       w.begin_object().key("name").value(name).key("folder").value(folder).end_object();
     w.end_array();
   }
+  const Comparisons& c = m.comparisons;
+  w.key("intervals").begin_object().key("resamples").value(c.resamples);
+  w.key("seed").value(static_cast<int64_t>(c.seed)).key("baselines").begin_array();
+  for (const std::string& b : c.baselines)
+    w.value(b);
+  w.end_array().key("pairs").begin_array();
+  for (const auto& [a, b] : c.pairs)
+    w.begin_array().value(a).value(b).end_array();
+  w.end_array().end_object();
   w.end_object();
   write_file_atomic(dir / "manifest.json", w.str() + "\n");
 }
@@ -186,6 +197,17 @@ Manifest read_manifest(const fs::path& dir) {
   if (v.has("datasets"))
     for (const JsonValue& d : v.at("datasets", source).array)
       m.datasets.emplace_back(d.at("name", source).string, d.at("folder", source).string);
+  if (v.has("intervals")) {  // absent from manifests written before intervals
+    const JsonValue& c = v.at("intervals", source);
+    m.comparisons.resamples = static_cast<int64_t>(c.at("resamples", source).as_number(source));
+    m.comparisons.seed = static_cast<uint64_t>(c.at("seed", source).as_number(source));
+    for (const JsonValue& b : c.at("baselines", source).array)
+      m.comparisons.baselines.push_back(b.string);
+    for (const JsonValue& p : c.at("pairs", source).array) {
+      if (p.array.size() != 2) throw Error(source + ": intervals.pairs: expected [a, b] pairs");
+      m.comparisons.pairs.emplace_back(p.array[0].string, p.array[1].string);
+    }
+  }
   if (m.columns.empty())
     for (const std::string& r : m.runs)
       m.columns.push_back({r, {r}});
@@ -271,7 +293,10 @@ std::string write_report(const fs::path& dir) {
     }
     md << "\n";
   }
+  md << intervals_markdown(dir, m, runs);
   write_breakdown(runs, m.frame_rate, md, csv);
+  md << smoothness_markdown(runs, csv);
+  md << training_markdown(runs);
   write_intention(runs, md, csv);
   const auto figures = report_figures(m, runs);
   md << "\n## Figures\n\n";

@@ -29,6 +29,16 @@ struct Published {
   std::vector<PublishedColumn> columns;  // empty: nothing published
 };
 
+// Which columns the report's intervals table compares (experiment.intervals;
+// report_intervals.cpp). Every pair of columns gets a paired bootstrap in
+// intervals.csv; these are the rows of the report's table.
+struct Comparisons {
+  std::vector<std::string> baselines;  // each other column against the best of these
+  std::vector<std::pair<std::string, std::string>> pairs;  // (a, b): a against b
+  int64_t resamples = 1000;
+  uint64_t seed = 0;
+};
+
 struct Manifest {
   std::string experiment;
   std::string profile;  // "" = none
@@ -43,6 +53,7 @@ struct Manifest {
   // An experiment on several datasets (experiment.datasets): each dataset's
   // name and the folder holding its own experiment; no runs of its own.
   std::vector<std::pair<std::string, std::string>> datasets;
+  Comparisons comparisons;
 };
 
 void write_manifest(const std::filesystem::path& dir, const Manifest& manifest);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "report_training.h"
 #include "svg.h"
 
 namespace zoo::cli {
@@ -145,6 +146,8 @@ std::vector<std::pair<std::string, std::string>> report_figures(
   std::vector<std::string> horizons = horizons_of(columns, "");
   if (!horizons.empty())
     figures.emplace_back("lateral-rmse.svg", lateral_bars(m, columns, horizons));
+  if (std::string curves = learning_curves_figure(m, columns); !curves.empty())
+    figures.emplace_back("learning-curves.svg", curves);
   return figures;
 }
 

@@ -325,4 +325,109 @@ TEST(Trainer, OptionsFromConfigRejectBadValues) {
   EXPECT_EQ(bad("weight_decay = -1\n"),
             "t.toml: train.weight_decay: expected a number >= 0, got -1");
   EXPECT_EQ(bad("epochs = 'ten'\n"), "t.toml: train.epochs: expected an integer, got a string");
+  EXPECT_EQ(bad("patience = -1\n"), "t.toml: train.patience: expected an integer >= 0, got -1");
+  EXPECT_EQ(bad("min_delta = -0.5\n"), "t.toml: train.min_delta: expected a number >= 0, got -0.5");
+  EXPECT_EQ(bad("patience = 2.5\n"), "t.toml: train.patience: expected an integer, got a float");
+  auto early = zoo::TrainOptions::from_config(
+      zoo::Config::parse("[train]\npatience = 4\nmin_delta = 0.01\n", "t.toml").table("train"));
+  EXPECT_EQ(early.patience, 4);
+  EXPECT_DOUBLE_EQ(early.min_delta, 0.01);
+}
+
+// With a min_delta no epoch can beat, every epoch after the first is
+// "without an improvement": patience 2 stops after epoch 3, best.pt is
+// epoch 1, and the stop survives a resume.
+TEST(Trainer, EarlyStoppingEndsAfterPatienceEpochsWithoutImprovement) {
+  at::set_num_threads(1);
+  zoo::test::TempDir dir;
+  torch::manual_seed(1);
+  TinyModel model;
+  Source train(6, 3), val(2, 4);
+  zoo::TrainOptions o = options(10);
+  o.patience = 2, o.min_delta = 1e9;
+  std::ostringstream log;
+  zoo::Trainer trainer(o, dir.path, "h", nullptr, &log);
+  zoo::TrainResult r = trainer.fit(model, train, &val, false);
+  EXPECT_EQ(r.epochs.size(), 3u);
+  EXPECT_EQ(r.completed_epochs, 3);
+  EXPECT_EQ(r.best_epoch, 1);
+  EXPECT_TRUE(r.stopped_early);
+  EXPECT_NE(log.str().find("# early stop after epoch 3: 2 epochs without an improvement"),
+            std::string::npos)
+      << log.str();
+  const auto last = zoo::Trainer::inspect(dir.path / "last.pt");
+  EXPECT_TRUE(last.stopped_early);
+  EXPECT_TRUE(last.finished(10));
+  EXPECT_EQ(last.best_epoch, 1);
+  ASSERT_EQ(last.curve.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {  // the curve is the epochs' logged totals
+    EXPECT_EQ(last.curve[i].epoch, static_cast<int64_t>(i + 1));
+    EXPECT_EQ(last.curve[i].train, r.epochs[i].train.at("total"));
+    EXPECT_EQ(last.curve[i].val, r.epochs[i].val.at("total"));
+    EXPECT_EQ(last.curve[i].lr, r.epochs[i].lr);
+  }
+  EXPECT_EQ(zoo::Trainer::inspect(dir.path / "best.pt").epochs, 1);
+  zoo::TrainResult again = trainer.fit(model, train, &val, true);
+  EXPECT_TRUE(again.epochs.empty());
+  EXPECT_TRUE(again.stopped_early);
+
+  // Patience off: every epoch runs and training is finished at the maximum.
+  {
+    zoo::test::TempDir other;
+    torch::manual_seed(1);
+    TinyModel m;
+    zoo::TrainOptions p = options(5);
+    p.min_delta = 1e9;
+    zoo::TrainResult all =
+        zoo::Trainer(p, other.path, "h", nullptr, nullptr).fit(m, train, &val, false);
+    EXPECT_EQ(all.epochs.size(), 5u);
+    EXPECT_FALSE(all.stopped_early);
+    EXPECT_FALSE(zoo::Trainer::inspect(other.path / "last.pt").finished(6));
+    EXPECT_TRUE(zoo::Trainer::inspect(other.path / "last.pt").finished(5));
+  }
+  // min_delta 0, patience 2: the stop epoch is where the logged validation
+  // losses say (a best so far, then 2 epochs without a lower one), or the maximum.
+  zoo::test::TempDir other;
+  torch::manual_seed(1);
+  TinyModel m;
+  zoo::TrainOptions p = options(12);
+  p.lr = 0.5, p.lr_decay = 1.0, p.patience = 2;
+  zoo::TrainResult r2 =
+      zoo::Trainer(p, other.path, "h", nullptr, nullptr).fit(m, train, &val, false);
+  double best = INFINITY;
+  int64_t best_epoch = 0, stop = 12;
+  for (std::size_t e = 0; e < r2.epochs.size(); ++e) {
+    const double v = r2.epochs[e].val.at("total");
+    if (v < best) best = v, best_epoch = static_cast<int64_t>(e + 1);
+    if (static_cast<int64_t>(e + 1) - best_epoch >= 2) {
+      stop = static_cast<int64_t>(e + 1);
+      break;
+    }
+  }
+  EXPECT_EQ(r2.completed_epochs, stop);
+  EXPECT_EQ(r2.best_epoch, best_epoch);
+  EXPECT_EQ(r2.stopped_early, stop < 12);
+}
+
+// A model with a pre-training phase (final_objective_epoch 4): early
+// stopping waits for the last objective, whose first epoch starts the
+// patience count afresh.
+TEST(Trainer, EarlyStoppingWaitsForTheLastObjective) {
+  at::set_num_threads(1);
+  class Pretrained : public SwitchingModel {
+   public:
+    Pretrained() : SwitchingModel(4) {}
+    int64_t final_objective_epoch() const override { return 4; }
+  };
+  zoo::test::TempDir dir;
+  torch::manual_seed(1);
+  Pretrained model;
+  Source train(6, 3), val(2, 4);
+  zoo::TrainOptions o = options(12);
+  o.patience = 2, o.min_delta = 1e9;
+  zoo::TrainResult r =
+      zoo::Trainer(o, dir.path, "h", nullptr, nullptr).fit(model, train, &val, false);
+  EXPECT_EQ(r.completed_epochs, 7);  // 4 pre-training epochs, then 1 best and 2 without
+  EXPECT_EQ(r.best_epoch, 5);
+  EXPECT_TRUE(r.stopped_early);
 }

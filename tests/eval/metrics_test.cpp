@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include <zoo/config.h>
 #include <zoo/eval/evaluation.h>
 #include <zoo/eval/metrics.h>
+#include <zoo/json.h>
 #include <zoo/registry.h>
 
 #include "test_util.h"
@@ -316,7 +318,7 @@ TEST(Metrics, EvaluationJsonHasTheDesignFields) {
   zoo::Batch batch = make_batch(1);
   zoo::eval::Evaluation point_only(kHorizons);
   point_only.add(point_prediction(batch, {kTwoWindows[0]}), batch);
-  std::string j = point_only.to_json({"rhino", "ngsim", "test", {}});
+  std::string j = point_only.to_json({"rhino", "ngsim", "test", {}, {}});
   EXPECT_EQ(j.rfind("{\"model\":\"rhino\",\"dataset\":\"ngsim\",\"split\":\"test\",\"windows\":1,"
                     "\"protocol\":\"point\",",
                     0),
@@ -333,13 +335,13 @@ TEST(Metrics, EvaluationJsonHasTheDesignFields) {
   zoo::Prediction p = two_samples(batch);
   p.gaussian = gaussian(batch, 1, {{0, 0, 1, 1, 0}});
   full.add(p, batch);
-  j = full.to_json({"rhino", "ngsim", "test", {}});
+  j = full.to_json({"rhino", "ngsim", "test", {}, {}});
   EXPECT_NE(j.find("\"best_of_k\":{\"k\":2,\"rmse\":{\"2\":1,\"4\":1},"), std::string::npos) << j;
   EXPECT_NE(j.find("\"mean_of_k\":{\"k\":2,"), std::string::npos) << j;
   EXPECT_NE(j.find("\"nll\":{\"2\":"), std::string::npos) << j;
   EXPECT_NE(j.find(",\"mean\":"), std::string::npos) << j;
   EXPECT_EQ(j.back(), '}');
-  j = full.to_json({"rhino", "ngsim", "test", {{"latent", "posterior"}}});
+  j = full.to_json({"rhino", "ngsim", "test", {{"latent", "posterior"}}, {}});
   EXPECT_NE(j.find("\"split\":\"test\",\"model_notes\":{\"latent\":\"posterior\"},\"windows\""),
             std::string::npos)
       << j;
@@ -369,7 +371,7 @@ TEST(Metrics, BreakdownByTheTargetsManeuver) {
   EXPECT_NEAR(s.by_maneuver[2]->point.rmse.at(4), 0.0, 1e-9);
   EXPECT_NEAR(s.point.rmse.at(4), std::sqrt((100.0 + 25.0) / 4), 1e-9);  // all four
   EXPECT_FALSE(s.by_maneuver[1]->best_of_k);
-  const std::string j = e.to_json({"m", "d", "test", {}});
+  const std::string j = e.to_json({"m", "d", "test", {}, {}});
   EXPECT_NE(j.find("\"by_maneuver\":{\"L\":{\"windows\":1,\"rmse\":{\"2\":5,\"4\":10},"),
             std::string::npos)
       << j;
@@ -383,7 +385,7 @@ TEST(Metrics, BreakdownByTheTargetsManeuver) {
   EXPECT_FALSE(ks.by_maneuver[0]);
   ASSERT_TRUE(ks.by_maneuver[2] && ks.by_maneuver[2]->best_of_k);
   EXPECT_NEAR(ks.by_maneuver[2]->best_of_k->rmse.at(4), 1.0, 1e-9);
-  EXPECT_EQ(k.to_json({"m", "d", "test", {}}).find("\"L\":{"), std::string::npos);
+  EXPECT_EQ(k.to_json({"m", "d", "test", {}, {}}).find("\"L\":{"), std::string::npos);
 }
 
 // Six windows: labels L, K, K, K, R, R; guesses L, K, K, L, K, R; a seventh
@@ -416,7 +418,7 @@ TEST(Metrics, IntentionAccuracyWithClassSharesAndRecall) {
 
   zoo::eval::Evaluation e(kHorizons);
   e.add(p, batch);
-  std::string j = e.to_json({"giraffe", "ngsim", "test", {}});
+  std::string j = e.to_json({"giraffe", "ngsim", "test", {}, {}});
   EXPECT_NE(j.find("\"intention\":{\"windows\":6,\"accuracy\":0.666666"), std::string::npos) << j;
   EXPECT_NE(j.find("\"share\":{\"L\":0.166666"), std::string::npos) << j;
   EXPECT_NE(j.find("\"recall\":{\"L\":1,\"K\":0.666666"), std::string::npos) << j;
@@ -426,7 +428,8 @@ TEST(Metrics, IntentionAccuracyWithClassSharesAndRecall) {
             "intention accuracy: needs prediction.mode_prob [B, N, 3] (L, K, R)");
   zoo::eval::Evaluation point_only(kHorizons);
   point_only.add(no_modes, batch);
-  EXPECT_EQ(point_only.to_json({"cv", "ngsim", "test", {}}).find("intention"), std::string::npos);
+  EXPECT_EQ(point_only.to_json({"cv", "ngsim", "test", {}, {}}).find("intention"),
+            std::string::npos);
 }
 
 TEST(Metrics, RegisteredMetricsReadTheirConfig) {
@@ -489,3 +492,119 @@ TEST(Metrics, HorizonsBeyondTheFutureAreErrors) {
 }
 
 }  // namespace
+
+// Per-window squared errors: their root mean per horizon is the RMSE of
+// the Evaluation (point and best-of-K), unobserved frames are NaN, and the
+// CSV names each window by the id it is given.
+TEST(Metrics, WindowErrorsReproduceTheRmse) {
+  at::manual_seed(3);
+  zoo::Batch batch = make_batch(6);
+  batch.future += at::randn_like(batch.future);
+  batch.future_mask[2][0][1] = false;  // window 2 does not observe horizon 2
+  zoo::Prediction p;
+  p.point = batch.future + at::randn_like(batch.future);
+  p.samples = batch.future.unsqueeze(2) + 2 * at::randn({6, zoo::kNumSlots, 4, kF, 2});
+  zoo::eval::Evaluation e(kHorizons);
+  e.add(rows(p, 0, 4), rows(batch, 0, 4));
+  e.add(rows(p, 4, 6), rows(batch, 4, 6));
+  const auto& errors = e.window_errors();
+  EXPECT_EQ(errors.windows(), 6);
+  const auto scores = e.scores();
+  for (auto [protocol, expected] :
+       {std::pair{Protocol::kPoint, scores.point}, std::pair{Protocol::kBestOfK, *scores.best_of_k},
+        std::pair{Protocol::kMeanOfK, *scores.mean_of_k}}) {
+    const std::vector<double>& sq = errors.squared().at(protocol);
+    ASSERT_EQ(sq.size(), 12u);
+    for (std::size_t j = 0; j < kHorizons.size(); ++j) {
+      double sum = 0, n = 0;
+      for (std::size_t w = 0; w < 6; ++w)
+        if (!std::isnan(sq[w * 2 + j])) sum += sq[w * 2 + j], ++n;
+      EXPECT_EQ(n, j == 0 ? 5 : 6);
+      EXPECT_NEAR(std::sqrt(sum / n), expected.rmse.at(kHorizons[j]), 1e-9);
+    }
+  }
+  EXPECT_TRUE(std::isnan(errors.squared().at(Protocol::kPoint)[2 * 2 + 0]));
+  const std::string csv = errors.to_csv({10, 11, 12, 13, 14, 15});
+  EXPECT_NE(csv.find("\nwindow,protocol,2,4\n10,point,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n12,point,,"), std::string::npos) << csv;  // the unobserved cell is empty
+  EXPECT_NE(csv.find("\n15,best-of-K,"), std::string::npos) << csv;
+  EXPECT_EQ(error_of([&] {
+              (void)errors.to_csv({1, 2});
+            }),
+            "window errors: 2 window ids for 6 windows");
+  // A later batch without the samples the earlier ones had is an error.
+  zoo::Prediction point_only;
+  point_only.point = p.point;
+  EXPECT_NE(error_of([&] { e.add(point_only, batch); }).find("lacks the samples or modes"),
+            std::string::npos);
+}
+
+TEST(Metrics, SmoothnessOfStraightCurvedAndZigZagPaths) {
+  const double dt = 0.1;
+  auto path = [](std::function<double(int)> y) {
+    std::vector<float> v;
+    for (int f = 0; f < 50; ++f)
+      v.push_back(static_cast<float>(y(f)));
+    return at::tensor(v).view({1, 50});
+  };
+  // A lane change as a cubic: constant jerk 6 a.
+  const double a = 1e-4;
+  zoo::eval::SmoothnessSums cubic;
+  cubic.add(path([&](int f) { return a * f * f * f; }), dt);
+  EXPECT_NEAR(cubic.lateral_jerk(), 6 * a / (dt * dt * dt), 1e-3);
+  EXPECT_EQ(cubic.zigzag_share(), 0.0);
+  // Jitter of +-1 cm around a straight line: rough, but no sign change of
+  // the velocity beyond the 0.1 m/s hysteresis counts... except it is 0.2
+  // m/s per frame: with a 0.5 m/s threshold none counts.
+  auto jitter = path([](int f) { return f % 2 ? 0.01 : -0.01; });
+  zoo::eval::SmoothnessSums loose(0.5), strict(0.1);
+  loose.add(jitter, dt), strict.add(jitter, dt);
+  EXPECT_EQ(loose.zigzag_share(), 0.0);
+  EXPECT_EQ(strict.zigzag_share(), 1.0);
+  EXPECT_NEAR(strict.lateral_jerk(), 8 * 0.01 / (dt * dt * dt), 1e-3);
+  // A weave: left for 1 s, right for 1 s, ... changes sign 4 times in 5 s.
+  const std::vector<double> weave = [] {
+    std::vector<double> y(50);
+    for (int f = 1; f < 50; ++f)
+      y[f] = y[f - 1] + ((f - 1) / 10 % 2 ? -0.05 : 0.05);
+    return y;
+  }();
+  EXPECT_EQ(zoo::eval::sign_changes(weave.data(), 50, dt, 0.1), 4);
+  EXPECT_EQ(zoo::eval::sign_changes(weave.data(), 50, dt, 0.6), 0);  // 0.5 m/s never passes 0.6
+  // Two paths at once: the means.
+  zoo::eval::SmoothnessSums both;
+  both.add(at::cat({path([&](int f) { return a * f * f * f; }), jitter}), dt);
+  EXPECT_EQ(both.paths(), 2);
+  EXPECT_NEAR(both.lateral_jerk(), (6 * a + 8 * 0.01) / 2 / (dt * dt * dt), 1e-3);
+  EXPECT_EQ(both.zigzag_share(), 0.5);
+  EXPECT_TRUE(std::isnan(zoo::eval::SmoothnessSums().lateral_jerk()));
+}
+
+// The Evaluation's smoothness: the ground truth's, the point's and every
+// sample's paths, over windows observed at every future frame only.
+TEST(Metrics, EvaluationSmoothnessBesideTheGroundTruth) {
+  zoo::Batch batch = make_batch(3);    // straight lines: no jerk
+  batch.future_mask[1][0][3] = false;  // window 1 is left out
+  zoo::Prediction p;
+  p.point = batch.future.clone();
+  p.samples = batch.future.unsqueeze(2).repeat({1, 1, 2, 1, 1}).contiguous();
+  // Window 0's second sample jerks: lateral +1 m at frame 1 (0-based) only.
+  p.samples[0][0][1][1][1] += 1.0;
+  // Window 1 (excluded) jerks far more in its point prediction.
+  p.point[1][0][2][1] += 100.0;
+  zoo::eval::Evaluation e(kHorizons);
+  e.add(p, batch);
+  const auto s = e.scores().smoothness;
+  EXPECT_EQ(s.ground_truth.paths, 2);
+  EXPECT_NEAR(s.ground_truth.lateral_jerk, 0.0, 1e-6);
+  EXPECT_NEAR(s.point.lateral_jerk, 0.0, 1e-6);
+  ASSERT_TRUE(s.candidates);
+  EXPECT_EQ(s.candidates->paths, 4);
+  // |1 - 3 * 0 ...|: the third difference of a unit bump at frame 1 of 4 is 3.
+  EXPECT_NEAR(s.candidates->lateral_jerk, 3.0 / (0.1 * 0.1 * 0.1) / 4, 1e-3);
+  zoo::eval::EvaluationInfo info;
+  info.model = "m";
+  const zoo::JsonValue j = zoo::parse_json(e.to_json(info), "m");
+  EXPECT_EQ(j.at("smoothness", "m").at("candidates", "m").at("paths", "m").number, 4);
+  EXPECT_EQ(j.at("smoothness", "m").at("threshold", "m").number, 0.1);
+}

@@ -37,6 +37,10 @@ class Model : public Component {
     (void)epoch;
     return false;
   }
+  // The first epoch (0-based) of the model's last objective: early
+  // stopping (TrainOptions::patience) waits for it, so that a pre-training
+  // phase never ends the training.
+  virtual int64_t final_objective_epoch() const { return 0; }
   // How this model's predictions are made, where a result needs saying so
   // (e.g. {"latent": "posterior"} for RHINO's Z); written into every
   // metrics.json as "model_notes" and shown in the reports.

@@ -37,9 +37,16 @@ struct TrainOptions {
   int64_t lr_step = 1;      // ... applied every lr_step epochs
   double grad_clip = 10.0;  // max gradient norm; 0 = off
   double weight_decay = 0.0;
+  // Early stopping on the validation total (the training total without a
+  // validation split): an epoch improves when its score is below the best
+  // so far by more than min_delta; training stops after `patience` epochs
+  // without an improvement (0 = off: all `epochs` run). `epochs` is then
+  // the maximum. best.pt is the best epoch's model.
+  int64_t patience = 0;
+  double min_delta = 0.0;
 
   // Reads the [train] table: epochs, lr, lr_decay, lr_step, grad_clip,
-  // weight_decay; each bad value is a one-line error.
+  // weight_decay, patience, min_delta; each bad value is a one-line error.
   static TrainOptions from_config(const Config& train);
 };
 
@@ -52,10 +59,20 @@ struct EpochLog {
   double windows_per_second = 0.0;
 };
 
+// One point of a learning curve: the total loss of an epoch.
+struct CurvePoint {
+  int64_t epoch = 0;  // 1-based
+  double train = 0.0;
+  double val = 0.0;  // NaN without validation
+  double lr = 0.0;
+};
+
 struct TrainResult {
   std::vector<EpochLog> epochs;  // the epochs run by this call
   int64_t completed_epochs = 0;  // in total, including resumed ones
   double best_val = 0.0;         // lowest validation (or training) total
+  int64_t best_epoch = 0;        // 1-based epoch of best.pt
+  bool stopped_early = false;    // patience ran out before the maximum epochs
   bool interrupted = false;      // stopped by Ctrl-C after saving last.pt
 };
 
@@ -75,6 +92,13 @@ class Trainer {
     int64_t epochs = 0;  // epochs completed
     int64_t batch = 0;   // batches of the next epoch already done (interrupted)
     std::string config_hash;
+    int64_t best_epoch = 0;         // 0: not recorded (a checkpoint from before early stopping)
+    bool stopped_early = false;     // training is over before the maximum epochs
+    std::vector<CurvePoint> curve;  // every completed epoch (empty: not recorded)
+    // Training is over: early stopped, or at least `max_epochs` completed.
+    bool finished(int64_t max_epochs) const {
+      return batch == 0 && (stopped_early || epochs >= max_epochs);
+    }
   };
   // Reads a checkpoint's bookkeeping; throws zoo::Error for a bad file.
   static CheckpointInfo inspect(const std::filesystem::path& checkpoint);

@@ -10,25 +10,6 @@
 #include "zoo/eval/horizons.h"
 
 namespace zoo::eval {
-namespace {
-
-// The futures scored under `protocol` for the target: [B, K', F, 2] double,
-// K' = 1 for point and mean-of-K, K for best-of-K.
-at::Tensor scored_futures(const Prediction& prediction, Protocol protocol) {
-  if (protocol == Protocol::kPoint) return detail::target_slot(prediction.point).unsqueeze(1);
-  const at::Tensor& candidates =
-      prediction.samples.defined() ? prediction.samples : prediction.modes;
-  if (!candidates.defined()) {
-    throw Error(
-        fmt::format("prediction: the {} protocol needs prediction.samples or "
-                    "prediction.modes, and both are undefined",
-                    protocol_name(protocol)));
-  }
-  at::Tensor c = detail::target_slot(candidates);  // [B, K, F, 2]
-  return protocol == Protocol::kMeanOfK ? c.mean(1, /*keepdim=*/true) : c;
-}
-
-}  // namespace
 
 DisplacementSums::DisplacementSums(Protocol protocol, double miss_threshold)
     : protocol_(protocol), miss_threshold_(miss_threshold) {
@@ -44,7 +25,7 @@ void DisplacementSums::reset() {
 void DisplacementSums::add(const Prediction& prediction, const Batch& batch) {
   prediction.validate(batch);
   const int64_t k = protocol_ == Protocol::kPoint ? 1 : candidate_count(prediction);
-  at::Tensor cand = scored_futures(prediction, protocol_);  // [B, K', F, 2]
+  at::Tensor cand = detail::scored_futures(prediction, protocol_);  // [B, K', F, 2]
   if (k_ != 0 && k != k_) {
     throw Error(
         fmt::format("prediction: K = {} candidates, but earlier batches had K = {}", k, k_));

@@ -42,14 +42,31 @@ Evaluation::Evaluation(Horizons horizons, double miss_threshold)
       point_(Protocol::kPoint, miss_threshold),
       best_(Protocol::kBestOfK, miss_threshold),
       mean_(Protocol::kMeanOfK, miss_threshold),
-      by_maneuver_(kNumManeuvers, Sums(miss_threshold)) {
+      by_maneuver_(kNumManeuvers, Sums(miss_threshold)),
+      errors_(horizons_) {
   check_horizons(horizons_);
 }
 
 void Evaluation::reset() {
   point_.reset(), best_.reset(), mean_.reset(), nll_.reset(), intention_.reset();
+  errors_.reset(), smooth_truth_.reset(), smooth_point_.reset(), smooth_candidates_.reset();
   for (Sums& s : by_maneuver_)
     s.point.reset(), s.best.reset(), s.mean.reset();
+}
+
+void Evaluation::add_smoothness(const Prediction& prediction, const Batch& batch) {
+  const int s = static_cast<int>(Slot::kTarget);
+  const at::Tensor rows = batch.future_mask.select(1, s).all(1).nonzero().squeeze(-1);  // [R]
+  if (rows.numel() == 0) return;
+  const int64_t F = batch.future_frames();
+  auto lateral = [&](const at::Tensor& t) {  // [B, N, ..., F, 2] -> [R * ..., F]
+    return t.index_select(0, rows).select(1, s).select(-1, 1).reshape({-1, F});
+  };
+  smooth_truth_.add(lateral(batch.future), batch.dt);
+  smooth_point_.add(lateral(prediction.point), batch.dt);
+  const at::Tensor& candidates =
+      prediction.samples.defined() ? prediction.samples : prediction.modes;
+  if (candidates.defined()) smooth_candidates_.add(lateral(candidates), batch.dt);
 }
 
 void Evaluation::add(const Prediction& prediction, const Batch& batch) {
@@ -59,6 +76,8 @@ void Evaluation::add(const Prediction& prediction, const Batch& batch) {
     best_.add(prediction, batch);
     mean_.add(prediction, batch);
   }
+  errors_.add(prediction, batch);
+  add_smoothness(prediction, batch);
   if (prediction.gaussian.defined()) nll_.add(prediction, batch);
   if (prediction.mode_prob.defined() && prediction.mode_prob.size(2) == kNumManeuvers)
     intention_.add(prediction, batch);
@@ -98,6 +117,13 @@ EvaluationScores Evaluation::scores() const {
     }
     s.by_maneuver[m] = ms;
   }
+  auto paths = [](const SmoothnessSums& sums) {
+    return SmoothnessScores::Paths{sums.paths(), sums.lateral_jerk(), sums.zigzag_share()};
+  };
+  s.smoothness.threshold = smooth_truth_.threshold();
+  s.smoothness.ground_truth = paths(smooth_truth_);
+  s.smoothness.point = paths(smooth_point_);
+  if (smooth_candidates_.paths() > 0) s.smoothness.candidates = paths(smooth_candidates_);
   return s;
 }
 
@@ -126,6 +152,32 @@ void write_candidates(JsonWriter& w, const char* key, const std::optional<Protoc
   w.key("k").value(s->k);
   write_errors(w, *s);
   w.end_object();
+}
+
+void write_smoothness(JsonWriter& w, const SmoothnessScores& s) {
+  w.key("smoothness").begin_object().key("threshold").value(s.threshold);
+  auto paths = [&w](const char* key, const SmoothnessScores::Paths& p) {
+    w.key(key).begin_object().key("paths").value(p.paths);
+    w.key("lateral_jerk").value(p.lateral_jerk).key("zigzag_share").value(p.zigzag_share);
+    w.end_object();
+  };
+  paths("ground_truth", s.ground_truth);
+  paths("point", s.point);
+  if (s.candidates) paths("candidates", *s.candidates);
+  w.end_object();
+}
+
+void write_training(JsonWriter& w, const TrainingSummary& t) {
+  w.key("training").begin_object();
+  w.key("max_epochs").value(t.max_epochs).key("epochs").value(t.epochs);
+  w.key("best_epoch").value(t.best_epoch).key("stopped_early").value(t.stopped_early);
+  w.key("patience").value(t.patience).key("min_delta").value(t.min_delta);
+  w.key("curve").begin_array();
+  for (const TrainingSummary::Point& p : t.curve) {
+    w.begin_object().key("epoch").value(p.epoch).key("train").value(p.train);
+    w.key("val").value(p.val).key("lr").value(p.lr).end_object();
+  }
+  w.end_array().end_object();
 }
 
 }  // namespace
@@ -181,6 +233,8 @@ std::string Evaluation::to_json(const EvaluationInfo& info) const {
     w.end_object();
   }
   w.end_object();
+  write_smoothness(w, s.smoothness);
+  if (info.training) write_training(w, *info.training);
   w.end_object();
   return w.str();
 }

@@ -18,6 +18,27 @@ at::Tensor target_slot(const at::Tensor& t) {
   return t.select(1, static_cast<int>(Slot::kTarget)).to(at::kDouble);
 }
 
+at::Tensor scored_futures(const Prediction& prediction, Protocol protocol) {
+  if (protocol == Protocol::kPoint) return target_slot(prediction.point).unsqueeze(1);
+  const at::Tensor& candidates =
+      prediction.samples.defined() ? prediction.samples : prediction.modes;
+  if (!candidates.defined()) {
+    throw Error(
+        fmt::format("prediction: the {} protocol needs prediction.samples or "
+                    "prediction.modes, and both are undefined",
+                    protocol_name(protocol)));
+  }
+  at::Tensor c = target_slot(candidates);  // [B, K, F, 2]
+  return protocol == Protocol::kMeanOfK ? c.mean(1, /*keepdim=*/true) : c;
+}
+
+at::Tensor closest_squared_error(const Prediction& prediction, const Batch& batch,
+                                 Protocol protocol) {
+  const at::Tensor cand = scored_futures(prediction, protocol);  // [B, K', F, 2]
+  const at::Tensor d2 = (cand - target_of(batch).future.unsqueeze(1)).square().sum(-1);
+  return std::get<0>(d2.min(1));  // [B, F]
+}
+
 std::vector<double> to_doubles(const at::Tensor& t) {
   at::Tensor c = t.detach().to(at::kCPU, at::kDouble).contiguous().reshape({-1});
   const double* p = c.data_ptr<double>();

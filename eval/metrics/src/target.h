@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "zoo/batch.h"
+#include "zoo/eval/protocol.h"
+#include "zoo/prediction.h"
 
 namespace zoo::eval::detail {
 
@@ -18,6 +20,16 @@ struct Target {
 
 // The target agent (slot 0) of `batch`.
 Target target_of(const Batch& batch);
+
+// The target's futures scored under `protocol`: [B, K', F, 2] double,
+// K' = 1 for point and mean-of-K, K for best-of-K. Throws zoo::Error for
+// best-of-K / mean-of-K without samples or modes.
+at::Tensor scored_futures(const Prediction& prediction, Protocol protocol);
+
+// Per window and frame, the squared displacement of the closest scored
+// candidate: [B, F] double (min over K' of |p - g|^2).
+at::Tensor closest_squared_error(const Prediction& prediction, const Batch& batch,
+                                 Protocol protocol);
 
 // t[:, 0] (the target slot of a [B, N, ...] tensor) as double.
 at::Tensor target_slot(const at::Tensor& t);

@@ -151,6 +151,7 @@ GripModel::GripModel(const Config& config) {
   o.layers = config.get_int_at_least("layers", 1, o.layers);
   all_agents_ = config.get_choice("loss_agents", {"all", "target"}) == "all";
   position_scale_ = config.get_positive("position_scale", 10.0);
+  anchor_ = zoo::nn::future_anchor_from_config(config);
   stride_.stride = config.get_int_at_least("frame_stride", 1, 2);
   net_ = std::make_shared<GripImpl>(o);
 }
@@ -195,14 +196,22 @@ at::Tensor GripModel::forward(const Batch& batch) {
   auto both = seen.slice(2, 1) * seen.slice(2, 0, -1);  // [B, N, T'-1, 1]
   auto step = torch::cat(
       {torch::zeros_like(xy.slice(2, 0, 1)), (xy.slice(2, 1) - xy.slice(2, 0, -1)) * both},
-      2);                                                                   // [B, N, T', 2]
-  auto features = torch::cat({step, xy * seen, seen}, -1);                  // [B, N, T', 5]
-  auto A = hop_operators(batch, neighbor_distance_, max_hop_);              // [B, K, N, N]
-  auto first = step.select(2, -1).reshape({B * N, 2});                      // [B N, 2]
-  auto steps = net_->forward(features, A, first, stride_.future_steps(F));  // [B N, S, 2]
-  auto relative = stride_.upsample(steps.cumsum(1), F) * position_scale_;   // [B N, F, 2]
-  auto start = last_observed(batch).position.reshape({B * N, 1, 2});
-  return (start + relative).view({B, N, F, 2});
+      2);                                                       // [B, N, T', 2]
+  auto features = torch::cat({step, xy * seen, seen}, -1);      // [B, N, T', 5]
+  auto A = hop_operators(batch, neighbor_distance_, max_hop_);  // [B, K, N, N]
+  auto anchor = zoo::nn::future_anchor(batch, anchor_);         // [B, N, F, 2]
+  // The residual decoder starts from the last observed step; on the
+  // constant-velocity anchor, from that step minus the anchor's own first
+  // step (so a vehicle keeping its speed starts at 0, not at twice it).
+  auto first = step.select(2, -1);  // [B, N, 2]
+  if (anchor_ == zoo::nn::FutureAnchor::kConstantVelocity) {
+    auto last = last_observed(batch).position;  // [B, N, 2]
+    first = first - (anchor.select(2, stride_.stride - 1) - last) / position_scale_;
+  }
+  auto steps = net_->forward(features, A, first.reshape({B * N, 2}),
+                             stride_.future_steps(F));                     // [B N, S, 2]
+  auto relative = stride_.upsample(steps.cumsum(1), F) * position_scale_;  // [B N, F, 2]
+  return anchor + relative.view({B, N, F, 2});
 }
 
 Prediction GripModel::predict(const Batch& batch, const PredictOptions&) {

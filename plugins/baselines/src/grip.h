@@ -11,6 +11,7 @@
 
 #include <zoo/config.h>
 #include <zoo/model.h>
+#include <zoo/nn/rollout.h>
 
 #include "frame_stride.h"
 
@@ -43,8 +44,9 @@ class GripModel : public Model {
 
   double neighbor_distance_;
   int64_t max_hop_;
-  bool all_agents_;        // loss_agents = "all"
-  double position_scale_;  // metres per network unit
+  bool all_agents_;               // loss_agents = "all"
+  double position_scale_;         // metres per network unit
+  zoo::nn::FutureAnchor anchor_;  // where the decoded displacements start
   FrameStride stride_;
   std::shared_ptr<GripImpl> net_;
 };

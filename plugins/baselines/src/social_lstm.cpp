@@ -161,6 +161,7 @@ SocialLstmModel::SocialLstmModel(const Config& config, Kind kind)
   pretrain_epochs_ = config.get_int_at_least("pretrain_epochs", 0, 5);
   nll_ = pretrain_epochs_ == 0;
   position_scale_ = config.get_positive("position_scale", 10.0);
+  anchor_ = zoo::nn::future_anchor_from_config(config);
   stride_.stride = config.get_int_at_least("frame_stride", 1, 2);
   net_ = std::make_shared<SocialLstmImpl>(o);
 }
@@ -248,8 +249,11 @@ Prediction SocialLstmModel::predict(const Batch& batch, const PredictOptions&) {
     g = stride_.upsample(net_->decode(code, S), F).unsqueeze(1);  // [B, 1, F, 5]
     prob = torch::ones({B, 1}, g.options());
   }
-  // Scale units -> metres; rho stays.
-  g = torch::cat({g.slice(-1, 0, 4) * position_scale_, g.slice(-1, 4, 5)}, -1);
+  // Scale units -> metres on the target's anchor; rho stays.
+  auto anchor = zoo::nn::future_anchor(batch, anchor_).select(1, 0);  // [B, F, 2]
+  g = torch::cat({g.slice(-1, 0, 2) * position_scale_ + anchor.unsqueeze(1),
+                  g.slice(-1, 2, 4) * position_scale_, g.slice(-1, 4, 5)},
+                 -1);
   auto target = batch.agent_mask.select(1, 0).to(g.scalar_type());  // [B]
   g = g * target.view({B, 1, 1, 1});
   prob = prob * target.view({B, 1});
@@ -287,9 +291,12 @@ LossTerms SocialLstmModel::loss(const Batch& batch) {
         {code, one_hot_float(lateral, kLateral), one_hot_float(longitudinal, kLongitudinal)},
         -1);  // [B, E + 5]
   }
-  auto frames = stride_.future_frames(F, code.device());                             // [S']
-  auto g = net_->decode(input, S).slice(1, 0, frames.size(0));                       // [B, S', 5]
-  auto truth = batch.future.select(1, 0).index_select(1, frames) / position_scale_;  // [B, S', 2]
+  auto frames = stride_.future_frames(F, code.device());        // [S']
+  auto g = net_->decode(input, S).slice(1, 0, frames.size(0));  // [B, S', 5]
+  // The network decodes the departure from the target's anchor.
+  auto anchor = zoo::nn::future_anchor(batch, anchor_).select(1, 0);  // [B, F, 2]
+  auto truth =
+      (batch.future.select(1, 0) - anchor).index_select(1, frames) / position_scale_;  // [B, S', 2]
   auto mask = batch.future_mask.select(1, 0).index_select(1, frames) &
               batch.agent_mask.select(1, 0).unsqueeze(1);  // [B, S']
   auto count = mask.sum().clamp_min(1).to(g.scalar_type());

@@ -13,6 +13,7 @@
 
 #include <zoo/config.h>
 #include <zoo/model.h>
+#include <zoo/nn/rollout.h>
 
 #include "frame_stride.h"
 #include "social_grid.h"
@@ -33,6 +34,8 @@ class SocialLstmModel : public Model {
   LossTerms loss(const Batch& batch) override;
   bool trainable() const override { return true; }
   bool begin_epoch(int64_t epoch) override;
+  // Early stopping waits for the NLL epochs.
+  int64_t final_objective_epoch() const override { return pretrain_epochs_; }
   std::map<std::string, std::string> notes() const override;
   std::shared_ptr<torch::nn::Module> module() override;
 
@@ -43,11 +46,12 @@ class SocialLstmModel : public Model {
 
  private:
   std::string name_;
-  bool maneuvers_;           // the maneuver-based decoder (6 modes) or one mode
-  int64_t pretrain_epochs_;  // MSE epochs before the NLL
-  bool nll_ = false;         // the objective of the current epoch
-  double position_scale_;    // metres per network unit
-  FrameStride stride_;       // frames of the data per network step
+  bool maneuvers_;                // the maneuver-based decoder (6 modes) or one mode
+  int64_t pretrain_epochs_;       // MSE epochs before the NLL
+  bool nll_ = false;              // the objective of the current epoch
+  double position_scale_;         // metres per network unit
+  zoo::nn::FutureAnchor anchor_;  // where the decoded positions start
+  FrameStride stride_;            // frames of the data per network step
   SocialGridOptions grid_;
   std::shared_ptr<SocialLstmImpl> net_;
 };

@@ -86,6 +86,7 @@ VanillaLstmModel::VanillaLstmModel(const Config& config) {
   gaussian_ = config.get_choice("output", {"mse", "gaussian"}) == "gaussian";
   all_agents_ = config.get_choice("loss_agents", {"target", "all"}) == "all";
   position_scale_ = config.get_positive("position_scale", 10.0);
+  anchor_ = zoo::nn::future_anchor_from_config(config);
   velocity_scale_ = config.get_positive("velocity_scale", 10.0);
   o.outputs = gaussian_ ? 5 : 2;
   net_ = VanillaLstm(o).ptr();
@@ -117,10 +118,11 @@ VanillaLstmModel::Rollout VanillaLstmModel::forward(const Batch& batch, const at
   out.index = rows.flatten().nonzero().squeeze(-1);  // [S]
   if (out.index.numel() == 0) return out;
   auto selected = features.reshape({B * N, T, kFeatures}).index_select(0, out.index);  // [S, T, 5]
-  auto raw = net_->forward(selected, F);                                    // [S, F, outputs]
-  auto start = lo.position.reshape({B * N, 2}).index_select(0, out.index);  // [S, 2]
-  // Per-step displacements, summed: the position after f + 1 steps.
-  out.mean = start.unsqueeze(1) + (raw.slice(-1, 0, 2) * position_scale_).cumsum(1);  // [S, F, 2]
+  auto raw = net_->forward(selected, F);  // [S, F, outputs]
+  auto start =
+      zoo::nn::future_anchor(batch, anchor_).reshape({B * N, F, 2}).index_select(0, out.index);
+  // Per-step displacements, summed, on the anchor: the position after f + 1 steps.
+  out.mean = start + (raw.slice(-1, 0, 2) * position_scale_).cumsum(1);  // [S, F, 2]
   if (gaussian_) {
     out.sigma = raw.slice(-1, 2, 4).clamp(-10.0, 10.0).exp() * position_scale_;  // [S, F, 2]
     out.rho = 0.999 * torch::tanh(raw.select(-1, 4));                            // [S, F]

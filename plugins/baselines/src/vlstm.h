@@ -8,6 +8,7 @@
 
 #include <zoo/config.h>
 #include <zoo/model.h>
+#include <zoo/nn/rollout.h>
 
 namespace zoo::baselines {
 
@@ -40,10 +41,11 @@ class VanillaLstmModel : public Model {
   };
   Rollout forward(const Batch& batch, const at::Tensor& rows);
 
-  bool gaussian_;          // output = "gaussian"
-  bool all_agents_;        // loss_agents = "all"
-  double position_scale_;  // metres per input / output unit
-  double velocity_scale_;  // metres per second per input unit
+  bool gaussian_;                 // output = "gaussian"
+  bool all_agents_;               // loss_agents = "all"
+  double position_scale_;         // metres per input / output unit
+  zoo::nn::FutureAnchor anchor_;  // where the decoded displacements start
+  double velocity_scale_;         // metres per second per input unit
   std::shared_ptr<VanillaLstmImpl> net_;
 };
 

@@ -34,9 +34,9 @@ torch::Tensor MultiModalDecoderImpl::intention(const torch::Tensor& h, const Bat
 }
 
 torch::Tensor MultiModalDecoderImpl::decode(const torch::Tensor& h, const torch::Tensor& p,
-                                            const torch::Tensor& mode, const torch::Tensor& last,
-                                            int64_t F) {
-  const int64_t R = h.size(0), D = h.size(1);
+                                            const torch::Tensor& mode,
+                                            const torch::Tensor& anchor) {
+  const int64_t D = h.size(1), F = anchor.size(1);
   // eq. W_hid = softmax(W_map (x) M^): for the row's mode m, a softmax over
   // the D channels of M^_m W_map[m], rescaled so that a uniform gate is 1.
   auto w_hid = torch::softmax(p.unsqueeze(-1) * w_map.index_select(0, mode), -1) *
@@ -46,7 +46,7 @@ torch::Tensor MultiModalDecoderImpl::decode(const torch::Tensor& h, const torch:
   auto one_hot = torch::one_hot(mode, kModes).to(h.scalar_type());              // [R, 3]
   auto decoded = gru->unroll(torch::cat({w_hid * h, one_hot}, -1), F).outputs;  // [R, F, Hd]
   auto raw = out2(out1(decoded).relu_());                                       // [R, F, 5]
-  auto mean = last.view({R, 1, 2}) + (raw.slice(-1, 0, 2) * o.position_scale).cumsum(1);
+  auto mean = anchor + (raw.slice(-1, 0, 2) * o.position_scale).cumsum(1);      // [R, F, 2]
   auto sigma = raw.slice(-1, 2, 4).clamp(-8.0, 8.0).exp() * o.position_scale;
   auto rho = 0.999 * torch::tanh(raw.slice(-1, 4, 5));
   return torch::cat({mean, sigma, rho}, -1);  // [R, F, 5]
@@ -55,8 +55,9 @@ torch::Tensor MultiModalDecoderImpl::decode(const torch::Tensor& h, const torch:
 MultiModalDecoderImpl::Output MultiModalDecoderImpl::forward(const torch::Tensor& h,
                                                              const Batch& batch) {
   const int64_t B = h.size(0), N = h.size(1), D = h.size(2), F = batch.future_frames();
-  auto mode_prob = intention(h, batch);       // [B, N, 3]
-  auto [last, seen] = last_positions(batch);  // [B, N, 2]
+  auto mode_prob = intention(h, batch);                                          // [B, N, 3]
+  auto seen = last_positions(batch).second;                                      // [B, N]
+  auto anchor = zoo::nn::future_anchor(batch, o.anchor).reshape({B, N, F * 2});  // [B, N, F 2]
   // Decode the three modes of the present agents only; absent slots stay 0.
   auto agents = (batch.agent_mask & seen).reshape({B * N}).nonzero().squeeze(-1);  // [A]
   const int64_t A = agents.size(0);
@@ -69,7 +70,8 @@ MultiModalDecoderImpl::Output MultiModalDecoderImpl::forward(const torch::Tensor
   };
   auto mode = torch::arange(kModes, h.options().dtype(torch::kLong)).repeat({A});  // [A 3]
   auto p = mode_prob.reshape({B * N, kModes}).index_select(0, agents).reshape({A * kModes});
-  auto g = decode(rows(h, D), p, mode, rows(last, 2), F);  // [A 3, F, 5]
+  auto g =
+      decode(rows(h, D), p, mode, rows(anchor, F * 2).view({A * kModes, F, 2}));  // [A 3, F, 5]
   auto gaussian = torch::zeros({B * N, kModes, F, kOutputs}, g.options())
                       .index_copy(0, agents, g.view({A, kModes, F, kOutputs}));
   return {mode_prob, gaussian.view({B, N, kModes, F, kOutputs})};  // [B, N, 3], [B, N, 3, F, 5]

@@ -50,8 +50,8 @@ LossTerms GiraffeModel::loss(const Batch& batch) {
   LossRows rows = loss_rows(batch, o);
   auto pick = [&](const torch::Tensor& t) { return t.flatten(0, 1).index_select(0, rows.index); };
   auto p = pick(mode_prob).gather(1, rows.label.unsqueeze(-1)).squeeze(-1);  // [R]
-  auto g = net_->decoder->decode(pick(h), p, rows.label, pick(last_positions(batch).first),
-                                 batch.future_frames());  // [R, F, 5]
+  auto g = net_->decoder->decode(pick(h), p, rows.label,
+                                 pick(zoo::nn::future_anchor(batch, o.anchor)));  // [R, F, 5]
   auto [l_pred, l_int] = prediction_losses(mode_prob, g, rows, batch, o);
   // L_fut: the predicted future interaction graph A^F against the one the
   // ground-truth futures give, over pairs of agents present in the history.

@@ -21,6 +21,7 @@ GiraffeOptions parse_options(const Config& config) {
   o.decoder_hidden = c.get_int_at_least("decoder_hidden", 1, o.decoder_hidden);
   o.position_scale = c.get_positive("position_scale", o.position_scale);
   o.velocity_scale = c.get_positive("velocity_scale", o.velocity_scale);
+  o.anchor = zoo::nn::future_anchor_from_config(c);
   o.nll = c.get_choice("pred_loss", {"nll", "mse"}) == "nll";
   o.all_agents = c.get_choice("loss_agents", {"all", "target"}) == "all";
   o.w_pred = c.get_non_negative("loss_pred_weight", 1.0);

@@ -12,6 +12,7 @@
 #include <zoo/config.h>
 #include <zoo/nn/eval_scope.h>
 #include <zoo/nn/gru.h>
+#include <zoo/nn/rollout.h>
 
 namespace zoo::giraffe {
 
@@ -30,6 +31,8 @@ struct GiraffeOptions {
   int64_t decoder_hidden = 128;  // GRU decoder
   double position_scale = 10.0;  // m per network unit
   double velocity_scale = 10.0;  // m/s per network unit
+  // where each mode's decoded displacements start (future_anchor)
+  zoo::nn::FutureAnchor anchor = zoo::nn::FutureAnchor::kConstantVelocity;
   // loss
   bool nll = true;         // pred_loss = "nll" (else "mse")
   bool all_agents = true;  // loss_agents = "all" (else "target")
@@ -117,9 +120,9 @@ struct MultiModalDecoderImpl : torch::nn::Module {
   // The intention predictor alone: h [B, N, D] -> M^ [B, N, 3].
   torch::Tensor intention(const torch::Tensor& h, const Batch& batch);
   // R rows: h [R, D], the mode's probability p [R], mode [R] (long), the
-  // agent's last position [R, 2] -> Gaussians [R, F, 5].
+  // agent's anchor [R, F, 2] (zoo::nn::future_anchor) -> Gaussians [R, F, 5].
   torch::Tensor decode(const torch::Tensor& h, const torch::Tensor& p, const torch::Tensor& mode,
-                       const torch::Tensor& last, int64_t future_frames);
+                       const torch::Tensor& anchor);
   GiraffeOptions o;
   torch::nn::Linear int1{nullptr}, int2{nullptr}, lateral{nullptr};
   torch::Tensor w_map;  // [3, D]

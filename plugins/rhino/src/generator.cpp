@@ -14,6 +14,18 @@ torch::nn::Sequential mlp(int64_t in, int64_t width, int64_t layers) {
   }
   return s;
 }
+// B[f, i-1] = C(d, i) s^i (1 - s)^(d - i), s = (f + 1) / F, i = 1..d: a
+// Bezier curve whose control point 0 is the anchor (0), so the future starts
+// where the agent is and bends smoothly (no frame-to-frame zig-zag).
+torch::Tensor bernstein_basis(int64_t F, int64_t d) {
+  auto s = torch::arange(1, F + 1, torch::kDouble).unsqueeze(1) / static_cast<double>(F);  // [F, 1]
+  auto i = torch::arange(1, d + 1, torch::kDouble).unsqueeze(0);                           // [1, d]
+  auto log_choose = std::lgamma(static_cast<double>(d) + 1) - torch::lgamma(i + 1) -
+                    torch::lgamma(static_cast<double>(d) - i + 1);
+  auto b =
+      (log_choose + i * s.log() + (static_cast<double>(d) - i) * torch::log1p(-s + 1e-12)).exp();
+  return b.to(torch::kFloat);  // [F, d]
+}
 }  // namespace
 
 PosteriorDistributionLearnerImpl::PosteriorDistributionLearnerImpl(int64_t future_in,
@@ -55,7 +67,10 @@ ResidualStageImpl::ResidualStageImpl(int64_t sample_width, int64_t agent_width,
   agent_in = register_module("agent_in", torch::nn::Linear(agent_width, 2 * H));
   past_in =
       register_module("past_in", torch::nn::Linear(torch::nn::LinearOptions(H, 2 * H).bias(false)));
-  future_out = register_module("future_out", torch::nn::Linear(H, 2 * o.future_frames));
+  const int64_t outputs = o.curve_degree > 0 ? o.curve_degree : o.future_frames;
+  future_out = register_module("future_out", torch::nn::Linear(H, 2 * outputs));
+  if (o.curve_degree > 0)
+    curve = register_buffer("curve", bernstein_basis(o.future_frames, o.curve_degree));
   past_out = register_module("past_out", torch::nn::Linear(H, 2 * o.history_frames));
 }
 
@@ -70,8 +85,12 @@ std::pair<torch::Tensor, torch::Tensor> ResidualStageImpl::heads(const Code& cod
   auto pre = agent_in(code.agent).unsqueeze(1) + past_in(encoding);  // [A, 1 or K, 2H]
   if (code.sample.defined()) pre = pre + sample_in(code.sample);     // [A, K, 2H]
   auto hidden = torch::relu(pre);
-  const int64_t rows = hidden.size(1);  // 1: the same for every sample, computed once
-  auto future = future_out(hidden.narrow(-1, 0, H)).view({A, rows, o.future_frames, 2});
+  const int64_t rows = hidden.size(1);                // 1: the same for every sample, computed once
+  auto future = future_out(hidden.narrow(-1, 0, H));  // [A, rows, 2 F or 2 d]
+  if (o.curve_degree > 0) {  // control points [A, rows, d, 2] -> the curve at every frame
+    future = torch::matmul(curve, future.view({A, rows, o.curve_degree, 2}));
+  }
+  future = future.view({A, rows, o.future_frames, 2});
   auto past = past_out(hidden.narrow(-1, H, H)).view({A, rows, o.history_frames, 2});
   return {future.expand({A, K, o.future_frames, 2}), past.expand({A, K, o.history_frames, 2})};
 }

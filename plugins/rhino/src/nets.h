@@ -81,6 +81,9 @@ struct GeneratorOptions {
   int64_t hidden = 64;          // GRU and MLP width of the motion generator
   int64_t history_frames = 30;  // T
   int64_t future_frames = 50;   // F
+  // 0: one output per future frame (the paper); d > 0: each stage's future
+  // is a Bezier curve of degree d that starts at the anchor (d control points).
+  int64_t curve_degree = 0;
 };
 
 // F_mu, F_sigma on [V_F, V_T] (eq. posterior), and the prior p(Z | V_T) when
@@ -121,6 +124,7 @@ struct ResidualStageImpl : torch::nn::Module {
   // input [Z; V_T; past encoding] (their sum is the layer on the concatenation).
   torch::nn::Linear sample_in{nullptr}, agent_in{nullptr}, past_in{nullptr};
   torch::nn::Linear future_out{nullptr}, past_out{nullptr};
+  torch::Tensor curve;  // [F, d] Bernstein basis b_{i,d}((f+1)/F), i = 1..d (curve_degree > 0)
 };
 TORCH_MODULE(ResidualStage);
 

@@ -8,6 +8,7 @@
 
 #include <zoo/error.h>
 #include <zoo/nn/eval_scope.h>
+#include <zoo/nn/rollout.h>
 #include <zoo/trainer.h>
 
 #include "components.h"
@@ -25,6 +26,8 @@ struct RhinoOptions {
   bool multimodal = true;  // inputs.multimodal: L/K/R nodes (false: one fused candidate)
   bool finetune = false;   // stage.finetune
   bool all_agents = true;  // loss_agents = "all" (else "target")
+  // where the generated futures start (future_anchor)
+  zoo::nn::FutureAnchor anchor = zoo::nn::FutureAnchor::kConstantVelocity;
   GeneratorOptions gen;
 };
 
@@ -85,6 +88,7 @@ RhinoModel::RhinoModel(const Config& config, Registries& registries)
   o.variety = c.get_non_negative("loss_variety_weight", o.variety);
   o.prior_variance = c.get_positive("prior_variance", o.prior_variance);
   o.all_agents = c.get_choice("loss_agents", {"all", "target"}) == "all";
+  o.anchor = zoo::nn::future_anchor_from_config(c);
   o.gen.history_frames = c.get_int_at_least("history_frames", 1, o.gen.history_frames);
   o.gen.future_frames = c.get_int_at_least("future_frames", 1, o.gen.future_frames);
   o.multimodal = c.table("inputs").get_bool("multimodal", o.multimodal);
@@ -96,6 +100,7 @@ RhinoModel::RhinoModel(const Config& config, Registries& registries)
   o.gen.latent_layers = g.get_int_at_least("latent_layers", 1, o.gen.latent_layers);
   o.gen.latent_width = g.get_int_at_least("latent_width", 1, o.gen.latent_width);
   o.gen.hidden = g.get_int_at_least("hidden", 1, o.gen.hidden);
+  o.gen.curve_degree = g.get_int_at_least("curve_degree", 0, o.gen.curve_degree);
 
   // The GIRAFFE stage: its own config file (and profile), optionally trained weights.
   Config s = c.table("stage");
@@ -166,7 +171,7 @@ namespace {
 
 struct Forward {
   torch::Tensor agents;                  // [A] long: b * N + i of the present agents
-  torch::Tensor last;                    // [A, 2] last observed positions (m)
+  torch::Tensor anchor;                  // [A, F, 2] where the futures start (m)
   torch::Tensor past;                    // [A, T, 3] relative past (scaled) and observed
   MotionGeneratorImpl::Output out;       // future [A, K, F, 2], past [A, K, T, 2] (scaled)
   torch::Tensor mu, logvar;              // [A, Z] posterior (with the PDL)
@@ -222,7 +227,7 @@ static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptio
   const int64_t A = f.agents.size(0);
   auto pick = [&](const torch::Tensor& t) { return t.flatten(0, 1).index_select(0, f.agents); };
   auto vt = pick(v_t), vf = pick(v_f);  // [A, W_T], [A, W_F]
-  f.last = pick(last);
+  f.anchor = pick(zoo::nn::future_anchor(batch, o.anchor));
   f.past = pick(torch::cat({relative * observed, observed}, -1));  // [A, T, 3]
 
   Code code;
@@ -254,7 +259,7 @@ Prediction RhinoModel::predict(const Batch& batch, const PredictOptions& options
   Forward f = run(*net_, *parts_, o, batch, K, false);
   const int64_t B = batch.batch_size(), N = batch.history.size(1), F = batch.future_frames();
   const int64_t A = f.agents.size(0);
-  auto samples = f.last.view({A, 1, 1, 2}) + f.out.future * o.position_scale;  // [A, K, F, 2]
+  auto samples = f.anchor.unsqueeze(1) + f.out.future * o.position_scale;  // [A, K, F, 2]
   // point: the sample nearest the mean of the K samples.
   auto mean = samples.mean(1, true);                             // [A, 1, F, 2]
   auto nearest = (samples - mean).pow(2).sum({2, 3}).argmin(1);  // [A]
@@ -289,7 +294,7 @@ LossTerms RhinoModel::loss(const Batch& batch) {
   auto rows = future_mask.amax(-1);                                     // [A] has a future
   if (!o.all_agents) rows = rows * (f.agents % batch.history.size(1) == 0).to(rows.scalar_type());
   auto n_rows = rows.sum().clamp_min(1.0);
-  auto target = (pick(batch.future) - f.last.unsqueeze(1)) / o.position_scale;  // [A, F, 2]
+  auto target = (pick(batch.future) - f.anchor) / o.position_scale;  // [A, F, 2]
 
   // Per sample: mean squared error over the observed future frames [A, K].
   auto sq = (f.out.future - target.unsqueeze(1)).pow(2).sum(-1);  // [A, K, F]

@@ -15,14 +15,33 @@
 #include "zoo/eval/horizons.h"
 #include "zoo/eval/intention.h"
 #include "zoo/eval/nll.h"
+#include "zoo/eval/smoothness.h"
+#include "zoo/eval/window_errors.h"
 
 namespace zoo::eval {
+
+// How the evaluated model was trained (from its checkpoint): written into
+// metrics.json as "training" so a report shows convergence without logs.
+struct TrainingSummary {
+  int64_t max_epochs = 0;  // [train] epochs
+  int64_t epochs = 0;      // epochs run
+  int64_t best_epoch = 0;  // 1-based epoch of the evaluated checkpoint (0: not recorded)
+  bool stopped_early = false;
+  int64_t patience = 0;  // 0 = early stopping off
+  double min_delta = 0.0;
+  struct Point {
+    int64_t epoch;
+    double train, val, lr;  // total losses; val NaN without validation
+  };
+  std::vector<Point> curve;  // one per epoch (empty: not recorded)
+};
 
 struct EvaluationInfo {
   std::string model;
   std::string dataset;
   std::string split = "test";
   std::map<std::string, std::string> model_notes;  // Model::notes()
+  std::optional<TrainingSummary> training;         // trained models
 };
 
 // The numbers of one protocol; NaN where nothing was observed.
@@ -46,6 +65,19 @@ struct ManeuverScores {
   std::optional<ProtocolScores> best_of_k, mean_of_k;  // when samples or modes were given
 };
 
+// Lateral smoothness (smoothness.h) over the windows whose target future
+// is observed at every frame: of the ground truth, the point prediction and
+// every candidate (samples or modes).
+struct SmoothnessScores {
+  struct Paths {
+    int64_t paths = 0;
+    double lateral_jerk = 0, zigzag_share = 0;
+  };
+  double threshold = 0.1;  // m/s of the sign-change hysteresis
+  Paths ground_truth, point;
+  std::optional<Paths> candidates;
+};
+
 struct EvaluationScores {
   int64_t windows = 0;  // windows scored (point protocol)
   double miss_threshold = 2.0;
@@ -56,6 +88,7 @@ struct EvaluationScores {
   std::optional<IntentionScores> intention;  // when mode_prob has M = 3 (L, K, R)
   // By the target's label (index = Maneuver): empty for a label without windows.
   std::array<std::optional<ManeuverScores>, kNumManeuvers> by_maneuver;
+  SmoothnessScores smoothness;
 };
 
 class Evaluation {
@@ -69,16 +102,22 @@ class Evaluation {
 
   const Horizons& horizons() const { return horizons_; }
   EvaluationScores scores() const;
+  // Each window's squared errors, in the order the windows were added.
+  const WindowErrors& window_errors() const { return errors_; }
   // One JSON object: model, dataset, split, windows, protocol ("point"),
   // miss_threshold, rmse/rmse_lat/rmse_lon {"h": m}, ade, fde, miss_rate,
   // best_of_k / mean_of_k {k, rmse, rmse_lat, rmse_lon, ade, fde, miss_rate}
   // when present, nll {"h": nats, "mean": nats} when present, intention
   // {windows, accuracy, share {L, K, R}, recall {L, K, R}} when present,
   // by_maneuver {"L" | "K" | "R": {windows, rmse, ..., miss_rate, best_of_k,
-  // mean_of_k}} for each label with windows.
+  // mean_of_k}} for each label with windows, training {max_epochs, epochs,
+  // best_epoch, stopped_early, patience, min_delta, curve [{epoch, train,
+  // val, lr}]} when info has it, smoothness {threshold, ground_truth,
+  // point, candidates: {paths, lateral_jerk, zigzag_share}}.
   std::string to_json(const EvaluationInfo& info) const;
 
  private:
+  void add_smoothness(const Prediction& prediction, const Batch& batch);
   // The point, best-of-K and mean-of-K sums of one set of windows.
   struct Sums {
     DisplacementSums point, best, mean;
@@ -90,6 +129,8 @@ class Evaluation {
   std::vector<Sums> by_maneuver_;  // kNumManeuvers, by the target's label
   NllSums nll_;
   IntentionSums intention_;
+  WindowErrors errors_;
+  SmoothnessSums smooth_truth_, smooth_point_, smooth_candidates_;
 };
 
 // The scores of one protocol at `horizons`.

@@ -1,0 +1,26 @@
+#pragma once
+// The report's training sections, from each run's metrics.json "training"
+// (eval::TrainingSummary): a table of how far each run trained (its best
+// and its last epoch, and whether early stopping ended it) and
+// learning-curves.svg (train and validation loss per epoch, one panel per
+// run, since losses differ in scale between models); and the smoothness
+// table (eval/metrics smoothness.h): lateral jerk and zig-zag share of
+// each run's paths beside the ground truth's own.
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "report_columns.h"
+
+namespace zoo::cli {
+
+std::string training_markdown(const std::vector<Column>& columns);
+
+// learning-curves.svg, or "" when no column has a recorded curve.
+std::string learning_curves_figure(const Manifest& manifest, const std::vector<Column>& columns);
+
+// The smoothness table; results.csv rows lateral_jerk and zigzag_share
+// (protocol point / candidates, with the ground truth as a column).
+std::string smoothness_markdown(const std::vector<Column>& columns, std::ostream& csv);
+
+}  // namespace zoo::cli
