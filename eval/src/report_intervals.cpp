@@ -45,6 +45,14 @@ std::string interval_cell(const PairedDifference& d) {
   return d.excludes_zero() ? "**" + text + "**" : text;
 }
 
+// Both runs scored the same set of windows (e.g. not two [eval] max_windows).
+bool same_windows(const WindowErrorTable& a, const WindowErrorTable& b) {
+  if (a.windows.size() != b.windows.size()) return false;
+  std::vector<int64_t> x = a.windows, y = b.windows;
+  std::sort(x.begin(), x.end()), std::sort(y.begin(), y.end());
+  return x == y;
+}
+
 class Pairs {
  public:
   Pairs(const fs::path& dir, const std::vector<Column>& columns, const Comparisons& c)
@@ -69,6 +77,7 @@ class Pairs {
     if (auto found = cache_.find(key); found != cache_.end()) return found->second;
     const WindowErrorTable &ta = tables_.at(a), &tb = tables_.at(b);
     if (!ta.squared.count(c.protocol) || !tb.squared.count(c.protocol)) return std::nullopt;
+    if (!same_windows(ta, tb)) return std::nullopt;  // not a paired comparison
     return cache_[key] = paired_bootstrap(ta, tb, c.protocol, options_);
   }
   const BootstrapOptions& options() const { return options_; }
@@ -139,13 +148,16 @@ std::string intervals_markdown(const fs::path& dir, const Manifest& m,
                                        "the last horizon among {}).",
                                        best, join(m.comparisons.baselines, ", ")),
             m.seeds.size() > 1 ? " Each column is represented by its first seed's run." : "");
+  std::vector<bool> shown(rows.size(), false);
   for (const Compared& c : kCompared) {
     std::vector<std::string> lines;
     std::vector<int> horizons;
-    for (const auto& [a, b, why] : rows) {
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      const auto& [a, b, why] = rows[r];
       if (why == "the best baseline" && c.group[0] != '\0') continue;  // other K: not comparable
       auto d = pairs.get(a, b, c);
       if (!d) continue;
+      shown[r] = true;
       if (horizons.empty())
         for (const PairedDifference& x : *d)
           horizons.push_back(x.horizon);
@@ -163,6 +175,12 @@ std::string intervals_markdown(const fs::path& dir, const Manifest& m,
     for (const std::string& l : lines)
       md << l << "\n";
   }
+  std::vector<std::string> unpaired;
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    if (!shown[r]) unpaired.push_back(std::get<0>(rows[r]) + " − " + std::get<1>(rows[r]));
+  if (!unpaired.empty())
+    md << "\nNot compared (scored on other windows, or without window errors): "
+       << join(unpaired, ", ") << ".\n";
   const std::size_t missing = std::count_if(columns.begin(), columns.end(),
                                             [&](const Column& c) { return !pairs.has(c.name); });
   if (missing > 0)

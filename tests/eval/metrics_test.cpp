@@ -572,7 +572,7 @@ TEST(Metrics, SmoothnessOfStraightCurvedAndZigZagPaths) {
   EXPECT_EQ(zoo::eval::sign_changes(weave.data(), 50, dt, 0.1), 4);
   EXPECT_EQ(zoo::eval::sign_changes(weave.data(), 50, dt, 0.6), 0);  // 0.5 m/s never passes 0.6
   // Two paths at once: the means.
-  zoo::eval::SmoothnessSums both;
+  zoo::eval::SmoothnessSums both(0.1);
   both.add(at::cat({path([&](int f) { return a * f * f * f; }), jitter}), dt);
   EXPECT_EQ(both.paths(), 2);
   EXPECT_NEAR(both.lateral_jerk(), (6 * a + 8 * 0.01) / 2 / (dt * dt * dt), 1e-3);
@@ -606,5 +606,5 @@ TEST(Metrics, EvaluationSmoothnessBesideTheGroundTruth) {
   info.model = "m";
   const zoo::JsonValue j = zoo::parse_json(e.to_json(info), "m");
   EXPECT_EQ(j.at("smoothness", "m").at("candidates", "m").at("paths", "m").number, 4);
-  EXPECT_EQ(j.at("smoothness", "m").at("threshold", "m").number, 0.1);
+  EXPECT_EQ(j.at("smoothness", "m").at("threshold", "m").number, 0.5);
 }

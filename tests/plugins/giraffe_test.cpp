@@ -283,9 +283,13 @@ TEST(Giraffe, LossTermsAreWeightedAndNamed) {
   EXPECT_GT(t["fut"].item<float>(), 0.0f);
 }
 
+// The batch's futures are exactly constant velocity, so on the default CV
+// anchor L_pred would be 0 from the first step and teach the encoder
+// nothing: the test decodes from the last position, where L_pred makes the
+// encoder carry each target's lateral velocity, which the labels follow.
 TEST(Giraffe, OverfitsOneSmallBatch) {
   Giraffe g;
-  auto model = g.model("pred_loss = 'mse'\n");
+  auto model = g.model("pred_loss = 'mse'\nfuture_anchor = 'last-position'\n");
   zoo::Batch batch = small_batch();
   torch::optim::Adam adam(model->module()->parameters(), torch::optim::AdamOptions(1e-2));
   const auto start = std::chrono::steady_clock::now();

@@ -221,6 +221,22 @@ TEST(Rhino, SamplesDifferWithThePdlAndAreIdenticalWithout) {
   EXPECT_EQ((without[0] - without[3]).abs().max().item<float>(), 0.0f);
 }
 
+// curve_degree = d: every sample is the constant-velocity anchor (linear in
+// the frame) plus two Bezier curves of degree d (polynomials of degree d in
+// the frame), so its (d + 1)-th difference over frames vanishes; the
+// paper's per-frame head (0) leaves it far from 0.
+TEST(Rhino, CurveDegreeMakesEverySampleAPolynomialOfThatDegree) {
+  Rhino r;
+  zoo::Batch batch = small_batch();
+  auto roughness = [&](const std::string& extra, int64_t order) {
+    auto samples = r.model(r.toml(extra))->predict(batch, {}).samples;  // [B, N, K, F, 2]
+    return at::diff(samples.select(1, 0).to(torch::kDouble), order, -2).abs().max().item<double>();
+  };
+  EXPECT_LT(roughness("curve_degree = 3\n", 4), 1e-4);
+  EXPECT_GT(roughness("curve_degree = 3\n", 3), 1e-6);  // a cubic, not a line
+  EXPECT_GT(roughness("curve_degree = 0\n", 4), 1e-3);
+}
+
 TEST(Rhino, OverfitsOneSmallBatch) {
   Rhino r;
   auto model = r.model(r.toml());
@@ -295,6 +311,11 @@ TEST(Rhino, BadConfigValuesAndBatchesAreOneLineErrors) {
             file + ": model.generator.latent_dim: expected an integer >= 1, got 0");
   EXPECT_EQ(error("hidden = 16", "hidden = 16\nsample_from = 'both'"),
             file + ": model.generator.sample_from: expected 'posterior' or 'prior', got 'both'");
+  EXPECT_EQ(error("hidden = 16", "hidden = 16\ncurve_degree = -1"),
+            file + ": model.generator.curve_degree: expected an integer >= 0, got -1");
+  EXPECT_EQ(error("samples = 4", "samples = 4\nfuture_anchor = 'cv'"),
+            file + ": model.future_anchor: expected 'constant-velocity' or 'last-position', got "
+                   "'cv'");
   EXPECT_EQ(
       error("[model.history_encoder]\ndim = 8", "[model.history_encoder]\ndim = 8\ntau = 0.0"),
       file + ": model.history_encoder.tau: expected a number > 0, got 0");

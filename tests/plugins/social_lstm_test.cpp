@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <zoo/nn/rollout.h>
+
 #include <cmath>
 #include <iostream>
 
@@ -251,8 +253,9 @@ TEST(SocialLstm, DecoderOutputIsAPositionOrADisplacementPerStep) {
   zoo::test::PluginModels p;
   zoo::Batch batch = small_batch(1);
   for (const char* output : {"position", "displacement"}) {
-    auto model =
-        p.build("slstm", std::string("frame_stride = 1\ndecoder_output = '") + output + "'\n");
+    auto model = p.build("slstm", std::string("frame_stride = 1\nfuture_anchor = 'last-position'\n"
+                                              "decoder_output = '") +
+                                      output + "'\n");
     // A head that ignores the LSTM and says mu = (1, 0) scale units (10 m).
     {
       torch::NoGradGuard no_grad;
@@ -268,6 +271,21 @@ TEST(SocialLstm, DecoderOutputIsAPositionOrADisplacementPerStep) {
       EXPECT_NEAR(x[f].item<float>(), expected, 1e-4) << output << " frame " << f;
     }
   }
+  // On the constant-velocity anchor the same head gives the CV roll-out plus 10 m.
+  auto model = p.build("slstm", "frame_stride = 1\ndecoder_output = 'position'\n");
+  {
+    torch::NoGradGuard no_grad;
+    for (const auto& item : model->module()->named_parameters()) {
+      if (item.key() == "head.weight") item.value().zero_();
+      if (item.key() == "head.bias")
+        item.value().copy_(torch::tensor({1.0f, 0.0f, 0.0f, 0.0f, 0.0f}));
+    }
+  }
+  auto cv = zoo::nn::constant_velocity_rollout(batch)[0][0];  // [F, 2]
+  EXPECT_GT(cv[-1][0].item<float>(), 1.0f);                    // the target moves
+  auto point = model->predict(batch, {}).point[0][0];           // [F, 2]
+  EXPECT_TRUE(torch::allclose(point.select(-1, 0), cv.select(-1, 0) + 10.0f, 1e-5, 1e-4));
+  EXPECT_TRUE(torch::allclose(point.select(-1, 1), cv.select(-1, 1), 1e-5, 1e-4));
 }
 
 TEST(SocialLstm, BadConfigValuesAreOneLineErrors) {
@@ -275,6 +293,9 @@ TEST(SocialLstm, BadConfigValuesAreOneLineErrors) {
   auto error = [&](const char* name, const std::string& keys) {
     return error_of([&] { p.build(name, keys); });
   };
+  EXPECT_EQ(error("cslstm", "future_anchor = 'first'\n"),
+            "cslstm.toml: model.future_anchor: expected 'constant-velocity' or 'last-position', "
+            "got 'first'");
   EXPECT_EQ(error("cslstm", "encoder_hidden = 0\n"),
             "cslstm.toml: model.encoder_hidden: expected an integer >= 1, got 0");
   EXPECT_EQ(error("cslstm", "embedding = 0\n"),

@@ -73,7 +73,7 @@ struct SmoothnessScores {
     int64_t paths = 0;
     double lateral_jerk = 0, zigzag_share = 0;
   };
-  double threshold = 0.1;  // m/s of the sign-change hysteresis
+  double threshold = 0.5;  // m/s of the sign-change hysteresis
   Paths ground_truth, point;
   std::optional<Paths> candidates;
 };

@@ -17,7 +17,9 @@ namespace zoo::eval {
 
 class SmoothnessSums {
  public:
-  explicit SmoothnessSums(double threshold = 0.1) : threshold_(threshold) {}
+  // threshold 0.5 m/s: on the US-101 sample's recorded tracks, 0.5 % of 5 s
+  // paths zig-zag so (0.1 m/s: 43 %, their measurement noise; 0.25: 10 %).
+  explicit SmoothnessSums(double threshold = 0.5) : threshold_(threshold) {}
   void reset() { *this = SmoothnessSums(threshold_); }
   // paths: [P, F] lateral positions (any float dtype, F >= 4 to count jerk).
   void add(const at::Tensor& paths, double dt);
