@@ -177,7 +177,15 @@ bool complete_checkpoint(const fs::path& dir, const std::string& hash, int64_t e
 fs::path adopt_trained_checkpoint(const fs::path& dir, const std::string& hash, int64_t epochs,
                                   const fs::path& runs_root, const CommonOptions& common) {
   std::error_code ec;
-  if (fs::exists(dir / "checkpoint" / "last.pt", ec)) return {};  // its own (or interrupted)
+  // Its own checkpoint (finished or interrupted) is kept; one of another
+  // config (a changed model or code) would be trained over anyway.
+  if (fs::exists(dir / "checkpoint" / "last.pt", ec)) {
+    try {
+      if (Trainer::inspect(dir / "checkpoint" / "last.pt").config_hash == hash) return {};
+    } catch (const Error&) {
+      return {};  // unreadable: train_model says why
+    }
+  }
   const fs::path own = fs::weakly_canonical(dir, ec);
   for (const auto& experiment : fs::directory_iterator(runs_root, ec)) {
     const fs::path candidate = experiment.path() / dir.filename();

@@ -67,8 +67,8 @@ TrainOutcome train_model(Model& model, const RunPlan& plan, const std::string& h
                          const data::OpenedDataset& dataset, const std::filesystem::path& dir,
                          bool resume, const CommonOptions& common);
 
-// Before training into `dir`: when dir has no complete checkpoint of
-// `hash`, a run folder of the same name in a sibling experiment under
+// Before training into `dir`: when dir has no checkpoint of `hash` (none,
+// or another config's), a run folder of the same name in a sibling experiment under
 // `runs_root` (runs_root/*/NAME/checkpoint) that has one is copied in, so an
 // identical run (the GIRAFFE stage of every RHINO experiment on one dataset
 // and profile) trains once. Returns the folder copied from, or "".

@@ -120,6 +120,13 @@ TEST(Pipeline, RunTrainsEvaluatesReportsAndIsRepeatable) {
                         (t.dir.path / "seed1").string() + " --set experiment.seed=1");
   ASSERT_EQ(seeded.code, 0) << seeded.err;
   EXPECT_NE(slurp(t.dir.path / "seed1/vlstm/train.log").find("epoch 1 "), std::string::npos);
+  // A folder holding another config's checkpoint (seed 1) copies the identical run too.
+  ASSERT_EQ(t.zoo("run " + t.experiment.string() + " --out " + (t.dir.path / "seed1").string())
+                .code,
+            0);
+  EXPECT_EQ(slurp(t.dir.path / "seed1/vlstm/metrics.json"), vl);
+  EXPECT_NE(slurp(t.dir.path / "seed1/vlstm/train.log").find("# checkpoint copied from"),
+            std::string::npos);
 
   // zoo report rebuilds the report from the finished runs alone.
   const std::string report = slurp(out / "report.md");
