@@ -120,6 +120,17 @@ std::vector<CurvePoint> curve_points(const torch::Tensor& t) {
   return out;
 }
 
+// The early-stopping bookkeeping of a checkpoint; left as it is where the
+// checkpoint predates early stopping (no such keys).
+void read_progress(torch::serialize::InputArchive& archive, int64_t& best_epoch, bool& stopped,
+                   std::vector<CurvePoint>& curve) {
+  torch::Tensor b, s, c;
+  if (archive.try_read("best_epoch", b)) best_epoch = b.item<int64_t>();
+  if (archive.try_read("stopped", s)) stopped = s.item<int64_t>() != 0;
+  if (archive.try_read("curve", c) && c.dim() == 2 && c.size(1) == 4)
+    curve = curve_points(c.to(torch::kDouble));
+}
+
 // Writes `archive` to a temporary file beside `file`, then renames it.
 void write_atomically(torch::serialize::OutputArchive& archive, const fs::path& file) {
   std::error_code ec;
@@ -277,11 +288,7 @@ Trainer::CheckpointInfo Trainer::inspect(const fs::path& checkpoint) {
   archive.read("batch", batch);
   info.epochs = epoch.item<int64_t>();
   info.batch = batch.item<int64_t>();
-  torch::Tensor best_epoch, stopped, curve;  // absent from checkpoints before early stopping
-  if (archive.try_read("best_epoch", best_epoch)) info.best_epoch = best_epoch.item<int64_t>();
-  if (archive.try_read("stopped", stopped)) info.stopped_early = stopped.item<int64_t>() != 0;
-  if (archive.try_read("curve", curve) && curve.dim() == 2 && curve.size(1) == 4)
-    info.curve = curve_points(curve.to(torch::kDouble));
+  read_progress(archive, info.best_epoch, info.stopped_early, info.curve);
   return info;
 }
 
@@ -312,11 +319,7 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     state.epoch = tensor("epoch").item<int64_t>();
     state.batch = tensor("batch").item<int64_t>();
     state.best = tensor("best").item<double>();
-    torch::Tensor best_epoch, stopped, curve;  // absent from checkpoints before early stopping
-    if (archive.try_read("best_epoch", best_epoch)) state.best_epoch = best_epoch.item<int64_t>();
-    if (archive.try_read("stopped", stopped)) state.stopped = stopped.item<int64_t>() != 0;
-    if (archive.try_read("curve", curve) && curve.dim() == 2 && curve.size(1) == 4)
-      state.curve = curve_points(curve.to(torch::kDouble));
+    read_progress(archive, state.best_epoch, state.stopped, state.curve);
     state.partial.batches = tensor("partial_batches").item<int64_t>();
     torch::Tensor sums = tensor("partial_sums");
     c10::IValue names;
