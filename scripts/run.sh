@@ -9,4 +9,4 @@ build/bin/zoo plugins
 echo
 build/bin/zoo run configs/experiments/quick.toml "$@"
 echo
-echo "report: $(pwd)/runs/quick/report.md (and results.csv, tables.tex, rmse-point.svg, lateral-rmse.svg, per-run metrics.json beside it)"
+echo "report: $(pwd)/runs/quick/report.md (and results.csv, intervals.csv, tables.tex, the SVG figures, per-run metrics.json and window_errors.csv beside it)"
