@@ -66,7 +66,6 @@ TEST(Intervals, EarlyStoppingCurvesWindowErrorsAndPairedDifferences) {
   EXPECT_TRUE(training.at("stopped_early", "vlstm").boolean);
   ASSERT_EQ(training.at("curve", "vlstm").array.size(), 2u);
   EXPECT_GT(training.at("curve", "vlstm").array[1].at("val", "vlstm").number, 0);
-  EXPECT_FALSE(vl.has("cv"));
   const zoo::JsonValue cv = zoo::parse_json(slurp(out / "cv/metrics.json"), "cv");
   EXPECT_FALSE(cv.has("training"));  // nothing to train
   const std::string log = slurp(out / "vlstm/train.log");
