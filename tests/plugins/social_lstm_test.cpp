@@ -282,10 +282,27 @@ TEST(SocialLstm, DecoderOutputIsAPositionOrADisplacementPerStep) {
     }
   }
   auto cv = zoo::nn::constant_velocity_rollout(batch)[0][0];  // [F, 2]
-  EXPECT_GT(cv[-1][0].item<float>(), 1.0f);                    // the target moves
-  auto point = model->predict(batch, {}).point[0][0];           // [F, 2]
+  EXPECT_GT(cv[-1][0].item<float>(), 1.0f);                   // the target moves
+  auto point = model->predict(batch, {}).point[0][0];         // [F, 2]
   EXPECT_TRUE(torch::allclose(point.select(-1, 0), cv.select(-1, 0) + 10.0f, 1e-5, 1e-4));
   EXPECT_TRUE(torch::allclose(point.select(-1, 1), cv.select(-1, 1), 1e-5, 1e-4));
+}
+
+// The history's velocities reach the prediction only with velocity_input;
+// the positions always do.
+TEST(SocialLstm, VelocityInputIsSwitchable) {
+  zoo::test::PluginModels p;
+  zoo::Batch batch = small_batch(1);
+  zoo::Batch faster = small_batch(1);
+  faster.history.select(-1, 2).mul_(1.5);  // vx of every slot, positions kept
+  for (bool fed : {true, false}) {
+    auto model =
+        p.build("slstm", std::string("future_anchor = 'last-position'\nvelocity_input = ") +
+                             (fed ? "true" : "false") + "\n");
+    const bool same =
+        torch::equal(target(model->predict(batch, {})), target(model->predict(faster, {})));
+    EXPECT_EQ(same, !fed) << "velocity_input = " << fed;
+  }
 }
 
 TEST(SocialLstm, BadConfigValuesAreOneLineErrors) {
@@ -329,6 +346,10 @@ TEST(SocialLstm, BadConfigValuesAreOneLineErrors) {
             "cslstm.toml: model.pretrain_epochs: expected an integer >= 0, got -1");
   EXPECT_EQ(error("cslstm", "position_scale = -2\n"),
             "cslstm.toml: model.position_scale: expected a number > 0, got -2");
+  EXPECT_EQ(error("cslstm", "velocity_input = 1\n"),
+            "cslstm.toml: model.velocity_input: expected a boolean, got an integer");
+  EXPECT_EQ(error("slstm", "velocity_scale = 0\n"),
+            "slstm.toml: model.velocity_scale: expected a number > 0, got 0");
   EXPECT_EQ(error("cslstm", "frame_stride = 0\n"),
             "cslstm.toml: model.frame_stride: expected an integer >= 1, got 0");
   EXPECT_EQ(error("cslstm", "manuevers = true\n"),

@@ -13,7 +13,6 @@ namespace zoo::baselines {
 
 namespace {
 
-constexpr int64_t kFeatures = 3;      // x, y (target-centred, scaled) and the observed flag
 constexpr int64_t kLanes = 3;         // grid columns: left, own, right
 constexpr int64_t kLateral = 3;       // L, K, R (Batch::maneuver)
 constexpr int64_t kLongitudinal = 2;  // normal, braking
@@ -29,6 +28,7 @@ struct SocialLstmOptions {
   int64_t social_embedding = 80;  // fully connected pooling's width
   bool maneuvers = true;
   bool displacements = false;  // decoder_output = "displacement"
+  bool velocities = true;      // velocity_input: (vx, vy) beside (x, y) per frame
   int64_t grid_length = 13;
 
   // Width of the pooled social code: conv -> (L - 4) x 1 -> max pool (2, 1)
@@ -37,6 +37,8 @@ struct SocialLstmOptions {
     return conv_pooling ? ((grid_length - 4) / 2 + 1) * conv_3x1_depth : social_embedding;
   }
   int64_t code_width() const { return social_width() + dynamics_embedding; }
+  // Per frame: x, y (target-centred, scaled), [vx, vy (scaled)], observed.
+  int64_t features() const { return velocities ? 5 : 3; }
 };
 
 torch::Tensor leaky(const torch::Tensor& x) {
@@ -51,7 +53,7 @@ torch::Tensor leaky(const torch::Tensor& x) {
 struct SocialLstmImpl : torch::nn::Module {
   explicit SocialLstmImpl(const SocialLstmOptions& o)
       : options(o),
-        embed(register_module("embed", torch::nn::Linear(kFeatures, o.embedding))),
+        embed(register_module("embed", torch::nn::Linear(o.features(), o.embedding))),
         encoder(register_module(
             "encoder",
             torch::nn::LSTM(
@@ -84,7 +86,7 @@ struct SocialLstmImpl : torch::nn::Module {
     }
   }
 
-  // features [B, N, T', 3], cells [B, N] (grid cell or -1) -> code [B, E]
+  // features [B, N, T', 3 or 5], cells [B, N] (grid cell or -1) -> code [B, E]
   torch::Tensor encode(const torch::Tensor& features, const torch::Tensor& cells) {
     const int64_t B = features.size(0), N = features.size(1), He = options.encoder_hidden;
     const int64_t L = options.grid_length, C = kLanes * L;
@@ -154,6 +156,7 @@ SocialLstmModel::SocialLstmModel(const Config& config, Kind kind)
   o.maneuvers = config.get_bool("maneuvers", cs);
   o.displacements =
       config.get_choice("decoder_output", {"position", "displacement"}) == "displacement";
+  o.velocities = config.get_bool("velocity_input", true);
   o.grid_length = config.get_int_at_least("grid_length", o.conv_pooling ? 5 : 1, o.grid_length);
   grid_.length = o.grid_length;
   grid_.cell = config.get_positive("grid_cell", grid_.cell);
@@ -161,6 +164,8 @@ SocialLstmModel::SocialLstmModel(const Config& config, Kind kind)
   pretrain_epochs_ = config.get_int_at_least("pretrain_epochs", 0, 5);
   nll_ = pretrain_epochs_ == 0;
   position_scale_ = config.get_positive("position_scale", 10.0);
+  velocity_scale_ = config.get_positive("velocity_scale", 10.0);
+  velocities_ = o.velocities;
   anchor_ = zoo::nn::future_anchor_from_config(config);
   stride_.stride = config.get_int_at_least("frame_stride", 1, 2);
   net_ = std::make_shared<SocialLstmImpl>(o);
@@ -208,12 +213,17 @@ at::Tensor SocialLstmModel::longitudinal_maneuver(const Batch& batch, double bra
 
 namespace {
 
-// The network's inputs: the strided history of every slot, target-centred.
-torch::Tensor input_features(const Batch& batch, const FrameStride& stride, double scale) {
+// The network's inputs: the strided history of every slot, target-centred
+// positions over `scale`, velocities (if fed) over `velocity_scale`.
+torch::Tensor input_features(const Batch& batch, const FrameStride& stride, double scale,
+                             bool velocities, double velocity_scale) {
   auto frames = stride.history_frames(batch.history_frames(), batch.history.device());
   auto h = batch.history.index_select(2, frames);  // [B, N, T', 4]
   auto seen = batch.history_mask.index_select(2, frames).unsqueeze(-1).to(h.scalar_type());
-  return torch::cat({h.slice(-1, 0, 2) / scale * seen, seen}, -1);  // [B, N, T', 3]
+  auto xy = h.slice(-1, 0, 2) / scale * seen;          // [B, N, T', 2]
+  if (!velocities) return torch::cat({xy, seen}, -1);  // [B, N, T', 3]
+  auto v = h.slice(-1, 2, 4) / velocity_scale * seen;  // [B, N, T', 2]
+  return torch::cat({xy, v, seen}, -1);                // [B, N, T', 5]
 }
 
 torch::Tensor one_hot_float(const torch::Tensor& label, int64_t classes) {
@@ -229,9 +239,10 @@ Prediction SocialLstmModel::predict(const Batch& batch, const PredictOptions&) {
   zoo::nn::EvalScope eval(*net_);
   const int64_t B = batch.batch_size(), N = batch.history.size(1), F = batch.future_frames();
   const int64_t S = stride_.future_steps(F);
-  auto code = net_->encode(input_features(batch, stride_, position_scale_),
-                           social_grid_cells(batch, grid_));  // [B, E]
-  torch::Tensor g, prob;                                      // [B, M, F, 5], [B, M]
+  auto code =
+      net_->encode(input_features(batch, stride_, position_scale_, velocities_, velocity_scale_),
+                   social_grid_cells(batch, grid_));  // [B, E]
+  torch::Tensor g, prob;                              // [B, M, F, 5], [B, M]
   if (maneuvers_) {
     const int64_t M = kLateral * kLongitudinal;
     auto mode = torch::arange(M, batch.maneuver.options());                        // [M]
@@ -280,8 +291,9 @@ Prediction SocialLstmModel::predict(const Batch& batch, const PredictOptions&) {
 // units) plus the maneuvers' cross entropies.
 LossTerms SocialLstmModel::loss(const Batch& batch) {
   const int64_t F = batch.future_frames(), S = stride_.future_steps(F);
-  auto code = net_->encode(input_features(batch, stride_, position_scale_),
-                           social_grid_cells(batch, grid_));  // [B, E]
+  auto code =
+      net_->encode(input_features(batch, stride_, position_scale_, velocities_, velocity_scale_),
+                   social_grid_cells(batch, grid_));  // [B, E]
   auto input = code;
   torch::Tensor lateral, longitudinal;  // [B] int64
   if (maneuvers_) {
