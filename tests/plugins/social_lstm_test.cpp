@@ -288,8 +288,7 @@ TEST(SocialLstm, DecoderOutputIsAPositionOrADisplacementPerStep) {
   EXPECT_TRUE(torch::allclose(point.select(-1, 1), cv.select(-1, 1), 1e-5, 1e-4));
 }
 
-// The history's velocities reach the prediction only with velocity_input;
-// the positions always do.
+// The history's velocities reach the prediction only with velocity_input.
 TEST(SocialLstm, VelocityInputIsSwitchable) {
   zoo::test::PluginModels p;
   zoo::Batch batch = small_batch(1);

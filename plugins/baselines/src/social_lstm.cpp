@@ -165,7 +165,6 @@ SocialLstmModel::SocialLstmModel(const Config& config, Kind kind)
   nll_ = pretrain_epochs_ == 0;
   position_scale_ = config.get_positive("position_scale", 10.0);
   velocity_scale_ = config.get_positive("velocity_scale", 10.0);
-  velocities_ = o.velocities;
   anchor_ = zoo::nn::future_anchor_from_config(config);
   stride_.stride = config.get_int_at_least("frame_stride", 1, 2);
   net_ = std::make_shared<SocialLstmImpl>(o);
@@ -239,10 +238,10 @@ Prediction SocialLstmModel::predict(const Batch& batch, const PredictOptions&) {
   zoo::nn::EvalScope eval(*net_);
   const int64_t B = batch.batch_size(), N = batch.history.size(1), F = batch.future_frames();
   const int64_t S = stride_.future_steps(F);
-  auto code =
-      net_->encode(input_features(batch, stride_, position_scale_, velocities_, velocity_scale_),
-                   social_grid_cells(batch, grid_));  // [B, E]
-  torch::Tensor g, prob;                              // [B, M, F, 5], [B, M]
+  auto code = net_->encode(
+      input_features(batch, stride_, position_scale_, net_->options.velocities, velocity_scale_),
+      social_grid_cells(batch, grid_));  // [B, E]
+  torch::Tensor g, prob;                 // [B, M, F, 5], [B, M]
   if (maneuvers_) {
     const int64_t M = kLateral * kLongitudinal;
     auto mode = torch::arange(M, batch.maneuver.options());                        // [M]
@@ -291,9 +290,9 @@ Prediction SocialLstmModel::predict(const Batch& batch, const PredictOptions&) {
 // units) plus the maneuvers' cross entropies.
 LossTerms SocialLstmModel::loss(const Batch& batch) {
   const int64_t F = batch.future_frames(), S = stride_.future_steps(F);
-  auto code =
-      net_->encode(input_features(batch, stride_, position_scale_, velocities_, velocity_scale_),
-                   social_grid_cells(batch, grid_));  // [B, E]
+  auto code = net_->encode(
+      input_features(batch, stride_, position_scale_, net_->options.velocities, velocity_scale_),
+      social_grid_cells(batch, grid_));  // [B, E]
   auto input = code;
   torch::Tensor lateral, longitudinal;  // [B] int64
   if (maneuvers_) {

@@ -50,8 +50,7 @@ class SocialLstmModel : public Model {
   int64_t pretrain_epochs_;       // MSE epochs before the NLL
   bool nll_ = false;              // the objective of the current epoch
   double position_scale_;         // metres per network unit
-  bool velocities_;               // the history's (vx, vy) are input channels
-  double velocity_scale_;         // m/s per network unit
+  double velocity_scale_;         // m/s per network unit (velocity_input only)
   zoo::nn::FutureAnchor anchor_;  // where the decoded positions start
   FrameStride stride_;            // frames of the data per network step
   SocialGridOptions grid_;
