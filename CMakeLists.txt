@@ -55,10 +55,17 @@ endif()
 include(CMakePackageConfigHelpers)
 set(ZOO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/zoo)
 install(EXPORT zooTargets NAMESPACE zoo:: DESTINATION ${ZOO_CMAKE_DIR})
+# ZOO_CONFIG_DIR in zooConfig.cmake: the installed configs (models/, datasets/,
+# experiments/), which out-of-tree plugins' experiments name.
+set(ZOO_CONFIG_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/zoo/configs)
 configure_package_config_file(cmake/zooConfig.cmake.in ${PROJECT_BINARY_DIR}/zooConfig.cmake
-  INSTALL_DESTINATION ${ZOO_CMAKE_DIR})
+  INSTALL_DESTINATION ${ZOO_CMAKE_DIR} PATH_VARS ZOO_CONFIG_INSTALL_DIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/zooConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/zooConfig.cmake ${PROJECT_BINARY_DIR}/zooConfigVersion.cmake
   cmake/ZooPlugin.cmake DESTINATION ${ZOO_CMAKE_DIR})
-install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/zoo/configs)
+install(DIRECTORY configs/ DESTINATION ${ZOO_CONFIG_INSTALL_DIR})
+# The US-101 sample, where the installed ngsim-us101-sample.toml finds it
+# (../../datasets/samples from configs/datasets).
+install(FILES datasets/samples/us101_sample.csv.gz
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/zoo/datasets/samples)

@@ -16,6 +16,7 @@ add_library(zoo_core SHARED
   src/plugin_loader.cpp
   src/progress.cpp
   src/runtime.cpp
+  src/schema.cpp
   src/text.cpp
   src/trainer.cpp)
 add_library(zoo::core ALIAS zoo_core)

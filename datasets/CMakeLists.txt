@@ -14,14 +14,15 @@ add_library(zoo_datasets SHARED
   src/neighbours.cpp
   src/ngsim_reader.cpp
   src/ngsim_tracks.cpp
-  src/sources.cpp
+  src/readers.cpp
   src/stats.cpp
   src/synthetic_source.cpp
   src/window_builder.cpp
   src/window_cache.cpp)
-target_include_directories(zoo_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(zoo_datasets PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 find_package(ZLIB REQUIRED)
 target_link_libraries(zoo_datasets PUBLIC zoo::core fmt::fmt PRIVATE zoo_synthetic ZLIB::ZLIB)
 target_link_options(zoo_datasets PRIVATE -Wl,--no-undefined)
 set_target_properties(zoo_datasets PROPERTIES BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
-install(TARGETS zoo_datasets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# Exported (not its headers) because zoo::testing links it.
+install(TARGETS zoo_datasets EXPORT zooTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,16 +1,16 @@
 # The `zoo` command. Subcommands live one per file in src/cmd_*.cpp and are
 # listed in src/main.cpp. Metrics are their own library in metrics/.
 add_subdirectory(metrics)
+add_subdirectory(testing)
 
 add_executable(zoo
   src/main.cpp
   src/cli.cpp
   src/bootstrap.cpp
-  src/check_scenes.cpp
   src/cmd_bench.cpp
   src/cmd_check.cpp
-  src/conformance.cpp
   src/cmd_config.cpp
+  src/cmd_config_schema.cpp
   src/cmd_data.cpp
   src/cmd_demo.cpp
   src/cmd_eval.cpp
@@ -31,7 +31,8 @@ add_executable(zoo
   src/scene_figures.cpp
   src/svg.cpp
   src/sweep.cpp)
-target_link_libraries(zoo PRIVATE zoo::core zoo_datasets zoo_synthetic zoo_metrics Boost::program_options fmt::fmt)
+target_link_libraries(zoo PRIVATE zoo::core zoo_datasets zoo_synthetic zoo_metrics zoo_testing
+  Boost::program_options fmt::fmt)
 set_target_properties(zoo PROPERTIES
   BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -102,6 +102,16 @@ Batch Batch::to(const at::Device& device) const {
   return out;
 }
 
+Prediction Prediction::to(const at::Device& device) const {
+  Prediction out = *this;
+  for (at::Tensor* t : {&out.modes, &out.mode_prob, &out.samples, &out.point, &out.gaussian}) {
+    if (t->defined()) *t = t->to(device);
+  }
+  for (auto& [name, t] : out.extras)
+    if (t.defined()) t = t.to(device);
+  return out;
+}
+
 Batch select_windows(const Batch& batch, const at::Tensor& rows) {
   Batch out = batch;
   for (at::Tensor* t : {&out.history, &out.history_mask, &out.future, &out.future_mask,

@@ -13,6 +13,7 @@ Encoder::~Encoder() = default;
 Generator::~Generator() = default;
 Metric::~Metric() = default;
 Model::~Model() = default;
+Reader::~Reader() = default;
 
 LossTerms Model::loss(const Batch&) {
   throw Error(fmt::format("model '{}' has no parameters and cannot be trained", name()));

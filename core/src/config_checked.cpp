@@ -43,9 +43,10 @@ double Config::get_non_negative(const std::string& key, double fallback) const {
   return v;
 }
 
-std::string Config::get_choice(const std::string& key,
-                               const std::vector<std::string>& choices) const {
-  const std::string v = get_string(key, choices.front());
+namespace {
+
+std::string chosen(const Config& config, const std::string& key, const std::string& v,
+                   const std::vector<std::string>& choices) {
   for (const std::string& c : choices)
     if (v == c) return v;
   std::vector<std::string> quoted;
@@ -53,7 +54,19 @@ std::string Config::get_choice(const std::string& key,
     quoted.push_back("'" + c + "'");
   const std::string expected =
       choices.size() == 2 ? quoted[0] + " or " + quoted[1] : "one of " + join(quoted, ", ");
-  fail(key, fmt::format("expected {}, got '{}'", expected, v));
+  config.fail(key, fmt::format("expected {}, got '{}'", expected, v));
+}
+
+}  // namespace
+
+std::string Config::get_choice(const std::string& key,
+                               const std::vector<std::string>& choices) const {
+  return chosen(*this, key, get_string(key), choices);
+}
+
+std::string Config::get_choice(const std::string& key, const std::vector<std::string>& choices,
+                               const std::string& fallback) const {
+  return chosen(*this, key, get_string(key, fallback), choices);
 }
 
 }  // namespace zoo

@@ -82,7 +82,16 @@ const PluginInfo* PluginLoader::load_file(const fs::path& file) {
                     where, m->name, m->torch_version, TORCH_VERSION));
   }
   for (const PluginInfo& p : plugins_) {
-    if (p.name == m->name) return nullptr;  // an earlier folder of the search path wins
+    if (p.name != m->name) continue;
+    // The same file twice (a folder named twice on the path) is loaded once;
+    // two files of one name are an error: which one would run is not
+    // something a user should have to guess.
+    std::error_code same_ec;
+    if (fs::equivalent(p.file, file, same_ec)) return nullptr;
+    throw Error(
+        fmt::format("plugin '{}' is found twice: {} and {}; remove or rename one (the "
+                    "name is set in its ZOO_PLUGIN line)",
+                    m->name, p.file.string(), file.string()));
   }
 
   // Register into a staging set first: a duplicate name then adds nothing.

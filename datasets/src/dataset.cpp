@@ -9,34 +9,31 @@
 #include <zoo/error.h>
 #include <zoo/text.h>
 
-#include "zoo/datasets/sources.h"
+#include "zoo/datasets/readers.h"
 
 namespace zoo::data {
 namespace fs = std::filesystem;
 namespace {
 
 // [dataset.windows] velocity: "backward" (from the history's positions) or
-// "recorded" (the reader's own vx, vy), offered only where the recorded
-// velocities are causal (READERS.md): the simulator's state is, HighD's
-// (offline smoothing of the whole track) and NGSIM's (a scalar v_Vel of
-// undocumented derivation) are not. The simulator keeps its state by default.
-VelocitySource velocity_source(const Config& w, const std::string& format) {
-  const std::string fallback = format == "synthetic" ? "recorded" : "backward";
-  const std::string v = w.get_string("velocity", fallback);
+// "recorded" (the reader's own vx, vy), offered only where the reader says
+// its recorded velocities are causal (Reader::recorded_velocity_refusal,
+// READERS.md): the simulator's state is, HighD's (offline smoothing of the
+// whole track) and NGSIM's (a scalar v_Vel of undocumented derivation) are
+// not. A reader with causal velocities keeps them by default.
+VelocitySource velocity_source(const Config& w, const std::string& format, const Reader& reader) {
+  const std::string refusal = reader.recorded_velocity_refusal();
+  const std::string v = w.get_string("velocity", refusal.empty() ? "recorded" : "backward");
   if (v == "backward") return VelocitySource::kBackward;
   if (v != "recorded") {
     std::string hint = closest_match(v, {"backward", "recorded"});
     w.fail("velocity", fmt::format("expected backward or recorded, got '{}'{}", v,
                                    hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
   }
-  if (format != "synthetic") {
-    const char* why = format == "highd"
-                          ? "HighD's xVelocity/yVelocity come from an offline smoothing of the "
-                            "whole track"
-                          : "NGSIM's v_Vel is a scalar speed of undocumented derivation";
-    w.fail("velocity", fmt::format("'recorded' is offered for the synthetic format only ({}, "
-                                   "not known to be causal; datasets/READERS.md): use 'backward'",
-                                   why));
+  if (!refusal.empty()) {
+    w.fail("velocity", fmt::format("'recorded' is not offered for the {} format ({}, not known "
+                                   "to be causal; datasets/READERS.md): use 'backward'",
+                                   format, refusal));
   }
   return VelocitySource::kRecorded;
 }
@@ -44,14 +41,13 @@ VelocitySource velocity_source(const Config& w, const std::string& format) {
 }  // namespace
 
 DatasetSpec DatasetSpec::from_config(const Config& d) {
+  return from_config(d, *make_reader(d));
+}
+
+DatasetSpec DatasetSpec::from_config(const Config& d, const Reader& reader) {
   DatasetSpec s;
   s.name = d.get_string("name");
   s.format = d.get_string("format");
-  if (s.format != "synthetic" && s.format != "ngsim" && s.format != "highd") {
-    std::string hint = closest_match(s.format, {"synthetic", "ngsim", "highd"});
-    d.fail("format", fmt::format("expected synthetic, ngsim or highd, got '{}'{}", s.format,
-                                 hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
-  }
   s.frame_rate = d.get_double("frame_rate", 10.0);
   if (!(s.frame_rate > 0))
     d.fail("frame_rate", fmt::format("expected Hz > 0, got {}", s.frame_rate));
@@ -66,10 +62,10 @@ DatasetSpec DatasetSpec::from_config(const Config& d) {
   if (!(s.windows.behind >= 0)) w.fail("behind", "expected metres >= 0");
   if (!(s.windows.ahead >= 0)) w.fail("ahead", "expected metres >= 0");
   if (!(s.windows.label_seconds > 0)) w.fail("label_seconds", "expected seconds > 0");
-  s.windows.velocity = velocity_source(w, s.format);
+  s.windows.velocity = velocity_source(w, s.format, reader);
 
   Config sp = d.table("split");
-  s.split.by_time = sp.get_choice("by", {"vehicle", "time"}) == "time";
+  s.split.by_time = sp.get_choice("by", {"vehicle", "time"}, "vehicle") == "time";
   s.split.test_fraction = sp.get_double("test_fraction", 0.3);
   s.split.val_fraction = sp.get_double("val_fraction", 0.1);
   s.split.seed = static_cast<uint64_t>(sp.get_int("seed", 0));
@@ -87,21 +83,20 @@ fs::path default_cache_dir() {
   return fs::current_path() / ".zoo-cache";
 }
 
-DatasetSpec check_dataset_config(const Config& dataset) {
-  DatasetSpec spec = DatasetSpec::from_config(dataset);
-  recording_source(dataset, spec.format, spec.frame_rate);
-  return spec;
+DatasetSpec check_dataset_config(const Config& dataset, Registries* registries) {
+  return DatasetSpec::from_config(dataset, *make_reader(dataset, registries));
 }
 
-OpenedDataset open_dataset(const Config& dataset, const fs::path& cache_dir, std::ostream* log) {
+OpenedDataset open_dataset(const Config& dataset, const fs::path& cache_dir, std::ostream* log,
+                           Registries* registries) {
   const auto start = std::chrono::steady_clock::now();
   OpenedDataset out;
   // Every key is read (and checked) before the cache key is taken from the
   // table and the input files' names, sizes and times.
-  out.spec = DatasetSpec::from_config(dataset);
-  RecordingSource source = recording_source(dataset, out.spec.format, out.spec.frame_rate);
+  std::shared_ptr<Reader> reader = make_reader(dataset, registries);
+  out.spec = DatasetSpec::from_config(dataset, *reader);
   out.spec.key = fnv1a_hex(fmt::format("builder {}\n{}\n{}", kWindowBuilderVersion,
-                                       dataset.to_toml(), source.fingerprint));
+                                       dataset.to_toml(), reader->fingerprint()));
   const fs::path file = cache_dir / fmt::format("{}-{}.windows", out.spec.name, out.spec.key);
 
   std::string why;
@@ -112,7 +107,7 @@ OpenedDataset open_dataset(const Config& dataset, const fs::path& cache_dir, std
     if (log)
       *log << fmt::format("dataset {}: building windows ({}: {})\n", out.spec.name, file.string(),
                           why);
-    out.set.recordings = source.build();
+    out.set.recordings = reader->read();
     for (std::size_t i = 0; i < out.set.recordings.size(); ++i) {
       auto w = build_windows(out.set.recordings[i], out.spec.windows, out.spec.split,
                              static_cast<int32_t>(i));

@@ -6,6 +6,7 @@
 
 #include <iostream>
 
+#include <zoo/datasets/readers.h>
 #include <zoo/error.h>
 #include <zoo/eval/metrics.h>
 #include <zoo/runtime.h>
@@ -74,6 +75,9 @@ void info(const CommonOptions& common, const std::string& line) {
 }
 
 Session::Session(const CommonOptions& common) {
+  // The built-in readers and metrics first: a plugin cannot shadow them.
+  data::register_builtin_readers(registries);
+  eval::register_builtin_metrics(registries);
   loader.load_search_path(common.plugin_dirs);
 }
 

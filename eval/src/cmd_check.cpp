@@ -8,8 +8,8 @@
 #include <zoo/datasets/loader.h>
 #include <zoo/error.h>
 
+#include <zoo/testing/check.h>
 #include "commands.h"
-#include "conformance.h"
 #include "pipeline.h"
 
 namespace zoo::cli {
@@ -27,18 +27,6 @@ Batch dataset_batch(const data::OpenedDataset& dataset) {
   o.batch_size = kWindows, o.shuffle = false;
   data::WindowLoader loader(dataset.set, indices, dataset.spec.windows, o);
   return loader.batch(0, 0);
-}
-
-const char* status_word(check::Property::Status s) {
-  switch (s) {
-    case check::Property::Status::kPass:
-      return "pass";
-    case check::Property::Status::kFail:
-      return "FAIL";
-    case check::Property::Status::kException:
-      return "exception";
-  }
-  return "?";
 }
 
 int run(const Command& self, const std::vector<std::string>& args) {
@@ -70,7 +58,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
   if (!data_file.empty()) {
     RunConfigs configs = load_run_configs(session, model_file, data_file, common);
     model_config = configs.model;
-    data::OpenedDataset dataset = open_dataset(configs.dataset, common);
+    data::OpenedDataset dataset = open_dataset(configs.dataset, common, session.registries);
     configs.dataset.check_unused();
     in.batch = dataset_batch(dataset);
     shape = {in.batch.history_frames(), in.batch.future_frames(), in.batch.dt};
@@ -101,18 +89,9 @@ int run(const Command& self, const std::vector<std::string>& args) {
   std::cout << fmt::format("zoo check {} ({}): {}, T {}, F {}{}\n", probe->name(), model_file,
                            source, shape.history, shape.future,
                            checkpoint.empty() ? "" : ", checkpoint " + checkpoint);
-  std::vector<check::Property> properties = check::run_checks(in);
-  int failed = 0, exceptions = 0;
-  for (const check::Property& p : properties) {
-    failed += p.status == check::Property::Status::kFail;
-    exceptions += p.status == check::Property::Status::kException;
-    std::cout << fmt::format("  {:<9}  {:<12}  {}\n", status_word(p.status), p.name, p.detail);
-  }
-  std::cout << fmt::format("{}: {} of {} properties passed{}\n", probe->name(),
-                           properties.size() - static_cast<std::size_t>(failed + exceptions),
-                           properties.size(),
-                           exceptions ? fmt::format(", {} declared exceptions", exceptions) : "");
-  return failed ? kExitFailure : kExitOk;
+  const testing::CheckReport report{check::run_checks(in)};
+  std::cout << report.summary(probe->name());
+  return report.passed() ? kExitOk : kExitFailure;
 }
 
 }  // namespace

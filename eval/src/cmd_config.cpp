@@ -31,11 +31,12 @@ int run(const Command& self, const std::vector<std::string>& args) {
   }
   int64_t future = 50;
   if (config.has("dataset")) {
-    future = data::check_dataset_config(config.table("dataset")).windows.future;
+    future =
+        data::check_dataset_config(config.table("dataset"), &session.registries).windows.future;
   }
   if (config.has("model")) {
     session.registries.create_model(config);
-    read_plan(config, future, common.seed);  // [train] and [eval]
+    read_plan(config, future, common.seed, session.registries);  // [train] and [eval]
   }
   config.check_unused();
   std::cout << config.to_toml();

@@ -68,7 +68,7 @@ int stats(const Command& self, const std::vector<std::string>& args) {
   Config config = session.load_config(file, common);
   for (const char* k : {"model", "train", "eval"})
     config.mark_used(k);
-  data::OpenedDataset dataset = open_dataset(config, common);
+  data::OpenedDataset dataset = open_dataset(config, common, session.registries);
   config.check_unused();
   const data::DatasetStats s = data::dataset_stats(dataset.set);
   if (json) {

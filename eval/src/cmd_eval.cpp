@@ -39,13 +39,15 @@ int run(const Command& self, const std::vector<std::string>& args) {
     }
     Trainer::load_model(*model, checkpoint);
   }
-  data::OpenedDataset dataset = open_dataset(configs.dataset, common);
-  RunPlan plan = read_plan(configs.model, dataset.spec.windows.future, common.seed);
+  data::OpenedDataset dataset = open_dataset(configs.dataset, common, session.registries);
+  RunPlan plan =
+      read_plan(configs.model, dataset.spec.windows.future, common.seed, session.registries);
   configs.model.check_unused();
   configs.dataset.check_unused();
   const ScoredSplit scored = evaluate_model(*model, plan, dataset, which, common);
-  const std::string metrics =
-      scored.evaluation.to_json({model->name(), dataset.spec.name, split, model->notes(), {}});
+  eval::EvaluationInfo about{model->name(), dataset.spec.name, split, model->notes(), {}, {}};
+  about.metrics = scored.metrics;
+  const std::string metrics = scored.evaluation.to_json(about);
   if (json) {
     std::cout << metrics << "\n";
   } else {

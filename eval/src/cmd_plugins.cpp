@@ -20,6 +20,27 @@ std::string component_description(const Registries& r, const std::string& kind,
   return out;
 }
 
+const Schema& component_schema(const Registries& r, const std::string& kind,
+                               const std::string& name) {
+  static const Schema none;
+  const Schema* out = &none;
+  r.for_each([&](const auto& registry) {
+    if (registry.kind() == kind && registry.has(name)) out = &registry.entry(name).schema;
+  });
+  return *out;
+}
+
+// "schema": the declared keys (an empty array: the factory's reads are the schema).
+void write_schema(JsonWriter& w, const Schema& schema) {
+  w.key("schema").begin_array();
+  for (const KeySpec& k : schema.keys()) {
+    w.begin_object().key("key").value(k.name).key("type").value(key_type_name(k.type));
+    w.key("default").value(k.fallback).key("allowed").value(k.allowed());
+    w.key("help").value(k.help).end_object();
+  }
+  w.end_array();
+}
+
 int run(const Command& self, const std::vector<std::string>& args) {
   CommonOptions common;
   bool json = false;
@@ -48,6 +69,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
       for (const auto& [kind, name] : p.components) {
         w.begin_object().key("kind").value(kind).key("name").value(name);
         w.key("description").value(component_description(session.registries, kind, name));
+        write_schema(w, component_schema(session.registries, kind, name));
         w.end_object();
       }
       w.end_array().end_object();

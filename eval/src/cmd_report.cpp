@@ -40,9 +40,9 @@ svg::Points all_frames(const torch::Tensor& xy) {
 SceneHypergraph hypergraph_of(const std::string& run, const Prediction& p, const Batch& b) {
   SceneHypergraph g;
   g.run = run;
-  auto affinity = p.extras.at("hypergraph_affinity")[0].to(torch::kDouble);    // [N, N]
-  auto incidence = p.extras.at("hypergraph_incidence")[0].to(torch::kDouble);  // [N, S1 * N]
-  auto sizes = p.extras.at("hypergraph_group_sizes")[0][0].to(torch::kLong);   // [S1]
+  auto affinity = p.extras.at(extras::kHypergraphAffinity)[0].to(torch::kDouble);    // [N, N]
+  auto incidence = p.extras.at(extras::kHypergraphIncidence)[0].to(torch::kDouble);  // [N, S1 * N]
+  auto sizes = p.extras.at(extras::kHypergraphGroupSizes)[0][0].to(torch::kLong);    // [S1]
   const int64_t N = affinity.size(0);
   auto seen = (b.history_mask.any(-1) & b.agent_mask)[0];  // [N]
   std::vector<int64_t> index_of(N, -1);
@@ -93,8 +93,9 @@ void draw_scenes(const fs::path& dir, const std::vector<int64_t>& ids, CommonOpt
       if (!fs::exists(best)) throw Error(best.string() + ": missing (is the run trained?)");
       Trainer::load_model(*model, best);
     }
-    if (!dataset) dataset = open_dataset(configs.dataset, common);
-    RunPlan plan = read_plan(configs.model, dataset->spec.windows.future, common.seed);
+    if (!dataset) dataset = open_dataset(configs.dataset, common, session.registries);
+    RunPlan plan =
+        read_plan(configs.model, dataset->spec.windows.future, common.seed, session.registries);
     loaded.push_back({column, model, plan});
   }
   if (!dataset) throw Error(dir.string() + "/manifest.json: the experiment has no runs");
@@ -128,7 +129,7 @@ void draw_scenes(const fs::path& dir, const std::vector<int64_t>& ids, CommonOpt
         for (int64_t k = 0; k < p.samples.size(2); ++k)
           run.samples.push_back(all_frames(p.samples[0][0][k]));
       scene.runs.push_back(std::move(run));
-      if (p.extras.count("hypergraph_incidence"))
+      if (p.extras.count(extras::kHypergraphIncidence))
         hypergraphs.push_back(hypergraph_of(l.column, p, b));
     }
     const fs::path file = dir / fmt::format("scene-{}.svg", id);

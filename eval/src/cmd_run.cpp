@@ -261,7 +261,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
   fs::path runs_root = fs::absolute(dir).lexically_normal();  // where sibling experiments live
   if (runs_root.filename().empty()) runs_root = runs_root.parent_path();
   runs_root = runs_root.parent_path();
-  data::OpenedDataset dataset = open_dataset(dataset_config, common);
+  data::OpenedDataset dataset = open_dataset(dataset_config, common, session.registries);
   dataset_config.check_unused();
   // Build every model and read every plan before training anything, so a
   // bad key in the last run stops the experiment at once.
@@ -269,7 +269,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
   std::vector<RunPlan> plans;
   for (RunSpec& r : runs) {
     models.push_back(build_model(session, r.model, r.seed, common.device));
-    plans.push_back(read_plan(r.model, dataset.spec.windows.future, r.seed));
+    plans.push_back(read_plan(r.model, dataset.spec.windows.future, r.seed, session.registries));
     r.model.check_unused();
   }
   // Each run's training hash, in order: a run with a stage_run is trained
@@ -305,7 +305,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
     const fs::path run_dir = dir / r.name;
     info(common, fmt::format("run {} ({}/{}): model {}", r.name, i + 1, runs.size(), model.name()));
     write_file_atomic(run_dir / "config.toml", resolved_run_config({r.model, dataset_config}));
-    eval::EvaluationInfo about{model.name(), dataset.spec.name, "test", model.notes(), {}};
+    eval::EvaluationInfo about{model.name(), dataset.spec.name, "test", model.notes(), {}, {}};
     if (model.trainable()) {
       adopt_trained_checkpoint(run_dir, hashes[i], plans[i].train.epochs, runs_root, common);
       TrainOutcome outcome =

@@ -5,6 +5,7 @@ namespace zoo::cli {
 
 Command plugins_command();
 Command config_check_command();
+Command config_schema_command();
 Command demo_command();
 Command train_command();
 Command eval_command();

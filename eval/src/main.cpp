@@ -17,9 +17,10 @@ using zoo::cli::Command;
 
 std::vector<Command> all_commands() {
   using namespace zoo::cli;
-  return {plugins_command(), config_check_command(), data_simulate_command(), data_stats_command(),
-          train_command(),   eval_command(),         run_command(),           report_command(),
-          bench_command(),   check_command(),        demo_command()};
+  return {plugins_command(),       config_check_command(), config_schema_command(),
+          data_simulate_command(), data_stats_command(),   train_command(),
+          eval_command(),          run_command(),          report_command(),
+          bench_command(),         check_command(),        demo_command()};
 }
 
 void print_usage(std::ostream& out, const std::vector<Command>& commands) {

@@ -40,14 +40,19 @@ std::shared_ptr<Model> build_model(Session& session, const Config& config, uint6
   return model;
 }
 
-data::OpenedDataset open_dataset(const Config& dataset, const CommonOptions& common) {
+data::OpenedDataset open_dataset(const Config& dataset, const CommonOptions& common,
+                                 Registries& registries) {
   return data::open_dataset(dataset.table("dataset"), data::default_cache_dir(),
-                            common.quiet ? nullptr : &std::cerr);
+                            common.quiet ? nullptr : &std::cerr, &registries);
 }
 
 std::string training_hash(const Config& c, const data::OpenedDataset& dataset, uint64_t seed) {
-  return fnv1a_hex(fmt::format("{}\n{}\n{}\nseed {}", c.table("model").to_toml(),
-                               c.table("train").to_toml(), dataset.spec.key, seed));
+  // A stage attached by zoo run is identified by the hash it was trained
+  // under, not by where its checkpoint lies: moving runs/ keeps every hash.
+  Config model = Config::parse(c.table("model").to_toml(), "hash");
+  if (model.has("stage.checkpoint_hash")) model.set("stage.checkpoint", "\"(by its hash)\"");
+  return fnv1a_hex(fmt::format("{}\n{}\n{}\nseed {}", model.to_toml(), c.table("train").to_toml(),
+                               dataset.spec.key, seed));
 }
 
 namespace {
@@ -67,7 +72,44 @@ data::LoaderOptions loader_options(const Config& table, int64_t default_batch, u
 
 }  // namespace
 
-RunPlan read_plan(const Config& c, int64_t future_frames, uint64_t seed) {
+const std::vector<std::string>& builtin_metric_names() {
+  static const std::vector<std::string> names{"rmse", "displacement", "nll", "intention"};
+  return names;
+}
+
+namespace {
+
+// [eval] metrics = [...]: registered names, the built-in ones among them.
+std::vector<std::pair<std::string, std::shared_ptr<Metric>>> read_metrics(const Config& e,
+                                                                          Registries& registries) {
+  const std::vector<std::string>& builtin = builtin_metric_names();
+  const std::vector<std::string> names = e.get_string_list("metrics", builtin);
+  std::vector<std::pair<std::string, std::shared_ptr<Metric>>> out;
+  for (const std::string& name : names) {
+    if (!registries.metrics.has(name)) {
+      std::string hint = closest_match(name, registries.metrics.names());
+      e.fail("metrics", fmt::format("unknown metric '{}' ({}known: {})", name,
+                                    hint.empty() ? "" : "did you mean '" + hint + "'? ",
+                                    join(registries.metrics.names(), ", ")));
+    }
+    if (std::count(names.begin(), names.end(), name) > 1)
+      e.fail("metrics", fmt::format("'{}' is listed twice", name));
+    if (std::find(builtin.begin(), builtin.end(), name) == builtin.end())
+      out.emplace_back(name, registries.metrics.create(name, e.table(name), registries));
+  }
+  for (const std::string& name : builtin) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      e.fail("metrics", fmt::format("'{}' is missing: the built-in metrics ({}) are always "
+                                    "computed, list them and add yours",
+                                    name, join(builtin, ", ")));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+RunPlan read_plan(const Config& c, int64_t future_frames, uint64_t seed, Registries& registries) {
   RunPlan plan;
   plan.seed = seed;
   Config train = c.table("train");
@@ -82,6 +124,7 @@ RunPlan read_plan(const Config& c, int64_t future_frames, uint64_t seed) {
   if (!(plan.miss_threshold > 0)) {
     e.fail("miss_threshold", fmt::format("expected metres > 0, got {}", plan.miss_threshold));
   }
+  plan.metrics = read_metrics(e, registries);
   plan.predict.samples = e.get_int("samples", 0);
   if (plan.predict.samples < 0) e.fail("samples", "expected 0 (the model's default) or more");
   try {
@@ -216,11 +259,14 @@ ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::Opened
                             split_name(split)));
   }
   ScoredSplit scored{eval::Evaluation(plan.horizons, plan.miss_threshold),
-                     std::vector<int64_t>(indices.begin(), indices.end())};
+                     std::vector<int64_t>(indices.begin(), indices.end()),
+                     {}};
   eval::Evaluation& evaluation = scored.evaluation;
   // The samples a stochastic model draws depend on the seed alone, not on
   // whether this process trained the model first.
   torch::manual_seed(plan.seed);
+  for (auto& [name, metric] : plan.metrics)
+    metric->reset();
   auto module = model.module();
   if (module) module->eval();
   const bool cuda =
@@ -232,16 +278,16 @@ ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::Opened
   for (int64_t b = 0; b < source.num_batches(); ++b) {
     Batch batch = source.batch(b, 0);
     Prediction p = model.predict(cuda ? batch.to(torch::kCUDA) : batch, plan.predict);
-    if (cuda) {
-      for (at::Tensor* t : {&p.point, &p.modes, &p.mode_prob, &p.samples, &p.gaussian}) {
-        if (t->defined()) *t = t->to(torch::kCPU);
-      }
-    }
+    if (cuda) p = p.to(torch::kCPU);
     evaluation.add(p, batch);
+    for (auto& [name, metric] : plan.metrics)
+      metric->add(p, batch);
     done += batch.batch_size();
     bar.update(done);
   }
   bar.finish();
+  for (auto& [name, metric] : plan.metrics)
+    scored.metrics[name] = metric->result();
   return scored;
 }
 
@@ -249,7 +295,9 @@ void write_run_results(const fs::path& dir, const ScoredSplit& scored,
                        const eval::EvaluationInfo& info) {
   write_file_atomic(dir / "window_errors.csv",
                     scored.evaluation.window_errors().to_csv(scored.windows));
-  write_file_atomic(dir / "metrics.json", scored.evaluation.to_json(info) + "\n");
+  eval::EvaluationInfo with_metrics = info;
+  with_metrics.metrics = scored.metrics;
+  write_file_atomic(dir / "metrics.json", scored.evaluation.to_json(with_metrics) + "\n");
 }
 
 std::string split_name(data::Split split) {

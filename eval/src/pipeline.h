@@ -32,8 +32,10 @@ RunConfigs load_run_configs(const Session& session, const std::string& model_fil
 std::shared_ptr<Model> build_model(Session& session, const Config& config, uint64_t seed,
                                    const std::string& device);
 
-// Opens the dataset (cache or build), logging to stderr unless quiet.
-data::OpenedDataset open_dataset(const Config& dataset, const CommonOptions& common);
+// Opens the dataset (cache or build) with the reader `registries` has for
+// its format, logging to stderr unless quiet.
+data::OpenedDataset open_dataset(const Config& dataset, const CommonOptions& common,
+                                 Registries& registries);
 
 // What identifies a trained model: the model and train tables, the
 // dataset's cache key and the seed.
@@ -51,8 +53,15 @@ struct RunPlan {
   double miss_threshold = 2.0;
   PredictOptions predict;  // [eval] samples
   uint64_t seed = 0;       // torch's RNG is reset to it before evaluating (sampling models)
+  // [eval] metrics beyond the built-in ones (which eval::Evaluation always
+  // computes), each built from `registries` with its table [eval.NAME].
+  std::vector<std::pair<std::string, std::shared_ptr<Metric>>> metrics;
 };
-RunPlan read_plan(const Config& model_config, int64_t future_frames, uint64_t seed);
+// The built-in metrics, computed by eval::Evaluation: the default of [eval]
+// metrics, and always computed (the reports read them).
+const std::vector<std::string>& builtin_metric_names();
+RunPlan read_plan(const Config& model_config, int64_t future_frames, uint64_t seed,
+                  Registries& registries);
 
 struct TrainOutcome {
   bool trained = false;  // false: an existing complete checkpoint was reused
@@ -86,6 +95,7 @@ eval::TrainingSummary training_summary(const std::filesystem::path& checkpoint,
 struct ScoredSplit {
   eval::Evaluation evaluation;
   std::vector<int64_t> windows;
+  std::map<std::string, MetricResult> metrics;  // RunPlan::metrics' results
 };
 
 // Scores `model` on `split`.

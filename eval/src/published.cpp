@@ -98,8 +98,8 @@ Published read_published(const fs::path& file) {
   p.file =
       !ec && !relative.empty() && *relative.begin() != ".." ? relative.string() : file.string();
   p.dataset = t.get_string("dataset");
-  p.metric = t.get_choice("metric", {"rmse", "rmse_lat"});
-  p.protocol = t.get_choice("protocol", {"point", "best-of-K"});
+  p.metric = t.get_choice("metric", {"rmse", "rmse_lat"}, "rmse");
+  p.protocol = t.get_choice("protocol", {"point", "best-of-K"}, "point");
   p.horizons = t.get_double_list("horizons");
   if (p.horizons.empty()) t.fail("horizons", "expected at least one horizon (seconds)");
   for (std::size_t i = 0; i < p.horizons.size(); ++i)
@@ -111,7 +111,8 @@ Published read_published(const fs::path& file) {
     Config c = columns.table(name);
     PublishedColumn column{name, c.get_string("label"), c.get_string("source"),
                            c.get_double_list("values"), p.protocol};
-    if (c.has("protocol")) column.protocol = c.get_choice("protocol", {"point", "best-of-K"});
+    if (c.has("protocol"))
+      column.protocol = c.get_choice("protocol", {"point", "best-of-K"}, "point");
     if (column.values.size() != p.horizons.size())
       c.fail("values", fmt::format("expected {} values (one per horizon), got {}",
                                    p.horizons.size(), column.values.size()));

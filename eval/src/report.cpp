@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <zoo/error.h>
@@ -84,6 +85,51 @@ void write_intention(const std::vector<Column>& columns, std::ostream& md, std::
     }
     md << "\n";
     csv << "\n";
+  }
+}
+
+// The metrics a run named in [eval] metrics beyond the built-in ones
+// (metrics.json "metrics"): one table per metric, a row per scalar and per
+// (value, horizon); results.csv rows metric_NAME_KEY[_h].
+void write_plugin_metrics(const std::vector<Column>& columns, std::ostream& md, std::ostream& csv) {
+  std::map<std::string, std::vector<std::vector<std::string>>> rows;  // metric -> key paths
+  for (const Column& c : columns) {
+    const RunMetrics& r = c.first();
+    if (!r.json.has("metrics")) continue;
+    for (const auto& [name, v] : r.json.object.at("metrics").object) {
+      auto& paths = rows[name];
+      auto add = [&paths](std::vector<std::string> p) {
+        if (std::find(paths.begin(), paths.end(), p) == paths.end()) paths.push_back(p);
+      };
+      if (v.has("scalars"))
+        for (const auto& [k, x] : v.object.at("scalars").object)
+          add({"scalars", k});
+      if (v.has("per_horizon"))
+        for (const auto& [k, hs] : v.object.at("per_horizon").object)
+          for (const auto& [h, x] : hs.object)
+            add({"per_horizon", k, h});
+    }
+  }
+  for (const auto& [name, paths] : rows) {
+    md << "\n\n## Metric `" << name << "` ([eval] metrics)\n\n| |";
+    std::string rule = "|---|";
+    for (const Column& c : columns)
+      md << " " << c.name << " |", rule += "---|";
+    md << "\n" << rule << "\n";
+    for (const std::vector<std::string>& p : paths) {
+      std::vector<std::string> key{"metrics", name};
+      key.insert(key.end(), p.begin(), p.end());
+      const std::string label = p.size() == 2 ? p[1] : p[1] + " at " + p[2];
+      md << "| " << label << " |";
+      csv << "metric_" << name << "_" << join_key(std::vector<std::string>(p.begin() + 1, p.end()))
+          << ",,";
+      for (const Column& c : columns) {
+        md << " " << cell(lookup(c, key)) << " |";
+        csv << csv_cells(c, key);
+      }
+      md << "\n";
+      csv << "\n";
+    }
   }
 }
 
@@ -298,6 +344,7 @@ std::string write_report(const fs::path& dir) {
   md << smoothness_markdown(runs, csv);
   md << training_markdown(runs);
   write_intention(runs, md, csv);
+  write_plugin_metrics(runs, md, csv);
   const auto figures = report_figures(m, runs);
   md << "\n## Figures\n\n";
   for (const auto& [file, text] : figures) {

@@ -5,4 +5,5 @@ zoo_add_plugin(giraffe
     src/dgcn.cpp
     src/giraffe.cpp
     src/graph.cpp
-    src/plugin.cpp)
+    src/plugin.cpp
+    src/schema.cpp)

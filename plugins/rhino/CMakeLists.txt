@@ -4,6 +4,7 @@ zoo_add_plugin_library(zoo_rhino_parts
   SOURCES
     src/generator.cpp
     src/hypergraph.cpp
+    src/schema.cpp
     src/topology.cpp
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(zoo_rhino_parts PRIVATE fmt::fmt)

@@ -18,6 +18,7 @@ zoo_test_plugin(fixture_twin fixtures/twin_plugin.cpp)
 zoo_test_plugin(fixture_wrong_abi fixtures/wrong_abi_plugin.cpp)
 zoo_test_plugin(fixture_wrong_torch fixtures/wrong_torch_plugin.cpp)
 zoo_test_plugin(fixture_flawed fixtures/flawed_plugin.cpp)  # zoo check's tests (eval suite)
+zoo_test_plugin(fixture_extension fixtures/extension_plugin.cpp)  # a reader and a metric (eval suite)
 set(ZOO_IN_TREE ${ZOO_IN_TREE_SAVED})
 
 add_executable(zoo_core_tests

@@ -76,7 +76,12 @@ TEST(Config, CheckedGettersFailWithTheRangeExpected) {
   EXPECT_DOUBLE_EQ(m.get_non_negative("absent_w", 0.0), 0.0);
   EXPECT_EQ(error_of([&] { m.get_non_negative("w", 1.0); }),
             "x.toml: m.w: expected a number >= 0, got -1");
-  EXPECT_EQ(m.get_choice("absent_b", {"diffusion", "chebyshev"}), "diffusion");
+  EXPECT_EQ(m.get_choice("absent_b", {"diffusion", "chebyshev"}, "chebyshev"), "chebyshev");
+  // Without a fallback a choice is required: the first listed is no default.
+  EXPECT_NE(error_of([&] {
+              m.get_choice("absent_b", {"diffusion", "chebyshev"});
+            }).find("m.absent_b"),
+            std::string::npos);
   EXPECT_EQ(error_of([&] {
               m.get_choice("b", {"diffusion", "chebyshev"});
             }),

@@ -82,7 +82,7 @@ TEST(Registry, CreatedObjectHoldsItsLibraryUntilDestroyed) {
   zoo::Registries r;
   auto library = std::make_shared<int>(7);  // stands in for a loaded plugin
   std::weak_ptr<int> watch = library;
-  zoo::Registry<zoo::Encoder>::Entry entry{library, encoder_factory(), "", "test"};
+  zoo::Registry<zoo::Encoder>::Entry entry{library, encoder_factory(), "", "test", {}};
   r.encoders.add_entry("graph", std::move(entry));
   library.reset();
   auto object = r.encoders.create("graph", zoo::Config(), r);

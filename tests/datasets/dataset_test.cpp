@@ -121,8 +121,8 @@ TEST(Dataset, EveryKeyHasItsCheck) {
     return error_of([&] { open_dataset(c.table("dataset"), cache.path, nullptr); });
   };
   EXPECT_EQ(with_format("synthtic"),
-            "f.toml: dataset.format: expected synthetic, ngsim or highd, got 'synthtic' (did you "
-            "mean 'synthetic'?)");
+            "f.toml: dataset.format: unknown reader 'synthtic' (did you mean 'synthetic'? known: "
+            "highd, ngsim, synthetic)");
   zoo::Config no_name = zoo::Config::parse("[dataset]\nformat = 'synthetic'\n", "n.toml");
   EXPECT_EQ(error_of([&] { open_dataset(no_name.table("dataset"), cache.path, nullptr); }),
             "n.toml: dataset.name: missing, expected a string");
@@ -131,20 +131,24 @@ TEST(Dataset, EveryKeyHasItsCheck) {
   EXPECT_EQ(bad("velocity = 'recordd'\n"),
             "tiny.toml: dataset.windows.velocity: expected backward or recorded, got 'recordd' "
             "(did you mean 'recorded'?)");
+  // The readers check that their files exist: any existing file will do here.
+  const std::string files = "files = ['" ZOO_TEST_SOURCE_DIR "/tests/datasets/dataset_test.cpp']\n";
   for (const char* format : {"ngsim", "highd"}) {
     zoo::Config c = zoo::Config::parse(std::string("[dataset]\nname = 'x'\nformat = '") + format +
-                                           "'\nfiles = ['x.csv']\n[dataset.windows]\n"
+                                           "'\n" + files +
+                                           "[dataset.windows]\n"
                                            "velocity = 'recorded'\n",
                                        "v.toml");
     const std::string e = error_of([&] { DatasetSpec::from_config(c.table("dataset")); });
-    EXPECT_EQ(e.rfind("v.toml: dataset.windows.velocity: 'recorded' is offered for the synthetic "
-                      "format only (",
+    EXPECT_EQ(e.rfind(std::string("v.toml: dataset.windows.velocity: 'recorded' is not offered "
+                                  "for the ") +
+                          format + " format (",
                       0),
               0u)
         << e;
     EXPECT_NE(e.find("not known to be causal"), std::string::npos) << e;
-    c = zoo::Config::parse(std::string("[dataset]\nname = 'x'\nformat = '") + format + "'\n",
-                           "v.toml");
+    c = zoo::Config::parse(
+        std::string("[dataset]\nname = 'x'\nformat = '") + format + "'\n" + files, "v.toml");
     EXPECT_EQ(DatasetSpec::from_config(c.table("dataset")).windows.velocity,
               VelocitySource::kBackward);
   }

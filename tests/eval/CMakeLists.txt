@@ -7,7 +7,7 @@ add_executable(zoo_eval_tests ${ZOO_EVAL_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/eva
 target_include_directories(zoo_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common
   ${PROJECT_SOURCE_DIR}/eval/src)
 find_package(ZLIB REQUIRED)  # cv_reference_test reads the shipped sample itself
-target_link_libraries(zoo_eval_tests PRIVATE zoo::core zoo_metrics fmt::fmt GTest::gtest_main
+target_link_libraries(zoo_eval_tests PRIVATE zoo::core zoo_metrics zoo_testing fmt::fmt GTest::gtest_main
   ZLIB::ZLIB)
 target_compile_definitions(zoo_eval_tests PRIVATE
   ZOO_BINARY="$<TARGET_FILE:zoo>"
@@ -16,7 +16,7 @@ target_compile_definitions(zoo_eval_tests PRIVATE
 set_target_properties(zoo_eval_tests PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests
   BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
-add_dependencies(zoo_eval_tests zoo baselines fixture_good fixture_flawed)
+add_dependencies(zoo_eval_tests zoo baselines fixture_good fixture_flawed fixture_extension)
 gtest_discover_tests(zoo_eval_tests TEST_PREFIX "eval." DISCOVERY_TIMEOUT 60)
 
 # Every shipped model passes zoo check (DESIGN §8), in its quick profile

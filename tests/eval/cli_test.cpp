@@ -80,7 +80,9 @@ TEST(Cli, ConfigCheckReportsAMisspeltKeyWithTheSuggestion) {
   auto file = dir.write("cv.toml", "[model]\nname = 'cv'\nframse = 3\n");
   Result r = run_zoo("config check " + file.string());
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.err, file.string() + ": model.framse: unknown key (did you mean 'model.frames'?)\n");
+  EXPECT_EQ(r.err, file.string() +
+                ": model.framse: model 'cv' has no key 'framse' (did you mean 'frames'? its "
+                "keys: frames)\n");
 
   auto typo = dir.write("typo.toml", "[model]\nname = 'cvv'\n");
   Result t = run_zoo("config check " + typo.string());

@@ -121,9 +121,8 @@ TEST(Pipeline, RunTrainsEvaluatesReportsAndIsRepeatable) {
   ASSERT_EQ(seeded.code, 0) << seeded.err;
   EXPECT_NE(slurp(t.dir.path / "seed1/vlstm/train.log").find("epoch 1 "), std::string::npos);
   // A folder holding another config's checkpoint (seed 1) copies the identical run too.
-  ASSERT_EQ(t.zoo("run " + t.experiment.string() + " --out " + (t.dir.path / "seed1").string())
-                .code,
-            0);
+  ASSERT_EQ(
+      t.zoo("run " + t.experiment.string() + " --out " + (t.dir.path / "seed1").string()).code, 0);
   EXPECT_EQ(slurp(t.dir.path / "seed1/vlstm/metrics.json"), vl);
   EXPECT_NE(slurp(t.dir.path / "seed1/vlstm/train.log").find("# checkpoint copied from"),
             std::string::npos);
@@ -216,6 +215,20 @@ stage_run = "giraffe"
       0);
   EXPECT_EQ(slurp(out / "rhino/metrics.json"), first);
   EXPECT_NE(r.out.find("| 5.0 s (50) |"), std::string::npos);
+  // Moved elsewhere, the runs keep their training hashes: nothing retrains.
+  const fs::path moved = t.dir.path / "moved" / "runs";
+  fs::create_directories(moved.parent_path());
+  fs::rename(out, moved);
+  const std::string giraffe_log = slurp(moved / "giraffe/train.log");
+  const std::string rhino_log = slurp(moved / "rhino/train.log");
+  ASSERT_EQ(
+      t.zoo("run " + experiment("[\"giraffe\", \"rhino\"]").string() + " --out " + moved.string())
+          .code,
+      0);
+  EXPECT_EQ(slurp(moved / "giraffe/train.log"), giraffe_log);
+  EXPECT_EQ(slurp(moved / "rhino/train.log"), rhino_log);
+  EXPECT_EQ(slurp(moved / "rhino/metrics.json"), first);
+  fs::rename(moved, out);
 
   // zoo report --scene: each column's prediction for test windows 0 and 3,
   // and RHINO's hypergraph beside its matrices.

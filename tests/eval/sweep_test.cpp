@@ -132,7 +132,7 @@ TEST(Sweep, SweptExperimentRunsEveryPointAndReportsThemAsColumns) {
   auto bad =
       zoo::test::run_zoo("run " + typo.string() + " --out " + out.string() + " --quiet", env);
   EXPECT_EQ(bad.code, 1);
-  EXPECT_NE(bad.err.find("model.frame: unknown key (did you mean 'model.frames'?)"),
+  EXPECT_NE(bad.err.find("model.frame: model 'cv' has no key 'frame' (did you mean 'frames'?"),
             std::string::npos)
       << bad.err;
   EXPECT_EQ(bad.err_lines(), 1) << bad.err;

@@ -2,7 +2,7 @@
 file(GLOB ZOO_PLUGINS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(zoo_plugins_tests ${ZOO_PLUGINS_TEST_SOURCES})
 target_include_directories(zoo_plugins_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
-target_link_libraries(zoo_plugins_tests PRIVATE zoo::core GTest::gtest_main)
+target_link_libraries(zoo_plugins_tests PRIVATE zoo::core zoo_testing GTest::gtest_main)
 target_compile_definitions(zoo_plugins_tests PRIVATE
   ZOO_TEST_PLUGIN_DIR="${ZOO_PLUGIN_OUTPUT_DIR}"
   ZOO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -96,7 +96,8 @@ TEST(ConstantVelocity, BadConfigValuesAreOneLineErrors) {
   EXPECT_EQ(error_of([&] { p.cv("[model]\nname = 'cv'\nframes = 'all'\n"); }),
             "cv.toml: model.frames: expected an integer, got a string");
   EXPECT_EQ(error_of([&] { p.cv("[model]\nname = 'cv'\nframe = 2\n"); }),
-            "cv.toml: model.frame: unknown key (did you mean 'model.frames'?)");
+            "cv.toml: model.frame: model 'cv' has no key 'frame' (did you mean 'frames'? its keys: "
+            "frames)");
   const std::string unknown = error_of([&] { p.cv("[model]\nname = 'vc'\n"); });
   EXPECT_EQ(unknown.rfind("cv.toml: model.name: unknown model 'vc' (did you mean 'cv'? known: ", 0),
             0u)

@@ -161,7 +161,7 @@ TEST(Giraffe, BehaviorGraphIsTheKroneckerExpansionWithInfeasibleNodesIsolated) {
     EXPECT_TRUE(graph.node_mask[0][5].item<bool>());
     EXPECT_FALSE(graph.node_mask[0][6].item<bool>());
     // Node features are v_{i,m} in node order i*3+m.
-    EXPECT_TRUE(torch::equal(graph.extras.at("features")[0][4], features[0][1][1]));
+    EXPECT_TRUE(torch::equal(graph.features[0][4], features[0][1][1]));
   }
   zoo::Config bad = zoo::Config::parse("behavior_relation = 'some'\n", "b.toml");
   EXPECT_EQ(zoo::test::error_of([&] {
@@ -201,7 +201,7 @@ TEST(Giraffe, ExposesEmbeddingsAndTheAgentBehaviorGraphToALaterStage) {
   zoo::Config c = zoo::Config::parse("", "b.toml");
   auto builder = g.registries.graph_builders.create("giraffe_behavior_graph", c, g.registries);
   zoo::Graph graph = builder->build(batch, v);
-  EXPECT_EQ(graph.extras.at("features").sizes(), (std::vector<int64_t>{2, 27, 47}));
+  EXPECT_EQ(graph.features.sizes(), (std::vector<int64_t>{2, 27, 47}));
   EXPECT_FALSE(graph.node_mask[0][2].item<bool>());  // infeasible R of the target: isolated
   EXPECT_EQ(graph.adjacency[0][2].abs().sum().item<float>(), 0.0f);
   EXPECT_TRUE(graph.node_mask[0][1].item<bool>());
@@ -217,6 +217,33 @@ TEST(Giraffe, ExposesEmbeddingsAndTheAgentBehaviorGraphToALaterStage) {
   for (const auto& p : model->module()->parameters())
     if (p.grad().defined()) total += p.grad().abs().sum().item<double>();
   EXPECT_GT(total, 0.0);
+}
+
+// Each component's table is checked against the keys it declares (its
+// Schema) before it is built: a key of another part of GIRAFFE, or a
+// misspelt one, fails naming the component and the closest declared key.
+TEST(Giraffe, ComponentsRejectKeysTheyDoNotDeclare) {
+  Giraffe g;
+  const zoo::Config c = zoo::Config::parse(
+      "[graph]\nhidden = 8\n[encoder]\nhiden = 8\n[decoder]\nlatent = 8\n", "parts.toml");
+  EXPECT_EQ(zoo::test::error_of([&] {
+              g.registries.graph_builders.create("giraffe_agent_graph", c.table("graph"),
+                                                 g.registries);
+            }),
+            "parts.toml: graph.hidden: graph builder 'giraffe_agent_graph' has no key 'hidden' "
+            "(its keys: graph_radius, graph_scale)");
+  const std::string encoder = zoo::test::error_of(
+      [&] { g.registries.encoders.create("giraffe_dgcn", c.table("encoder"), g.registries); });
+  EXPECT_EQ(encoder.rfind("parts.toml: encoder.hiden: encoder 'giraffe_dgcn' has no key 'hiden' "
+                          "(did you mean 'hidden'? its keys: graph_radius, ",
+                          0),
+            0u)
+      << encoder;
+  // The decoder's in_features has no default: the caller knows H~'s width.
+  EXPECT_EQ(zoo::test::error_of([&] {
+              g.registries.generators.create("giraffe_decoder", c.table("decoder"), g.registries);
+            }),
+            "parts.toml: decoder.in_features: missing, expected an integer");
 }
 
 // One DGCN layer on a 3-node directed graph with known weights, against the
@@ -239,7 +266,7 @@ TEST(Giraffe, DiffusionConvMatchesHandComputation) {
     params["bias"].fill_(0.5f);
     zoo::Graph graph;
     graph.adjacency = torch::tensor({0.f, 2.f, 0.f, 1.f, 0.f, 1.f, 0.f, 3.f, 0.f}).view({1, 3, 3});
-    graph.extras["features"] = torch::tensor({1.f, 2.f, 3.f}).view({1, 3, 1});
+    graph.features = torch::tensor({1.f, 2.f, 3.f}).view({1, 3, 1});
     // P_f x = (2, 2, 2), P_f^2 x = (2, 2, 2); P_b x = (2, 2.2, 2), P_b^2 x = (2.2, 2, 2.2).
     // Chebyshev T_2 = 2 P (P x) - x: forward (3, 2, 1), backward (3.4, 2, 1.4).
     const bool cheb = std::string(basis) == "chebyshev";
@@ -253,11 +280,16 @@ TEST(Giraffe, DiffusionConvMatchesHandComputation) {
 
 TEST(Giraffe, EncoderAndGeneratorComposeIntoAPrediction) {
   Giraffe g;
-  zoo::Config c = zoo::Config::parse("hidden = 8\nembedding = 4\nlatent = 8\ndecoder_hidden = 8\n",
-                                     "parts.toml");
-  auto builder = g.registries.graph_builders.create("giraffe_agent_graph", c, g.registries);
-  auto encoder = g.registries.encoders.create("giraffe_dgcn", c, g.registries);
-  auto generator = g.registries.generators.create("giraffe_decoder", c, g.registries);
+  // Each part reads its own table: the keys it declares, nothing else.
+  zoo::Config c = zoo::Config::parse(
+      "[graph]\n[encoder]\nhidden = 8\nembedding = 4\n[decoder]\nin_features = 16\n"
+      "latent = 8\ndecoder_hidden = 8\n",
+      "parts.toml");
+  auto builder =
+      g.registries.graph_builders.create("giraffe_agent_graph", c.table("graph"), g.registries);
+  auto encoder = g.registries.encoders.create("giraffe_dgcn", c.table("encoder"), g.registries);
+  auto generator =
+      g.registries.generators.create("giraffe_decoder", c.table("decoder"), g.registries);
   c.check_unused();
   zoo::Batch batch = small_batch(2, 5, 4);
   zoo::Graph graph = builder->build(batch, {});

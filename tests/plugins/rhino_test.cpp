@@ -330,8 +330,9 @@ TEST(Rhino, BadConfigValuesAndBatchesAreOneLineErrors) {
                 "giraffe_dgcn, giraffe_diffusion_conv, rhino_hypergraph_encoder)");
   EXPECT_EQ(error("[model.generator]", "[model.generator]\nlatent_layerz = 2"),
             file +
-                ": model.generator.latent_layerz: unknown key (did you mean "
-                "'model.generator.latent_layers'?)");
+                ": model.generator.latent_layerz: model 'rhino' [generator] has no key "
+                "'latent_layerz' (did you mean 'latent_layers'? its keys: latent, sample_from, "
+                "latent_dim, latent_layers, latent_width, hidden, curve_degree)");
 
   auto model = r.model(r.toml());
   zoo::Batch other = zoo::Batch::empty(1, kT + 1, kF);

@@ -323,7 +323,7 @@ TEST(SocialLstm, BadConfigValuesAreOneLineErrors) {
   EXPECT_EQ(error("cslstm", "pooling = 'max'\n"),
             "cslstm.toml: model.pooling: expected 'conv' or 'fc', got 'max'");
   EXPECT_EQ(error("slstm", "pooling = 'max'\n"),
-            "slstm.toml: model.pooling: expected 'fc' or 'conv', got 'max'");
+            "slstm.toml: model.pooling: expected 'conv' or 'fc', got 'max'");
   EXPECT_EQ(error("cslstm", "conv_depth = 0\n"),
             "cslstm.toml: model.conv_depth: expected an integer >= 1, got 0");
   EXPECT_EQ(error("cslstm", "conv_3x1_depth = 0\n"),
@@ -352,7 +352,11 @@ TEST(SocialLstm, BadConfigValuesAreOneLineErrors) {
   EXPECT_EQ(error("cslstm", "frame_stride = 0\n"),
             "cslstm.toml: model.frame_stride: expected an integer >= 1, got 0");
   EXPECT_EQ(error("cslstm", "manuevers = true\n"),
-            "cslstm.toml: model.manuevers: unknown key (did you mean 'model.maneuvers'?)");
+            "cslstm.toml: model.manuevers: model 'cslstm' has no key 'manuevers' (did you mean "
+            "'maneuvers'? its keys: embedding, encoder_hidden, decoder_hidden, dynamics_embedding, "
+            "pooling, conv_depth, conv_3x1_depth, social_embedding, maneuvers, decoder_output, "
+            "grid_length, grid_cell, pretrain_epochs, frame_stride, position_scale, "
+            "velocity_input, velocity_scale, future_anchor)");
 }
 
 TEST(SocialLstm, ShippedConfigsBuildTheModels) {

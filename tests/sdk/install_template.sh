@@ -1,41 +1,68 @@
 #!/usr/bin/env bash
-# Installs zoo into a prefix, builds examples/plugin-template against it out
-# of tree, and checks that the installed `zoo` finds and runs the template.
+# The walk of examples/plugin-template/README.md, as a new author does it:
+# install zoo into a prefix, copy the template, change its name in one
+# place, build it against the installed SDK, run its tests (zoo check as a
+# library call among them), `zoo check` it, and `zoo run` the experiment
+# comparing it with constant velocity on the installed US-101 sample.
 # Usage: install_template.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1
 src=$2
 work=$(cd "$build" && pwd)/sdk-test  # fixed paths, so ccache hits on the next run
 src=$(cd "$src" && pwd)
-rm -rf "$work"
+rm -rf "$work/prefix" "$work/my-model/src" "$work/runs"
 mkdir -p "$work"
+export ZOO_CACHE_DIR="$work/cache"  # the sample's windows, kept between runs
+step() { echo "sdk: $1 ($SECONDS s)"; }
 
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
+zoo="$work/prefix/bin/zoo"
+step "installed"
+
+# Copy, and set the name in the one place it is set.
+mkdir -p "$work/my-model"
+cp -r "$src/examples/plugin-template/." "$work/my-model/"
+sed -i 's/set(ZOO_MODEL_NAME "template-linear")/set(ZOO_MODEL_NAME "my-model")/' \
+  "$work/my-model/CMakeLists.txt"
+grep -q '"my-model"' "$work/my-model/CMakeLists.txt" || { echo "the name did not change"; exit 1; }
 launcher=()
 if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-cmake -S "$src/examples/plugin-template" -B "$work/build" -G Ninja \
+cmake -S "$work/my-model" -B "$work/my-model/build" -G Ninja \
   -DCMAKE_PREFIX_PATH="$work/prefix" "${launcher[@]}" > "$work/configure.log"
-cmake --build "$work/build" -j2 > "$work/build.log"
+cmake --build "$work/my-model/build" -j2 > "$work/build.log" || { cat "$work/build.log"; exit 1; }
+step "built"
+ctest --test-dir "$work/my-model/build" --output-on-failure > "$work/ctest.log" 2>&1 ||
+  { cat "$work/ctest.log"; exit 1; }
+step "its tests passed"
 
-zoo="$work/prefix/bin/zoo"
-json=$(ZOO_PLUGIN_PATH="$work/build" "$zoo" plugins --json)
-grep -q '"name":"template-linear"' <<< "$json" || { echo "template-linear not listed: $json"; exit 1; }
+export ZOO_PLUGIN_PATH="$work/my-model/build"
+json=$("$zoo" plugins --json)
+grep -q '"name":"my-model"' <<< "$json" || { echo "my-model not listed: $json"; exit 1; }
+grep -q '"key":"hidden"' <<< "$json" || { echo "its schema is not listed: $json"; exit 1; }
 grep -q '"name":"cv"' <<< "$json" || { echo "installed baselines not listed: $json"; exit 1; }
 
-out=$(ZOO_PLUGIN_PATH="$work/build" "$zoo" demo "$src/examples/plugin-template/config/template.toml" --threads 1)
-grep -q "model 'template-linear'" <<< "$out" || { echo "template did not predict: $out"; exit 1; }
-[ "$(grep -c ' s ' <<< "$out")" -eq 5 ] || { echo "expected 5 horizons: $out"; exit 1; }
-
-# A misspelt key in the template's config is caught by the installed zoo.
-if ZOO_PLUGIN_PATH="$work/build" "$zoo" config check \
-    "$src/examples/plugin-template/config/template.toml" --set model.hiden=8 2> "$work/err"; then
+# A misspelt key is rejected by the installed zoo, naming the model.
+if "$zoo" config check "$work/my-model/build/model.toml" --set model.hiden=8 2> "$work/err"; then
   echo "misspelt key accepted"; exit 1
 fi
-grep -q "did you mean 'model.hidden'" "$work/err" || { cat "$work/err"; exit 1; }
+grep -q "model 'my-model' has no key 'hiden' (did you mean 'hidden'?" "$work/err" ||
+  { cat "$work/err"; exit 1; }
 # The conformance check, as a third-party author runs it on their plugin.
-if ! ZOO_PLUGIN_PATH="$work/build" "$zoo" check "$src/examples/plugin-template/config/template.toml" \
-    --threads 1 > "$work/check.log" 2>&1; then
+if ! "$zoo" check "$work/my-model/build/model.toml" --threads 2 > "$work/check.log" 2>&1; then
   cat "$work/check.log"; exit 1
 fi
-grep -q "template-linear: 8 of 8 properties passed" "$work/check.log" || { cat "$work/check.log"; exit 1; }
-echo "sdk: installed zoo lists, runs and checks the out-of-tree template"
+grep -q "my-model: 8 of 8 properties passed" "$work/check.log" || { cat "$work/check.log"; exit 1; }
+step "zoo check passed"
+
+# The comparison with constant velocity on the installed US-101 sample.
+(cd "$work" && "$zoo" run my-model/build/compare.toml --threads 2 --quiet) > "$work/run.log" 2>&1 ||
+  { cat "$work/run.log"; exit 1; }
+report="$work/runs/compare-my-model/report.md"
+for run in cv model; do
+  [ -s "$work/runs/compare-my-model/$run/metrics.json" ] || { echo "no metrics for $run"; exit 1; }
+done
+grep -q '"model":"my-model"' "$work/runs/compare-my-model/model/metrics.json" ||
+  { echo "the model run is not my-model"; exit 1; }
+grep -q "ngsim-us101-sample" "$report" || { cat "$report"; exit 1; }
+step "zoo run compared it with CV"
+echo "sdk: the template walk works: copy, one name, build, test, check, run"

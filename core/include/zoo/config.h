@@ -6,7 +6,9 @@
 //   the key (or "--set" for an override).
 // - Every key read is remembered. After the components of a run are built,
 //   check_unused() reports the first key nobody read as unknown, with the
-//   closest key that was read: the components' own reads are the schema.
+//   closest key that was read. A component with a declared Schema
+//   (zoo/schema.h) is checked against it before it is built; for one
+//   without, its own reads are the schema.
 // - `extends = "base.toml"` (or a list) at the top of a file merges the
 //   base first; the file's own values win. Relative paths read with
 //   get_path() resolve against the file that set them.
@@ -77,8 +79,11 @@ class Config {
   double get_positive(const std::string& key) const;
   double get_positive(const std::string& key, double fallback) const;
   double get_non_negative(const std::string& key, double fallback) const;
-  // One of `choices`; the fallback is choices.front().
+  // One of `choices`. Without a fallback the key is required: a choice has
+  // no implicit default (the first listed is not one).
   std::string get_choice(const std::string& key, const std::vector<std::string>& choices) const;
+  std::string get_choice(const std::string& key, const std::vector<std::string>& choices,
+                         const std::string& fallback) const;
 
   // Marks `key` (a value or a whole table) as read without reading it.
   void mark_used(const std::string& key) const;

@@ -28,8 +28,9 @@ class PluginLoader {
   explicit PluginLoader(Registries& registries);
   ~PluginLoader();
 
-  // Loads one plugin file. A plugin whose name is already loaded is skipped
-  // (earlier entries of the search path win) and nullptr is returned.
+  // Loads one plugin file. The same file again is skipped and nullptr is
+  // returned; another file with the name of a loaded plugin is an error
+  // naming both files.
   const PluginInfo* load_file(const std::filesystem::path& file);
   // A directory: every *.so directly in it, in name order. A file: load_file.
   void load(const std::filesystem::path& dir_or_file);

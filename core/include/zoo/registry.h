@@ -2,7 +2,9 @@
 // Registry: one per component kind, name -> factory taking the component's
 // config table. Registries groups them; it is owned by whoever runs zoo (no
 // global state), filled by the plugin loader, and handed to factories so a
-// model can build its parts (or another model as a stage) by name.
+// model can build its parts (or another model as a stage) by name. An entry
+// may carry the component's declared Schema (zoo/schema.h): create() then
+// checks the table against it before the factory runs.
 #include <functional>
 #include <map>
 #include <memory>
@@ -16,6 +18,8 @@
 #include "zoo/graph_builder.h"
 #include "zoo/metric.h"
 #include "zoo/model.h"
+#include "zoo/reader.h"
+#include "zoo/schema.h"
 
 namespace zoo {
 
@@ -41,14 +45,17 @@ class Registry {
     Factory factory;
     std::string description;
     std::string origin;  // "plugin 'name' (file)", or "built-in"
+    Schema schema;       // the declared keys; empty: the factory's reads are the schema
   };
 
   explicit Registry(std::string kind) : kind_(std::move(kind)) {}
 
   const std::string& kind() const { return kind_; }
 
-  void add(const std::string& name, Factory factory, std::string description = {}) {
-    add_entry(name, Entry{nullptr, std::move(factory), std::move(description), "built-in"});
+  void add(const std::string& name, Factory factory, std::string description = {},
+           Schema schema = {}) {
+    add_entry(name, Entry{nullptr, std::move(factory), std::move(description), "built-in",
+                          std::move(schema)});
   }
 
   void add_entry(const std::string& name, Entry entry) {
@@ -75,6 +82,7 @@ class Registry {
   std::shared_ptr<T> create(const std::string& name, const Config& config,
                             Registries& registries) const {
     const Entry& e = entry(name);
+    if (e.schema.declared()) e.schema.check(config, kind_ + " '" + name + "'");
     std::unique_ptr<T> object = e.factory(config, registries);
     if (!object) throw Error(kind_ + " '" + name + "': its factory returned nothing");
     std::shared_ptr<Component> held = detail::adopt(std::move(object), e.library);
@@ -109,15 +117,16 @@ struct Registries {
   Registry<Generator> generators{"generator"};
   Registry<Metric> metrics{"metric"};
   Registry<Model> models{"model"};
+  Registry<Reader> readers{"reader"};  // dataset formats (dataset.format)
 
   // Calls f(registry) for each kind, in the order above.
   template <class F>
   void for_each(F&& f) {
-    f(graph_builders), f(encoders), f(generators), f(metrics), f(models);
+    f(graph_builders), f(encoders), f(generators), f(metrics), f(models), f(readers);
   }
   template <class F>
   void for_each(F&& f) const {
-    f(graph_builders), f(encoders), f(generators), f(metrics), f(models);
+    f(graph_builders), f(encoders), f(generators), f(metrics), f(models), f(readers);
   }
 
   // Moves every entry of `other` in, all or nothing: a name already present

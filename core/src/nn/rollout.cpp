@@ -24,9 +24,16 @@ at::Tensor constant_velocity_rollout(const Batch& batch, int64_t frames) {
   return point * lo.seen.unsqueeze(-1).unsqueeze(-1).to(h.scalar_type());  // [B, N, F, 2]
 }
 
+Schema future_anchor_schema() {
+  return Schema().choice("future_anchor", {"constant-velocity", "last-position"},
+                         "constant-velocity",
+                         "where decoded displacements start: the constant-velocity roll-out "
+                         "(the network learns the departure from CV) or the last observed "
+                         "position");
+}
+
 FutureAnchor future_anchor_from_config(const Config& config) {
-  return config.get_choice("future_anchor", {"constant-velocity", "last-position"}) ==
-                 "constant-velocity"
+  return Options(config, future_anchor_schema()).choice("future_anchor") == "constant-velocity"
              ? FutureAnchor::kConstantVelocity
              : FutureAnchor::kLastPosition;
 }

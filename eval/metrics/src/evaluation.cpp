@@ -167,6 +167,25 @@ void write_smoothness(JsonWriter& w, const SmoothnessScores& s) {
   w.end_object();
 }
 
+// Each plugin metric's MetricResult under "metrics".
+void write_metric_results(JsonWriter& w, const std::map<std::string, MetricResult>& results) {
+  w.key("metrics").begin_object();
+  for (const auto& [name, r] : results) {
+    w.key(name).begin_object().key("scalars").begin_object();
+    for (const auto& [k, v] : r.scalars)
+      w.key(k).value(v);
+    w.end_object().key("per_horizon").begin_object();
+    for (const auto& [k, values] : r.per_horizon) {
+      w.key(k).begin_object();
+      for (const auto& [h, v] : values)
+        w.key(std::to_string(h)).value(v);
+      w.end_object();
+    }
+    w.end_object().end_object();
+  }
+  w.end_object();
+}
+
 void write_training(JsonWriter& w, const TrainingSummary& t) {
   w.key("training").begin_object();
   w.key("max_epochs").value(t.max_epochs).key("epochs").value(t.epochs);
@@ -235,6 +254,7 @@ std::string Evaluation::to_json(const EvaluationInfo& info) const {
   w.end_object();
   write_smoothness(w, s.smoothness);
   if (info.training) write_training(w, *info.training);
+  if (!info.metrics.empty()) write_metric_results(w, info.metrics);
   w.end_object();
   return w.str();
 }

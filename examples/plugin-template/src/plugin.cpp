@@ -1,21 +1,20 @@
-// The plugin's one entry: its manifest and the function that registers its
-// components. ZOO_PLUGIN records the zoo ABI and LibTorch versions this was
-// built with; zoo refuses the plugin when they differ from its own.
+// The plugin's entry: its manifest and the function that registers the
+// model. ZOO_PLUGIN records the zoo ABI and LibTorch versions this was built
+// with; zoo refuses the plugin when they differ from its own. Nothing here
+// needs editing: the name comes from CMakeLists.txt, the rest from model.cpp.
 #include <zoo/plugin.h>
 
-#include "linear_motion_model.h"
+#include "model.h"
 
 namespace {
 
 void register_components(zoo::Registries& registries) {
   registries.models.add(
-      "template-linear",
-      [](const zoo::Config& config, zoo::Registries&) {
-        return std::make_unique<zoo_template::LinearMotionModel>(config);
-      },
-      "template: MLP from the last frames to the future displacement");
+      ZOO_MODEL_NAME,
+      [](const zoo::Config& config, zoo::Registries&) { return zoo_model::make_model(config); },
+      "an out-of-tree model plugin (examples/plugin-template)", zoo_model::model_schema());
 }
 
 }  // namespace
 
-ZOO_PLUGIN("template", "0.1.0", "example out-of-tree model plugin", register_components)
+ZOO_PLUGIN(ZOO_MODEL_NAME, "0.1.0", "an out-of-tree model plugin", register_components)

@@ -6,8 +6,12 @@
 
 namespace zoo::baselines {
 
+Schema ConstantVelocityModel::schema() {
+  return Schema().integer("frames", 1, 1, "history frames the velocity is averaged over");
+}
+
 ConstantVelocityModel::ConstantVelocityModel(const Config& config)
-    : frames_(config.get_int_at_least("frames", 1, 1)) {}
+    : frames_(Options(config, schema()).integer("frames")) {}
 
 ConstantVelocityModel::~ConstantVelocityModel() = default;
 

@@ -2,6 +2,7 @@
 // ConstantVelocityModel ("cv"): every agent keeps its recent velocity.
 #include <zoo/config.h>
 #include <zoo/model.h>
+#include <zoo/schema.h>
 
 namespace zoo::baselines {
 
@@ -10,6 +11,7 @@ class ConstantVelocityModel : public Model {
   // Keys: frames (int >= 1, default 1): how many of the agent's last
   // observed history frames the velocity is averaged over.
   explicit ConstantVelocityModel(const Config& config);
+  static Schema schema();
   ~ConstantVelocityModel() override;
 
   std::string name() const override { return "cv"; }

@@ -128,31 +128,51 @@ struct GripImpl : torch::nn::Module {
   torch::nn::Linear head;
 };
 
+Schema GripModel::schema() {
+  return Schema()
+      .integers("channels", {64, 64, 64},
+                "non-empty, each >= 1: output width of each graph-convolution block")
+      .integer("temporal_kernel", 5, 1, "odd: temporal convolution length")
+      .integer("max_hop", 2, 0, "hop operators 0..max_hop")
+      .positive("neighbor_distance", 25.0, "m, vehicles closer than this are linked")
+      .non_negative("dropout", 0.5,
+                    "below 1: in the blocks, between GRU layers and before the output; training "
+                    "only")
+      .integer("hidden", 60, 1, "GRU width (encoder and decoder)")
+      .integer("layers", 2, 1, "stacked GRU layers")
+      .choice("loss_agents", {"all", "target"}, "all",
+              "\"all\": every agent in the window; \"target\": slot 0 only")
+      .integer("frame_stride", 2, 1, "data frames per network step")
+      .positive("position_scale", 10.0, "metres per network unit")
+      .extend(zoo::nn::future_anchor_schema());
+}
+
 GripModel::GripModel(const Config& config) {
+  const Options in(config, schema());
   GripOptions o;
-  o.channels = config.get_int_list("channels", o.channels);
+  o.channels = in.integers("channels");
   if (o.channels.empty()) config.fail("channels", "expected a non-empty list of integers >= 1");
   for (int64_t c : o.channels) {
     if (c < 1) config.fail("channels", fmt::format("expected integers >= 1, got {}", c));
   }
-  o.temporal_kernel = config.get_int_at_least("temporal_kernel", 1, o.temporal_kernel);
+  o.temporal_kernel = in.integer("temporal_kernel");
   if (o.temporal_kernel % 2 == 0) {
     config.fail("temporal_kernel", fmt::format("expected an odd integer (same length out), got {}",
                                                o.temporal_kernel));
   }
-  max_hop_ = config.get_int_at_least("max_hop", 0, 2);
+  max_hop_ = in.integer("max_hop");
   o.hops = max_hop_ + 1;
   o.slots = kNumSlots;
-  neighbor_distance_ = config.get_positive("neighbor_distance", 25.0);
-  o.dropout = config.get_double("dropout", o.dropout);
-  if (!(o.dropout >= 0.0 && o.dropout < 1.0))
+  neighbor_distance_ = in.number("neighbor_distance");
+  o.dropout = in.number("dropout");
+  if (!(o.dropout < 1.0))
     config.fail("dropout", fmt::format("expected a number in [0, 1), got {}", o.dropout));
-  o.hidden = config.get_int_at_least("hidden", 1, o.hidden);
-  o.layers = config.get_int_at_least("layers", 1, o.layers);
-  all_agents_ = config.get_choice("loss_agents", {"all", "target"}) == "all";
-  position_scale_ = config.get_positive("position_scale", 10.0);
+  o.hidden = in.integer("hidden");
+  o.layers = in.integer("layers");
+  all_agents_ = in.choice("loss_agents") == "all";
+  position_scale_ = in.number("position_scale");
   anchor_ = zoo::nn::future_anchor_from_config(config);
-  stride_.stride = config.get_int_at_least("frame_stride", 1, 2);
+  stride_.stride = in.integer("frame_stride");
   net_ = std::make_shared<GripImpl>(o);
 }
 

@@ -12,6 +12,7 @@
 #include <zoo/config.h>
 #include <zoo/model.h>
 #include <zoo/nn/rollout.h>
+#include <zoo/schema.h>
 
 #include "frame_stride.h"
 
@@ -23,6 +24,7 @@ class GripModel : public Model {
  public:
   // Keys: README.md, section "grip".
   explicit GripModel(const Config& config);
+  static Schema schema();
   ~GripModel() override;
 
   std::string name() const override { return "grip"; }

@@ -14,33 +14,38 @@ void register_components(zoo::Registries& registries) {
       [](const zoo::Config& config, zoo::Registries&) {
         return std::make_unique<zoo::baselines::ConstantVelocityModel>(config);
       },
-      "constant velocity: each agent's recent mean velocity, extrapolated");
+      "constant velocity: each agent's recent mean velocity, extrapolated",
+      zoo::baselines::ConstantVelocityModel::schema());
   registries.models.add(
       "vlstm",
       [](const zoo::Config& config, zoo::Registries&) {
         return std::make_unique<zoo::baselines::VanillaLstmModel>(config);
       },
-      "V-LSTM: LSTM encoder-decoder over each agent's own history (no interaction)");
+      "V-LSTM: LSTM encoder-decoder over each agent's own history (no interaction)",
+      zoo::baselines::VanillaLstmModel::schema());
   registries.models.add(
       "slstm",
       [](const zoo::Config& config, zoo::Registries&) {
         return std::make_unique<zoo::baselines::SocialLstmModel>(
             config, zoo::baselines::SocialLstmModel::Kind::SLstm);
       },
-      "S-LSTM: LSTM encoders, fully connected social pooling over a 13 x 3 grid, LSTM decoder");
+      "S-LSTM: LSTM encoders, fully connected social pooling over a 13 x 3 grid, LSTM decoder",
+      zoo::baselines::SocialLstmModel::schema(zoo::baselines::SocialLstmModel::Kind::SLstm));
   registries.models.add(
       "cslstm",
       [](const zoo::Config& config, zoo::Registries&) {
         return std::make_unique<zoo::baselines::SocialLstmModel>(
             config, zoo::baselines::SocialLstmModel::Kind::CsLstm);
       },
-      "CS-LSTM: convolutional social pooling, 3 x 2 maneuver-based Gaussian decoder");
+      "CS-LSTM: convolutional social pooling, 3 x 2 maneuver-based Gaussian decoder",
+      zoo::baselines::SocialLstmModel::schema(zoo::baselines::SocialLstmModel::Kind::CsLstm));
   registries.models.add(
       "grip",
       [](const zoo::Config& config, zoo::Registries&) {
         return std::make_unique<zoo::baselines::GripModel>(config);
       },
-      "GRIP: graph convolution over the window's agents, GRU seq2seq for every agent");
+      "GRIP: graph convolution over the window's agents, GRU seq2seq for every agent",
+      zoo::baselines::GripModel::schema());
 }
 
 }  // namespace

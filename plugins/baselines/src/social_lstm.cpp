@@ -139,34 +139,59 @@ struct SocialLstmImpl : torch::nn::Module {
   torch::nn::Linear lateral{nullptr}, longitudinal{nullptr};
 };
 
+Schema SocialLstmModel::schema(Kind kind) {
+  const bool cs = kind == Kind::CsLstm;  // S-LSTM and CS-LSTM differ in their defaults
+  return Schema()
+      .integer("embedding", 32, 1, "input embedding width")
+      .integer("encoder_hidden", 64, 1, "encoder LSTM (target and neighbours)")
+      .integer("decoder_hidden", 128, 1, "decoder LSTM")
+      .integer("dynamics_embedding", 32, 1, "the target's own encoding after its linear layer")
+      .choice("pooling", {"conv", "fc"}, cs ? "conv" : "fc", "social pooling")
+      .integer("conv_depth", 64, 1, "channels of the 3 x 3 convolution (conv)")
+      .integer("conv_3x1_depth", 16, 1, "channels of the 3 x 1 convolution (conv)")
+      .integer("social_embedding", 80, 1, "width of the fully connected pooling (fc)")
+      .flag("maneuvers", cs, "the 3 x 2 maneuver-based decoder")
+      .choice("decoder_output", {"position", "displacement"}, "position",
+              "what the decoder's steps are: positions or displacements from the last one")
+      .integer("grid_length", 13, 1, "grid cells along the road; at least 5 with conv pooling")
+      .positive("grid_cell", 4.572, "m per grid cell (15 ft)")
+      .integer("pretrain_epochs", 5, 0, "MSE epochs before the NLL")
+      .integer("frame_stride", 2, 1, "data frames per network step")
+      .positive("position_scale", 10.0, "metres per network unit")
+      .flag("velocity_input", true,
+            "the history's (vx, vy) as two more input channels (false: positions and the flag "
+            "only, as Deo & Trivedi)")
+      .positive("velocity_scale", 10.0, "m/s per network unit (read only with velocity_input)")
+      .extend(zoo::nn::future_anchor_schema());
+}
+
 SocialLstmModel::SocialLstmModel(const Config& config, Kind kind)
     : name_(kind == Kind::CsLstm ? "cslstm" : "slstm") {
-  const bool cs = kind == Kind::CsLstm;
+  const Options in(config, schema(kind));
   SocialLstmOptions o;
-  o.embedding = config.get_int_at_least("embedding", 1, o.embedding);
-  o.encoder_hidden = config.get_int_at_least("encoder_hidden", 1, o.encoder_hidden);
-  o.decoder_hidden = config.get_int_at_least("decoder_hidden", 1, o.decoder_hidden);
-  o.dynamics_embedding = config.get_int_at_least("dynamics_embedding", 1, o.dynamics_embedding);
-  o.conv_pooling =
-      config.get_choice("pooling", cs ? std::vector<std::string>{"conv", "fc"}
-                                      : std::vector<std::string>{"fc", "conv"}) == "conv";
-  o.conv_depth = config.get_int_at_least("conv_depth", 1, o.conv_depth);
-  o.conv_3x1_depth = config.get_int_at_least("conv_3x1_depth", 1, o.conv_3x1_depth);
-  o.social_embedding = config.get_int_at_least("social_embedding", 1, o.social_embedding);
-  o.maneuvers = config.get_bool("maneuvers", cs);
-  o.displacements =
-      config.get_choice("decoder_output", {"position", "displacement"}) == "displacement";
-  o.velocities = config.get_bool("velocity_input", true);
-  o.grid_length = config.get_int_at_least("grid_length", o.conv_pooling ? 5 : 1, o.grid_length);
+  o.embedding = in.integer("embedding");
+  o.encoder_hidden = in.integer("encoder_hidden");
+  o.decoder_hidden = in.integer("decoder_hidden");
+  o.dynamics_embedding = in.integer("dynamics_embedding");
+  o.conv_pooling = in.choice("pooling") == "conv";
+  o.conv_depth = in.integer("conv_depth");
+  o.conv_3x1_depth = in.integer("conv_3x1_depth");
+  o.social_embedding = in.integer("social_embedding");
+  o.maneuvers = in.flag("maneuvers");
+  o.displacements = in.choice("decoder_output") == "displacement";
+  o.velocities = in.flag("velocity_input");
+  o.grid_length = in.integer("grid_length");
+  if (o.conv_pooling && o.grid_length < 5)
+    config.fail("grid_length", fmt::format("expected an integer >= 5, got {}", o.grid_length));
   grid_.length = o.grid_length;
-  grid_.cell = config.get_positive("grid_cell", grid_.cell);
+  grid_.cell = in.number("grid_cell");
   maneuvers_ = o.maneuvers;
-  pretrain_epochs_ = config.get_int_at_least("pretrain_epochs", 0, 5);
+  pretrain_epochs_ = in.integer("pretrain_epochs");
   nll_ = pretrain_epochs_ == 0;
-  position_scale_ = config.get_positive("position_scale", 10.0);
-  velocity_scale_ = config.get_positive("velocity_scale", 10.0);
+  position_scale_ = in.number("position_scale");
+  velocity_scale_ = in.number("velocity_scale");
   anchor_ = zoo::nn::future_anchor_from_config(config);
-  stride_.stride = config.get_int_at_least("frame_stride", 1, 2);
+  stride_.stride = in.integer("frame_stride");
   net_ = std::make_shared<SocialLstmImpl>(o);
 }
 

@@ -14,6 +14,7 @@
 #include <zoo/config.h>
 #include <zoo/model.h>
 #include <zoo/nn/rollout.h>
+#include <zoo/schema.h>
 
 #include "frame_stride.h"
 #include "social_grid.h"
@@ -27,6 +28,7 @@ class SocialLstmModel : public Model {
   enum class Kind { SLstm, CsLstm };
   // Keys: README.md, section "slstm and cslstm".
   SocialLstmModel(const Config& config, Kind kind);
+  static Schema schema(Kind kind);
   ~SocialLstmModel() override;
 
   std::string name() const override { return name_; }

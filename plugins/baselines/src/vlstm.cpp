@@ -74,20 +74,41 @@ struct VanillaLstmImpl : torch::nn::Module {
 };
 TORCH_MODULE(VanillaLstm);
 
+Schema VanillaLstmModel::schema() {
+  return Schema()
+      .integer("embedding", 32, 1, "input embedding width")
+      .integer("encoder_hidden", 64, 1, "encoder LSTM hidden size")
+      .integer("decoder_hidden", 128, 1, "decoder LSTM hidden size")
+      .integer("layers", 1, 1, "stacked layers in each LSTM")
+      .non_negative("dropout", 0.0,
+                    "below 1: on the embedding and the encoding, and between stacked LSTM layers; "
+                    "training mode only")
+      .choice("output", {"mse", "gaussian"}, "mse",
+              "\"mse\" (point, MSE loss) or \"gaussian\" (bivariate Gaussian per step, NLL loss, "
+              "M = 1)")
+      .choice("loss_agents", {"target", "all"}, "target",
+              "\"target\": slot 0 only; \"all\": every agent in the window")
+      .positive("position_scale", 10.0,
+                "metres per network unit (relative inputs, displacements, sigmas)")
+      .extend(zoo::nn::future_anchor_schema())
+      .positive("velocity_scale", 10.0, "m/s per network unit");
+}
+
 VanillaLstmModel::VanillaLstmModel(const Config& config) {
+  const Options in(config, schema());
   VanillaLstmOptions o;
-  o.embedding = config.get_int_at_least("embedding", 1, o.embedding);
-  o.encoder_hidden = config.get_int_at_least("encoder_hidden", 1, o.encoder_hidden);
-  o.decoder_hidden = config.get_int_at_least("decoder_hidden", 1, o.decoder_hidden);
-  o.layers = config.get_int_at_least("layers", 1, o.layers);
-  o.dropout = config.get_double("dropout", o.dropout);
-  if (!(o.dropout >= 0.0 && o.dropout < 1.0))
+  o.embedding = in.integer("embedding");
+  o.encoder_hidden = in.integer("encoder_hidden");
+  o.decoder_hidden = in.integer("decoder_hidden");
+  o.layers = in.integer("layers");
+  o.dropout = in.number("dropout");
+  if (!(o.dropout < 1.0))
     config.fail("dropout", fmt::format("expected a number in [0, 1), got {}", o.dropout));
-  gaussian_ = config.get_choice("output", {"mse", "gaussian"}) == "gaussian";
-  all_agents_ = config.get_choice("loss_agents", {"target", "all"}) == "all";
-  position_scale_ = config.get_positive("position_scale", 10.0);
+  gaussian_ = in.choice("output") == "gaussian";
+  all_agents_ = in.choice("loss_agents") == "all";
+  position_scale_ = in.number("position_scale");
   anchor_ = zoo::nn::future_anchor_from_config(config);
-  velocity_scale_ = config.get_positive("velocity_scale", 10.0);
+  velocity_scale_ = in.number("velocity_scale");
   o.outputs = gaussian_ ? 5 : 2;
   net_ = VanillaLstm(o).ptr();
 }

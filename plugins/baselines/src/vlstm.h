@@ -9,6 +9,7 @@
 #include <zoo/config.h>
 #include <zoo/model.h>
 #include <zoo/nn/rollout.h>
+#include <zoo/schema.h>
 
 namespace zoo::baselines {
 
@@ -21,6 +22,7 @@ class VanillaLstmModel : public Model {
   // output ("mse" | "gaussian"), loss_agents ("target" | "all"),
   // position_scale (10.0 m), velocity_scale (10.0 m/s).
   explicit VanillaLstmModel(const Config& config);
+  static Schema schema();
   ~VanillaLstmModel() override;
 
   std::string name() const override { return "vlstm"; }

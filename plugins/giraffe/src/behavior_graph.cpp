@@ -14,10 +14,12 @@ namespace zoo::giraffe {
 
 // Lambda [3, 3]: "full" relates every behaviour of agent i to every
 // behaviour of agent j; "same" only L-L, K-K and R-R.
-BehaviorGraphBuilder::BehaviorGraphBuilder(const Config& config)
-    : radius_(config.get_positive("graph_radius", 60.0)),
-      scale_(config.get_positive("graph_scale", 20.0)),
-      full_(config.get_choice("behavior_relation", {"full", "same"}) == "full") {}
+BehaviorGraphBuilder::BehaviorGraphBuilder(const Config& config) {
+  const Options o(config, behavior_graph_schema());
+  radius_ = o.number("graph_radius");
+  scale_ = o.number("graph_scale");
+  full_ = o.choice("behavior_relation") == "full";
+}
 BehaviorGraphBuilder::~BehaviorGraphBuilder() = default;
 
 Graph BehaviorGraphBuilder::build(const Batch& batch, const at::Tensor& node_features) {
@@ -40,7 +42,7 @@ Graph BehaviorGraphBuilder::build(const Batch& batch, const at::Tensor& node_fea
   Graph g;
   g.adjacency = kron * keep;  // infeasible behaviour nodes: no edges
   g.node_mask = nodes;
-  g.extras["features"] = node_features.reshape({B, N * M, node_features.size(3)});  // [B, 3N, D]
+  g.features = node_features.reshape({B, N * M, node_features.size(3)});  // [B, 3N, D]
   g.extras["agent_adjacency"] = a;
   return g;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // GIRAFFE's registered components (torch-free header; the modules live in
-// nets.h). Every constructor reads its keys from the table it is given with
-// parse_options (README.md lists the keys).
+// nets.h). Each declares its keys in a Schema (schema.cpp), which the
+// registry checks the table against before the constructor reads it.
 #include <memory>
 #include <string>
 
@@ -10,10 +10,19 @@
 #include <zoo/generator.h>
 #include <zoo/graph_builder.h>
 #include <zoo/model.h>
+#include <zoo/schema.h>
 
 namespace zoo::giraffe {
 
 struct GiraffeOptions;
+
+// The keys of each component (schema.cpp; README.md prints them).
+Schema agent_graph_schema();
+Schema behavior_graph_schema();
+Schema diffusion_conv_schema();
+Schema dgcn_schema();
+Schema decoder_schema();
+Schema model_schema();
 struct DiffusionConvImpl;
 struct DgcnEncoderNetImpl;
 struct MultiModalDecoderImpl;
@@ -35,7 +44,7 @@ class AgentGraphBuilder : public GraphBuilder {
 // "giraffe_behavior_graph": the Agent-Behavior graph. node_embeddings
 // [B, N, 3, D] are v_{i,m} = [H~_i; m^_{i,m}; x^{m,i}]; adjacency [B, 3N, 3N]
 // = A^a (x) Lambda (node i*3+m), node_mask [B, 3N] (present agent and
-// feasible behaviour), extras "features" [B, 3N, D] and "agent_adjacency".
+// feasible behaviour), features [B, 3N, D] and extras "agent_adjacency".
 class BehaviorGraphBuilder : public GraphBuilder {
  public:
   explicit BehaviorGraphBuilder(const Config& config);
@@ -48,7 +57,7 @@ class BehaviorGraphBuilder : public GraphBuilder {
 };
 
 // "giraffe_diffusion_conv": one DGCN layer over any pairwise graph, reading
-// the node features from graph->extras["features"] [B, V, in_features].
+// the node features from graph->features [B, V, in_features].
 class DiffusionConvEncoder : public Encoder {
  public:
   explicit DiffusionConvEncoder(const Config& config);

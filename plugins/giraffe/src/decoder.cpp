@@ -142,8 +142,8 @@ std::pair<torch::Tensor, torch::Tensor> prediction_losses(const torch::Tensor& m
 // ---- component ----
 
 GiraffeGenerator::GiraffeGenerator(const Config& config)
-    : options_(std::make_unique<GiraffeOptions>(parse_options(config))) {
-  const int64_t in = config.get_int_at_least("in_features", 1, 2 * options_->hidden);
+    : options_(std::make_unique<GiraffeOptions>(parse_options(config, decoder_schema()))) {
+  const int64_t in = Options(config, decoder_schema()).integer("in_features");
   net_ = MultiModalDecoder(in, *options_).ptr();
 }
 GiraffeGenerator::~GiraffeGenerator() = default;

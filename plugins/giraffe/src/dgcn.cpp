@@ -91,9 +91,10 @@ Encoding DgcnEncoderNetImpl::forward(const Batch& batch, const torch::Tensor& ad
 // ---- components ----
 
 DiffusionConvEncoder::DiffusionConvEncoder(const Config& config) {
-  const GiraffeOptions o = parse_options(config);
-  const int64_t in = config.get_int_at_least("in_features", 1);
-  const int64_t out = config.get_int_at_least("out_features", 1);
+  const GiraffeOptions o = parse_options(config, diffusion_conv_schema());
+  const Options keys(config, diffusion_conv_schema());
+  const int64_t in = keys.integer("in_features");
+  const int64_t out = keys.integer("out_features");
   out_ = out;
   net_ = DiffusionConv(in, out, o.order, o.chebyshev).ptr();
 }
@@ -103,14 +104,14 @@ std::shared_ptr<torch::nn::Module> DiffusionConvEncoder::module() {
 }
 
 at::Tensor DiffusionConvEncoder::encode(const Batch&, const Graph* graph) {
-  if (graph == nullptr || !graph->adjacency.defined() || !graph->extras.count("features"))
-    throw zoo::Error("giraffe_diffusion_conv: needs a graph with adjacency and extras['features']");
+  if (graph == nullptr || !graph->adjacency.defined() || !graph->features.defined())
+    throw zoo::Error("giraffe_diffusion_conv: needs a graph with adjacency and features");
   auto [pf, pb] = transition_matrices(graph->adjacency);
-  return net_->forward(graph->extras.at("features"), pf, pb);  // [B, V, out_features]
+  return net_->forward(graph->features, pf, pb);  // [B, V, out_features]
 }
 
 DgcnEncoder::DgcnEncoder(const Config& config)
-    : options_(std::make_unique<GiraffeOptions>(parse_options(config))) {
+    : options_(std::make_unique<GiraffeOptions>(parse_options(config, dgcn_schema()))) {
   net_ = DgcnEncoderNet(*options_).ptr();
 }
 DgcnEncoder::~DgcnEncoder() = default;

@@ -18,7 +18,7 @@ struct GiraffeNetImpl : torch::nn::Module {
 TORCH_MODULE(GiraffeNet);
 
 GiraffeModel::GiraffeModel(const Config& config)
-    : options_(std::make_unique<GiraffeOptions>(parse_options(config))) {
+    : options_(std::make_unique<GiraffeOptions>(parse_options(config, model_schema()))) {
   net_ = GiraffeNet(*options_).ptr();
 }
 GiraffeModel::~GiraffeModel() = default;
@@ -35,8 +35,8 @@ Prediction GiraffeModel::predict(const Batch& batch, const PredictOptions& optio
   PredictionTensors t = to_prediction(out, batch);
   Prediction p;
   p.modes = t.modes, p.mode_prob = t.mode_prob, p.point = t.point, p.gaussian = t.gaussian;
-  p.extras["embeddings"] = h;  // H~ [B, N, 2H]
-  p.extras["behavior_features"] =
+  p.extras[extras::kEmbeddings] = h;  // H~ [B, N, 2H]
+  p.extras[extras::kBehaviorFeatures] =
       behavior_features(h, t.mode_prob, t.modes, batch, *options_);  // [B, N, 3, 2H + 1 + 2F]
   return p;
 }

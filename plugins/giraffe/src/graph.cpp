@@ -8,28 +8,6 @@
 
 namespace zoo::giraffe {
 
-GiraffeOptions parse_options(const Config& config) {
-  GiraffeOptions o;
-  const Config& c = config;
-  o.graph_radius = c.get_positive("graph_radius", o.graph_radius);
-  o.graph_scale = c.get_positive("graph_scale", o.graph_scale);
-  o.embedding = c.get_int_at_least("embedding", 1, o.embedding);
-  o.hidden = c.get_int_at_least("hidden", 1, o.hidden);
-  o.order = c.get_int_at_least("order", 1, o.order);
-  o.chebyshev = c.get_choice("basis", {"diffusion", "chebyshev"}) == "chebyshev";
-  o.latent = c.get_int_at_least("latent", 1, o.latent);
-  o.decoder_hidden = c.get_int_at_least("decoder_hidden", 1, o.decoder_hidden);
-  o.position_scale = c.get_positive("position_scale", o.position_scale);
-  o.velocity_scale = c.get_positive("velocity_scale", o.velocity_scale);
-  o.anchor = zoo::nn::future_anchor_from_config(c);
-  o.nll = c.get_choice("pred_loss", {"nll", "mse"}) == "nll";
-  o.all_agents = c.get_choice("loss_agents", {"all", "target"}) == "all";
-  o.w_pred = c.get_non_negative("loss_pred_weight", 1.0);
-  o.w_int = c.get_non_negative("loss_int_weight", 1.0);
-  o.w_fut = c.get_non_negative("loss_fut_weight", 1.0);
-  return o;
-}
-
 torch::Tensor agent_adjacency(const Batch& batch, const GiraffeOptions& o) {
   auto [positions, seen] = last_positions(batch);
   return distance_adjacency(positions, batch.agent_mask & seen, o.graph_radius, o.graph_scale);
@@ -80,7 +58,7 @@ std::vector<torch::Tensor> diffusion_terms(const torch::Tensor& x, const torch::
 }
 
 AgentGraphBuilder::AgentGraphBuilder(const Config& config) {
-  const GiraffeOptions o = parse_options(config);
+  const GiraffeOptions o = parse_options(config, agent_graph_schema());
   radius_ = o.graph_radius;
   scale_ = o.graph_scale;
 }

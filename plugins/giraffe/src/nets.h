@@ -38,7 +38,9 @@ struct GiraffeOptions {
   bool all_agents = true;  // loss_agents = "all" (else "target")
   double w_pred = 1.0, w_int = 1.0, w_fut = 1.0;
 };
-GiraffeOptions parse_options(const Config& config);
+// The options a component's schema declares (schema.cpp), the others at
+// their defaults.
+GiraffeOptions parse_options(const Config& config, const Schema& schema);
 
 // ---- the agent graph (graph.cpp) -------------------------------------------
 

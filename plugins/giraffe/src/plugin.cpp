@@ -14,18 +14,24 @@ void register_components(zoo::Registries& r) {
   using namespace zoo::giraffe;
   r.graph_builders.add("giraffe_agent_graph", factory<AgentGraphBuilder>(),
                        "agent graph: exp(-d / graph_scale) among present agents within "
-                       "graph_radius, with the DGCN transition matrices");
+                       "graph_radius, with the DGCN transition matrices",
+                       agent_graph_schema());
   r.graph_builders.add("giraffe_behavior_graph", factory<BehaviorGraphBuilder>(),
                        "Agent-Behavior graph: A^b = A^a (x) Lambda over agent x L/K/R nodes, "
-                       "infeasible behaviours isolated");
+                       "infeasible behaviours isolated",
+                       behavior_graph_schema());
   r.encoders.add("giraffe_diffusion_conv", factory<DiffusionConvEncoder>(),
-                 "one DGCN layer over a graph's adjacency and extras['features']");
+                 "one DGCN layer over a graph's adjacency and node features (Graph::features)",
+                 diffusion_conv_schema());
   r.encoders.add("giraffe_dgcn", factory<DgcnEncoder>(),
-                 "GIRAFFE's DGCN interaction encoder: history GRU, observed and future branches");
+                 "GIRAFFE's DGCN interaction encoder: history GRU, observed and future branches",
+                 dgcn_schema());
   r.generators.add("giraffe_decoder", factory<GiraffeGenerator>(),
-                   "GIRAFFE's intention predictor (masked L/K/R) and multi-modal Gaussian decoder");
+                   "GIRAFFE's intention predictor (masked L/K/R) and multi-modal Gaussian decoder",
+                   decoder_schema());
   r.models.add("giraffe", factory<GiraffeModel>(),
-               "GIRAFFE: DGCN interaction encoder, intention predictor, multi-modal decoder");
+               "GIRAFFE: DGCN interaction encoder, intention predictor, multi-modal decoder",
+               model_schema());
 }
 
 }  // namespace

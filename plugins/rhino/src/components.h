@@ -10,6 +10,7 @@
 #include <zoo/graph_builder.h>
 #include <zoo/model.h>
 #include <zoo/registry.h>
+#include <zoo/schema.h>
 
 namespace zoo::rhino {
 
@@ -17,9 +18,18 @@ struct HypergraphEncoderNetImpl;
 struct RhinoNetImpl;
 struct RhinoOptions;
 
+// The keys of each component (schema.cpp; README.md prints them), and of
+// RHINO's own sub-tables [model.stage], [model.inputs], [model.generator].
+Schema topology_schema();
+Schema hypergraph_encoder_schema();
+Schema model_schema();
+Schema stage_schema();
+Schema inputs_schema();
+Schema generator_schema();
+
 // `scales` of a table (default [2, 3, 5]) with the pairwise scale 0 (J = 2)
 // in front; fails on an empty list or a size < 2.
-std::vector<int64_t> group_sizes_from(const Config& config);
+std::vector<int64_t> group_sizes_from(const Options& options);
 
 // "rhino_hypergraph_topology": node embeddings [B, V, D] -> incidence
 // [B, V, S1 * V] (scale s, hyperedge owned by node l at column s * V + l),
@@ -37,7 +47,7 @@ class HypergraphTopologyBuilder : public GraphBuilder {
 };
 
 // "rhino_hypergraph_encoder": the hypergraph relational encoder over
-// graph->extras["features"] [B, V, in_features] and graph->node_mask ->
+// graph->features [B, V, in_features] and graph->node_mask ->
 // [B, V, dim * S1].
 class HypergraphEncoder : public Encoder {
  public:

@@ -67,16 +67,17 @@ torch::Tensor HypergraphEncoderNetImpl::forward(const torch::Tensor& x, const to
 // ---- component ----
 
 HypergraphEncoder::HypergraphEncoder(const Config& config) {
+  const Options in(config, hypergraph_encoder_schema());
   HypergraphOptions o;
-  o.in_features = config.get_int_at_least("in_features", 1);
-  o.dim = config.get_int_at_least("dim", 1, o.dim);
-  std::vector<int64_t> sizes = group_sizes_from(config);
+  o.in_features = in.integer("in_features");
+  o.dim = in.integer("dim");
+  std::vector<int64_t> sizes = group_sizes_from(in);
   o.scales.assign(sizes.begin() + 1, sizes.end());
-  o.categories = config.get_int_at_least("categories", 1, o.categories);
-  o.tau = config.get_positive("tau", o.tau);
-  o.gumbel_at_eval = config.get_bool("gumbel_at_eval", o.gumbel_at_eval);
-  o.iterations = config.get_int_at_least("iterations", 1, o.iterations);
-  o.remove_duplicates = config.get_choice("duplicates", {"keep", "remove"}) == "remove";
+  o.categories = in.integer("categories");
+  o.tau = in.number("tau");
+  o.gumbel_at_eval = in.flag("gumbel_at_eval");
+  o.iterations = in.integer("iterations");
+  o.remove_duplicates = in.choice("duplicates") == "remove";
   out_ = o.dim * static_cast<int64_t>(sizes.size());
   net_ = HypergraphEncoderNet(o).ptr();
 }
@@ -86,9 +87,9 @@ std::shared_ptr<torch::nn::Module> HypergraphEncoder::module() {
 }
 
 at::Tensor HypergraphEncoder::encode(const Batch& batch, const Graph* graph) {
-  if (graph == nullptr || !graph->extras.count("features"))
-    throw Error("rhino_hypergraph_encoder: needs a graph with extras['features'] [B, V, C]");
-  const auto& x = graph->extras.at("features");
+  if (graph == nullptr || !graph->features.defined())
+    throw Error("rhino_hypergraph_encoder: needs a graph with features [B, V, C]");
+  const auto& x = graph->features;
   auto mask = graph->node_mask.defined() ? graph->node_mask : node_mask_for(batch, x.size(1));
   Topology t;
   auto out = net_->forward(x, mask, &t);  // [B, V, dim * S1]

@@ -13,19 +13,22 @@ void register_components(zoo::Registries& r) {
         return std::make_unique<HypergraphTopologyBuilder>(c);
       },
       "multi-scale hypergraph topology: per node and scale its J most affine nodes "
-      "(cosine affinity), scale 0 pairwise");
+      "(cosine affinity), scale 0 pairwise",
+      topology_schema());
   r.encoders.add(
       "rhino_hypergraph_encoder",
       [](const zoo::Config& c, zoo::Registries&) { return std::make_unique<HypergraphEncoder>(c); },
       "hypergraph relational encoder: node-to-hyperedge (strength, Gumbel categories), "
-      "hyperedge-to-node, scales concatenated");
+      "hyperedge-to-node, scales concatenated",
+      hypergraph_encoder_schema());
   r.models.add(
       "rhino",
       [](const zoo::Config& c, zoo::Registries& registries) {
         return std::make_unique<RhinoModel>(c, registries);
       },
       "RHINO: hypergraph relational reasoning over GIRAFFE's L/K/R candidates, CVAE, "
-      "two-stage residual motion generator (K samples)");
+      "two-stage residual motion generator (K samples)",
+      model_schema());
 }
 
 }  // namespace

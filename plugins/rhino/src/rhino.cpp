@@ -77,41 +77,49 @@ RhinoModel::RhinoModel(const Config& config, Registries& registries)
     : options_(std::make_unique<RhinoOptions>()), parts_(std::make_unique<Parts>()) {
   RhinoOptions& o = *options_;
   const Config& c = config;
-  o.dim = c.get_int_at_least("dim", 1, o.dim);
-  o.samples = c.get_int_at_least("samples", 1, o.samples);
-  o.train_samples = c.get_int_at_least("train_samples", 1, o.samples);
-  o.position_scale = c.get_positive("position_scale", o.position_scale);
-  o.velocity_scale = c.get_positive("velocity_scale", o.velocity_scale);
-  o.alpha = c.get_non_negative("loss_pred_weight", o.alpha);
-  o.beta = c.get_non_negative("loss_kl_weight", o.beta);
-  o.recon = c.get_non_negative("loss_recon_weight", o.recon);
-  o.variety = c.get_non_negative("loss_variety_weight", o.variety);
-  o.prior_variance = c.get_positive("prior_variance", o.prior_variance);
-  o.all_agents = c.get_choice("loss_agents", {"all", "target"}) == "all";
+  const Options in(c, model_schema());
+  o.dim = in.integer("dim");
+  o.samples = in.integer("samples");
+  o.train_samples = in.integer("train_samples");
+  if (o.train_samples == 0) o.train_samples = o.samples;
+  o.position_scale = in.number("position_scale");
+  o.velocity_scale = in.number("velocity_scale");
+  o.alpha = in.number("loss_pred_weight");
+  o.beta = in.number("loss_kl_weight");
+  o.recon = in.number("loss_recon_weight");
+  o.variety = in.number("loss_variety_weight");
+  o.prior_variance = in.number("prior_variance");
+  o.all_agents = in.choice("loss_agents") == "all";
   o.anchor = zoo::nn::future_anchor_from_config(c);
-  o.gen.history_frames = c.get_int_at_least("history_frames", 1, o.gen.history_frames);
-  o.gen.future_frames = c.get_int_at_least("future_frames", 1, o.gen.future_frames);
-  o.multimodal = c.table("inputs").get_bool("multimodal", o.multimodal);
+  o.gen.history_frames = in.integer("history_frames");
+  o.gen.future_frames = in.integer("future_frames");
+  // RHINO's own sub-tables, each checked against its schema.
+  auto sub = [&in](const char* key, const Schema& schema) {
+    Config t = in.table(key);
+    schema.check(t, std::string("model 'rhino' [") + key + "]");
+    return Options(t, schema);
+  };
+  o.multimodal = sub("inputs", inputs_schema()).flag("multimodal");
 
-  Config g = c.table("generator");
-  o.gen.latent = g.get_bool("latent", o.gen.latent);
-  o.gen.from_prior = g.get_choice("sample_from", {"posterior", "prior"}) == "prior";
-  o.gen.latent_dim = g.get_int_at_least("latent_dim", 1, o.gen.latent_dim);
-  o.gen.latent_layers = g.get_int_at_least("latent_layers", 1, o.gen.latent_layers);
-  o.gen.latent_width = g.get_int_at_least("latent_width", 1, o.gen.latent_width);
-  o.gen.hidden = g.get_int_at_least("hidden", 1, o.gen.hidden);
-  o.gen.curve_degree = g.get_int_at_least("curve_degree", 0, o.gen.curve_degree);
+  const Options g = sub("generator", generator_schema());
+  o.gen.latent = g.flag("latent");
+  o.gen.from_prior = g.choice("sample_from") == "prior";
+  o.gen.latent_dim = g.integer("latent_dim");
+  o.gen.latent_layers = g.integer("latent_layers");
+  o.gen.latent_width = g.integer("latent_width");
+  o.gen.hidden = g.integer("hidden");
+  o.gen.curve_degree = g.integer("curve_degree");
 
   // The GIRAFFE stage: its own config file (and profile), optionally trained weights.
-  Config s = c.table("stage");
+  const Options stage = sub("stage", stage_schema());
+  const Config& s = stage.config();
   Config stage_config = Config::load(s.get_path("config"));
-  if (std::string p = s.get_string("profile", ""); !p.empty()) stage_config.apply_profile(p);
+  if (std::string p = stage.text("profile"); !p.empty()) stage_config.apply_profile(p);
   parts_->stage = registries.create_model(stage_config);
   // checkpoint_hash (set by zoo run's stage_run): the hash the stage was trained under.
-  if (s.has("checkpoint"))
-    Trainer::load_model(*parts_->stage, s.get_path("checkpoint"),
-                        s.get_string("checkpoint_hash", ""));
-  o.finetune = s.get_bool("finetune", o.finetune);
+  if (stage.has("checkpoint"))
+    Trainer::load_model(*parts_->stage, stage.path("checkpoint"), stage.text("checkpoint_hash"));
+  o.finetune = stage.flag("finetune");
   if (!parts_->stage->module()) s.fail("config", "the stage model has no parameters");
   if (!o.finetune)
     for (auto& p : parts_->stage->module()->parameters())
@@ -120,9 +128,9 @@ RhinoModel::RhinoModel(const Config& config, Registries& registries)
   // A dry run of the stage sizes the future encoder's input.
   Batch probe = Batch::empty(1, o.gen.history_frames, o.gen.future_frames);
   Prediction sp = parts_->stage->predict(probe, {});
-  if (!sp.extras.count("behavior_features"))
+  if (!sp.extras.count(extras::kBehaviorFeatures))
     s.fail("config", "the stage model does not offer extras['behavior_features'] (GIRAFFE does)");
-  const int64_t behaviour_width = sp.extras.at("behavior_features").size(-1);
+  const int64_t behaviour_width = sp.extras.at(extras::kBehaviorFeatures).size(-1);
 
   auto make_encoder = [&](const char* key, int64_t in) {
     Config t = component_table(c, key, "rhino_hypergraph_encoder");
@@ -195,7 +203,7 @@ static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptio
   PredictOptions stage_options;
   stage_options.keep_grad = training && o.finetune;
   Prediction sp = parts.stage->predict(batch, stage_options);
-  const auto& behaviour = sp.extras.at("behavior_features");  // [B, N, 3, Dv]
+  const auto& behaviour = sp.extras.at(extras::kBehaviorFeatures);  // [B, N, 3, Dv]
 
   // History embedding per agent, then the historical relational encoder.
   auto last = last_observed(batch).position;                             // [B, N, 2]
@@ -211,14 +219,14 @@ static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptio
   auto h_hist = std::get<1>(net.gru(e))[-1].view({B, N, o.dim}) *
                 seen.unsqueeze(-1).to(h.scalar_type());  // [B, N, d]
   Graph hg = parts.history_graph->build(batch, h_hist);
-  if (!hg.extras.count("features")) hg.extras["features"] = h_hist;
+  if (!hg.features.defined()) hg.features = h_hist;
   auto v_t = parts.history_encoder->encode(batch, &hg);  // [B, N, W_T]
 
   // Future relational encoder: 3 behaviour nodes per agent, or one fused candidate.
   torch::Tensor node_input = behaviour;                                             // [B, N, 3, Dv]
   if (!o.multimodal) node_input = (sp.mode_prob.unsqueeze(-1) * behaviour).sum(2);  // [B, N, Dv]
   Graph fg = parts.future_graph->build(batch, node_input);
-  if (!fg.extras.count("features")) fg.extras["features"] = node_input;
+  if (!fg.features.defined()) fg.features = node_input;
   auto v_f = parts.future_encoder->encode(batch, &fg).reshape({B, N, -1});  // [B, N, W_F]
 
   // The present agents only, from here on.
@@ -276,9 +284,9 @@ Prediction RhinoModel::predict(const Batch& batch, const PredictOptions& options
   if (auto* encoder = dynamic_cast<HypergraphEncoder*>(parts_->history_encoder.get())) {
     Graph g = encoder->last_hypergraph();
     if (g.incidence.defined()) {
-      p.extras["hypergraph_affinity"] = g.extras.at("affinity");  // [B, N, N]
-      p.extras["hypergraph_incidence"] = g.incidence;             // [B, N, S1 * N]
-      p.extras["hypergraph_group_sizes"] =
+      p.extras[extras::kHypergraphAffinity] = g.extras.at("affinity");  // [B, N, N]
+      p.extras[extras::kHypergraphIncidence] = g.incidence;             // [B, N, S1 * N]
+      p.extras[extras::kHypergraphGroupSizes] =
           g.extras.at("group_sizes").view({1, 1, -1}).expand({B, N, -1});  // [B, N, S1]
     }
   }

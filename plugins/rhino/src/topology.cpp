@@ -59,8 +59,9 @@ Topology infer_topology(const torch::Tensor& q, const torch::Tensor& mask,
 
 // ---- component ----
 
-std::vector<int64_t> group_sizes_from(const Config& config) {
-  std::vector<int64_t> scales = config.get_int_list("scales", {2, 3, 5});
+std::vector<int64_t> group_sizes_from(const Options& options) {
+  const Config& config = options.config();
+  std::vector<int64_t> scales = options.integers("scales");
   if (scales.empty()) config.fail("scales", "expected at least one group size, got []");
   for (int64_t J : scales)
     if (J < 2) config.fail("scales", fmt::format("expected group sizes >= 2, got {}", J));
@@ -69,8 +70,8 @@ std::vector<int64_t> group_sizes_from(const Config& config) {
 }
 
 HypergraphTopologyBuilder::HypergraphTopologyBuilder(const Config& config)
-    : group_sizes_(group_sizes_from(config)),
-      remove_duplicates_(config.get_choice("duplicates", {"keep", "remove"}) == "remove") {}
+    : group_sizes_(group_sizes_from(Options(config, topology_schema()))),
+      remove_duplicates_(Options(config, topology_schema()).choice("duplicates") == "remove") {}
 HypergraphTopologyBuilder::~HypergraphTopologyBuilder() = default;
 
 Graph HypergraphTopologyBuilder::build(const Batch& batch, const at::Tensor& node_embeddings) {

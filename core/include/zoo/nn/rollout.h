@@ -12,6 +12,7 @@
 
 #include "zoo/batch.h"
 #include "zoo/config.h"
+#include "zoo/schema.h"
 
 namespace zoo::nn {
 
@@ -26,6 +27,8 @@ enum class FutureAnchor { kConstantVelocity, kLastPosition };
 
 // config.future_anchor: "constant-velocity" (the default) or "last-position".
 FutureAnchor future_anchor_from_config(const Config& config);
+// The future_anchor key, declared once for every model that has it.
+Schema future_anchor_schema();
 
 // Where decoded displacements start, [B, N, F, 2]: the constant-velocity
 // roll-out, or the last observed position at every frame.

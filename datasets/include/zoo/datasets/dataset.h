@@ -8,6 +8,8 @@
 #include <string>
 
 #include <zoo/config.h>
+#include <zoo/reader.h>
+#include <zoo/registry.h>
 
 #include "zoo/datasets/window_cache.h"
 
@@ -15,14 +17,17 @@ namespace zoo::data {
 
 struct DatasetSpec {
   std::string name;
-  std::string format;  // synthetic | ngsim | highd
+  std::string format;  // the reader: ngsim | highd | synthetic | a plugin's
   double frame_rate = 10.0;
   WindowOptions windows;
   SplitOptions split;
   std::string key;  // cache key: hash of the [dataset] table and the builder version
 
   // Reads and checks every key of the [dataset] table except the
-  // format-specific ones (read when the dataset is built).
+  // format-specific ones, which `reader` (built from the same table, see
+  // readers.h) has read.
+  static DatasetSpec from_config(const Config& dataset, const Reader& reader);
+  // The same with one of the built-in readers.
   static DatasetSpec from_config(const Config& dataset);
 };
 
@@ -34,8 +39,9 @@ struct OpenedDataset {
 };
 
 // Reads and checks every key of a [dataset] table, the format-specific ones
-// included, without reading or simulating anything (zoo config check).
-DatasetSpec check_dataset_config(const Config& dataset);
+// included, without reading or simulating anything (zoo config check). The
+// reader comes from `registries` (nullptr: the built-in readers).
+DatasetSpec check_dataset_config(const Config& dataset, Registries* registries = nullptr);
 
 // Where caches live: $ZOO_CACHE_DIR, else $XDG_CACHE_HOME/zoo, else ~/.cache/zoo.
 std::filesystem::path default_cache_dir();
@@ -43,6 +49,6 @@ std::filesystem::path default_cache_dir();
 // Loads the windows of `dataset` (the [dataset] table) from `cache_dir`, or
 // builds them and writes the cache. Progress lines go to `log` (may be null).
 OpenedDataset open_dataset(const Config& dataset, const std::filesystem::path& cache_dir,
-                           std::ostream* log);
+                           std::ostream* log, Registries* registries = nullptr);
 
 }  // namespace zoo::data

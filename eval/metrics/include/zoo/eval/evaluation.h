@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <zoo/metric.h>
 #include <zoo/slots.h>
 
 #include "zoo/eval/displacement.h"
@@ -42,6 +43,9 @@ struct EvaluationInfo {
   std::string split = "test";
   std::map<std::string, std::string> model_notes;  // Model::notes()
   std::optional<TrainingSummary> training;         // trained models
+  // The results of the metrics named in [eval] metrics beyond the built-in
+  // ones (plugins' metrics), by name: metrics.json "metrics".
+  std::map<std::string, MetricResult> metrics;
 };
 
 // The numbers of one protocol; NaN where nothing was observed.
@@ -113,7 +117,8 @@ class Evaluation {
   // mean_of_k}} for each label with windows, training {max_epochs, epochs,
   // best_epoch, stopped_early, patience, min_delta, curve [{epoch, train,
   // val, lr}]} when info has it, smoothness {threshold, ground_truth,
-  // point, candidates: {paths, lateral_jerk, zigzag_share}}.
+  // point, candidates: {paths, lateral_jerk, zigzag_share}}, metrics {NAME:
+  // {scalars {k: v}, per_horizon {k: {"h": v}}}} when info has any.
   std::string to_json(const EvaluationInfo& info) const;
 
  private:

@@ -12,7 +12,7 @@
 #include <zoo/batch.h>
 #include <zoo/model.h>
 
-#include "check_scenes.h"
+#include "zoo/testing/scenes.h"
 
 namespace zoo::check {
 

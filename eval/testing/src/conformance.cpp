@@ -1,4 +1,4 @@
-#include "conformance.h"
+#include "zoo/testing/conformance.h"
 
 #include <fmt/format.h>
 #include <stdlib.h>

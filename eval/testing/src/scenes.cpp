@@ -1,7 +1,7 @@
 // Each scene is a small Recording (one per window) that goes through the
 // datasets' own collate(): masks, backward-difference velocities, labels and
 // feasibility come out exactly as they do for real data.
-#include "check_scenes.h"
+#include "zoo/testing/scenes.h"
 
 #include <algorithm>
 #include <cmath>

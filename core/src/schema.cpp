@@ -1,0 +1,250 @@
+// Schema and Options: a component's keys declared once, checked by the
+// registry, read through the declaration.
+#include "zoo/schema.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "zoo/error.h"
+#include "zoo/json.h"
+#include "zoo/text.h"
+
+namespace zoo {
+
+const char* key_type_name(KeyType type) {
+  switch (type) {
+    case KeyType::kInt:
+      return "integer";
+    case KeyType::kNumber:
+      return "number";
+    case KeyType::kBool:
+      return "bool";
+    case KeyType::kString:
+      return "string";
+    case KeyType::kChoice:
+      return "choice";
+    case KeyType::kIntList:
+      return "integer list";
+    case KeyType::kNumberList:
+      return "number list";
+    case KeyType::kPath:
+      return "path";
+    case KeyType::kTable:
+      return "table";
+  }
+  return "?";
+}
+
+namespace {
+
+std::string quoted_list(const std::vector<std::string>& items) {
+  std::vector<std::string> q;
+  for (const std::string& s : items)
+    q.push_back("'" + s + "'");
+  if (q.size() == 2) return q[0] + " or " + q[1];
+  return "one of " + join(q, ", ");
+}
+
+// 60.0 rather than 60: a number key reads as one.
+std::string number_text(double v) {
+  if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e15)
+    return fmt::format("{:.1f}", v);
+  return fmt::format("{}", v);
+}
+
+}  // namespace
+
+std::string KeySpec::allowed() const {
+  if (type == KeyType::kChoice) return quoted_list(choices);
+  if (!min) return "";
+  const std::string bound =
+      type == KeyType::kInt ? std::to_string(static_cast<int64_t>(*min)) : fmt::format("{}", *min);
+  return fmt::format("{} {}", min_exclusive ? ">" : ">=", bound);
+}
+
+Schema& Schema::add(KeySpec spec) {
+  if (spec.name.empty() || spec.name == "name" || find(spec.name)) {
+    throw Error(fmt::format("schema: key '{}' declared twice, empty or reserved", spec.name));
+  }
+  keys_.push_back(std::move(spec));
+  return *this;
+}
+
+Schema& Schema::integer(const std::string& name, int64_t fallback, int64_t min,
+                        const std::string& help) {
+  if (fallback < min) throw Error(fmt::format("schema: '{}' defaults below its minimum", name));
+  return add(
+      {name, KeyType::kInt, std::to_string(fallback), static_cast<double>(min), false, {}, help});
+}
+
+Schema& Schema::required_integer(const std::string& name, int64_t min, const std::string& help) {
+  return add({name, KeyType::kInt, "", static_cast<double>(min), false, {}, help});
+}
+
+Schema& Schema::number(const std::string& name, double fallback, const std::string& help) {
+  return add({name, KeyType::kNumber, number_text(fallback), std::nullopt, false, {}, help});
+}
+
+Schema& Schema::positive(const std::string& name, double fallback, const std::string& help) {
+  if (!(fallback > 0)) throw Error(fmt::format("schema: '{}' defaults to {} <= 0", name, fallback));
+  return add({name, KeyType::kNumber, number_text(fallback), 0.0, true, {}, help});
+}
+
+Schema& Schema::non_negative(const std::string& name, double fallback, const std::string& help) {
+  if (!(fallback >= 0)) throw Error(fmt::format("schema: '{}' defaults to {} < 0", name, fallback));
+  return add({name, KeyType::kNumber, number_text(fallback), 0.0, false, {}, help});
+}
+
+Schema& Schema::flag(const std::string& name, bool fallback, const std::string& help) {
+  return add({name, KeyType::kBool, fallback ? "true" : "false", std::nullopt, false, {}, help});
+}
+
+Schema& Schema::text(const std::string& name, const std::string& fallback,
+                     const std::string& help) {
+  return add({name, KeyType::kString, fallback, std::nullopt, false, {}, help});
+}
+
+Schema& Schema::choice(const std::string& name, const std::vector<std::string>& choices,
+                       const std::string& fallback, const std::string& help) {
+  bool listed = false;
+  for (const std::string& c : choices)
+    listed = listed || c == fallback;
+  if (!listed) {
+    throw Error(
+        fmt::format("schema: the default '{}' of '{}' is not one of its choices", fallback, name));
+  }
+  return add({name, KeyType::kChoice, fallback, std::nullopt, false, choices, help});
+}
+
+Schema& Schema::integers(const std::string& name, const std::vector<int64_t>& fallback,
+                         const std::string& help) {
+  std::vector<std::string> items;
+  for (int64_t v : fallback)
+    items.push_back(std::to_string(v));
+  return add(
+      {name, KeyType::kIntList, "[" + join(items, ", ") + "]", std::nullopt, false, {}, help});
+}
+
+Schema& Schema::path(const std::string& name, const std::string& help) {
+  return add({name, KeyType::kPath, "", std::nullopt, false, {}, help});
+}
+
+Schema& Schema::table(const std::string& name, const std::string& help) {
+  return add({name, KeyType::kTable, "", std::nullopt, false, {}, help});
+}
+
+Schema& Schema::extend(const Schema& other) {
+  for (const KeySpec& k : other.keys_)
+    add(k);
+  return *this;
+}
+
+const KeySpec* Schema::find(const std::string& name) const {
+  for (const KeySpec& k : keys_)
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
+void Schema::check(const Config& table, const std::string& component) const {
+  std::vector<std::string> names;
+  for (const KeySpec& k : keys_)
+    names.push_back(k.name);
+  for (const std::string& key : table.keys()) {
+    if (key == "name" || find(key)) continue;
+    const std::string hint = closest_match(key, names);
+    table.fail(key,
+               fmt::format("{} has no key '{}' ({}its keys: {})", component, key,
+                           hint.empty() ? "" : "did you mean '" + hint + "'? ", join(names, ", ")));
+  }
+}
+
+std::string Schema::to_json() const {
+  JsonWriter w;
+  w.begin_array();
+  for (const KeySpec& k : keys_) {
+    w.begin_object().key("key").value(k.name).key("type").value(key_type_name(k.type));
+    w.key("default").value(k.fallback).key("allowed").value(k.allowed());
+    w.key("help").value(k.help).end_object();
+  }
+  w.end_array();
+  return w.str();
+}
+
+std::string Schema::to_markdown() const {
+  std::string out = "| key | type | default | allowed | help |\n|---|---|---|---|---|\n";
+  for (const KeySpec& k : keys_) {
+    std::string fallback = k.fallback;
+    const bool quoted = k.type == KeyType::kString || k.type == KeyType::kChoice;
+    if (quoted) fallback = "\"" + fallback + "\"";
+    if (k.fallback.empty() && !quoted) fallback = "";
+    out += fmt::format("| `{}` | {} | {} | {} | {} |\n", k.name, key_type_name(k.type),
+                       fallback.empty() ? "" : "`" + fallback + "`", k.allowed(), k.help);
+  }
+  return out;
+}
+
+Options::Options(const Config& table, const Schema& schema) : table_(table), schema_(schema) {}
+
+const KeySpec& Options::spec(const std::string& key, std::initializer_list<KeyType> types) const {
+  const KeySpec* k = schema_.find(key);
+  if (!k)
+    throw Error(fmt::format("{}: the component reads '{}', which it does not declare",
+                            table_.prefix(), key));
+  for (KeyType t : types)
+    if (k->type == t) return *k;
+  throw Error(
+      fmt::format("{}: '{}' is declared as {}", table_.prefix(), key, key_type_name(k->type)));
+}
+
+int64_t Options::integer(const std::string& key) const {
+  const KeySpec& k = spec(key, {KeyType::kInt});
+  if (k.fallback.empty()) return table_.get_int_at_least(key, static_cast<int64_t>(*k.min));
+  return table_.get_int_at_least(key, static_cast<int64_t>(*k.min), std::stoll(k.fallback));
+}
+
+double Options::number(const std::string& key) const {
+  const KeySpec& k = spec(key, {KeyType::kNumber});
+  const double v =
+      k.fallback.empty() ? table_.get_double(key) : table_.get_double(key, std::stod(k.fallback));
+  const bool ok = std::isfinite(v) && (!k.min || (k.min_exclusive ? v > *k.min : v >= *k.min));
+  if (!ok)
+    table_.fail(key, fmt::format("expected a number{}, got {}",
+                                 k.min ? " " + k.allowed() : " (finite)", v));
+  return v;
+}
+
+bool Options::flag(const std::string& key) const {
+  const KeySpec& k = spec(key, {KeyType::kBool});
+  return table_.get_bool(key, k.fallback == "true");
+}
+
+std::string Options::text(const std::string& key) const {
+  const KeySpec& k = spec(key, {KeyType::kString});
+  return table_.get_string(key, k.fallback);
+}
+
+std::string Options::choice(const std::string& key) const {
+  const KeySpec& k = spec(key, {KeyType::kChoice});
+  return table_.get_choice(key, k.choices, k.fallback);
+}
+
+std::vector<int64_t> Options::integers(const std::string& key) const {
+  const KeySpec& k = spec(key, {KeyType::kIntList});
+  std::vector<int64_t> fallback;
+  const Config parsed = Config::parse("v = " + k.fallback, "schema");
+  fallback = parsed.get_int_list("v");
+  return table_.get_int_list(key, fallback);
+}
+
+std::filesystem::path Options::path(const std::string& key) const {
+  spec(key, {KeyType::kPath});
+  return table_.has(key) ? table_.get_path(key) : std::filesystem::path();
+}
+
+Config Options::table(const std::string& key) const {
+  spec(key, {KeyType::kTable});
+  return table_.table(key);
+}
+
+}  // namespace zoo

@@ -1,0 +1,164 @@
+// The built-in readers (ngsim, highd, synthetic) and the reader lookup.
+#include "zoo/datasets/readers.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include <zoo/error.h>
+#include <zoo/text.h>
+
+#include "zoo/datasets/highd.h"
+#include "zoo/datasets/ngsim.h"
+#include "zoo/datasets/synthetic_source.h"
+
+namespace zoo::data {
+namespace fs = std::filesystem;
+namespace {
+
+// dataset.files: each entry must exist; relative entries resolve against
+// the config that names them. Folders count by their files' sizes and times.
+std::vector<fs::path> input_files(const Config& d, std::string* fingerprint) {
+  std::vector<fs::path> files = d.get_path_list("files");
+  if (files.empty()) d.fail("files", "expected at least one file or folder");
+  for (const fs::path& f : files) {
+    std::error_code ec;
+    if (!fs::exists(f, ec)) {
+      d.fail("files", fmt::format("'{}' does not exist (see the README for where the downloaded "
+                                  "files go)",
+                                  f.string()));
+    }
+    std::vector<fs::path> members{f};
+    if (fs::is_directory(f, ec)) {
+      members.clear();
+      for (const auto& e : fs::directory_iterator(f, ec))
+        members.push_back(e.path());
+      std::sort(members.begin(), members.end());
+    }
+    for (const fs::path& m : members) {
+      if (!fs::is_regular_file(m, ec)) continue;
+      auto time = fs::last_write_time(m, ec).time_since_epoch().count();
+      *fingerprint += fmt::format("{} {} {}\n", m.string(), fs::file_size(m, ec), time);
+    }
+  }
+  return files;
+}
+
+// dataset.segment = [min_x, max_x]: the straight stretch to keep (m).
+std::pair<double, double> segment(const Config& d) {
+  std::vector<double> s = d.get_double_list("segment", {});
+  if (s.empty())
+    return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  if (s.size() != 2 || !(s[0] < s[1])) {
+    d.fail("segment", "expected [min_x, max_x] in metres with min_x < max_x");
+  }
+  return {s[0], s[1]};
+}
+
+// "synthetic": the simulated highway of [dataset.simulation]. Its recorded
+// velocities are the simulator's state at each frame: causal.
+class SyntheticReader : public Reader {
+ public:
+  explicit SyntheticReader(const Config& d)
+      : simulation_(d.table("simulation")), frame_rate_(d.get_double("frame_rate", 10.0)) {
+    check_synthetic_config(simulation_);
+  }
+  std::vector<Recording> read() override { return simulate_recordings(simulation_, frame_rate_); }
+  std::string recorded_velocity_refusal() const override { return {}; }
+
+ private:
+  Config simulation_;
+  double frame_rate_;
+};
+
+// "ngsim": the NGSIM trajectory exports (datasets/READERS.md).
+class NgsimReader : public Reader {
+ public:
+  explicit NgsimReader(const Config& d) {
+    const double frame_rate = d.get_double("frame_rate", 10.0);
+    if (frame_rate != 10.0) {
+      d.fail("frame_rate",
+             fmt::format("NGSIM is recorded at 10 Hz and read as is; expected 10, got {}",
+                         frame_rate));
+    }
+    o_.lane_width = d.get_double("lane_width", o_.lane_width);
+    o_.main_lanes = static_cast<int>(d.get_int_at_least("main_lanes", 1, o_.main_lanes));
+    o_.auxiliary = d.get_choice("auxiliary", {"drop", "clip"}, "drop");
+    o_.location = d.get_string("location", o_.location);
+    std::tie(o_.min_x, o_.max_x) = segment(d);
+    if (!(o_.lane_width > 0))
+      d.fail("lane_width", fmt::format("expected metres > 0, got {}", o_.lane_width));
+    files_ = input_files(d, &fingerprint_);
+  }
+  std::vector<Recording> read() override { return read_ngsim(files_, o_); }
+  std::string fingerprint() const override { return fingerprint_; }
+  std::string recorded_velocity_refusal() const override {
+    return "NGSIM's v_Vel is a scalar speed of undocumented derivation";
+  }
+
+ private:
+  NgsimOptions o_;
+  std::vector<fs::path> files_;
+  std::string fingerprint_;
+};
+
+// "highd": the HighD recordings, resampled causally to frame_rate.
+class HighdReader : public Reader {
+ public:
+  explicit HighdReader(const Config& d) {
+    o_.frame_rate = d.get_double("frame_rate", 10.0);
+    std::tie(o_.min_x, o_.max_x) = segment(d);
+    if (o_.frame_rate > 25.0)
+      d.fail("frame_rate",
+             fmt::format("HighD is recorded at 25 Hz; expected at most 25, got {}", o_.frame_rate));
+    files_ = input_files(d, &fingerprint_);
+  }
+  std::vector<Recording> read() override { return read_highd(files_, o_); }
+  std::string fingerprint() const override { return fingerprint_; }
+  std::string recorded_velocity_refusal() const override {
+    return "HighD's xVelocity/yVelocity come from an offline smoothing of the whole track";
+  }
+
+ private:
+  HighdOptions o_;
+  std::vector<fs::path> files_;
+  std::string fingerprint_;
+};
+
+template <class T>
+Registry<Reader>::Factory reader_factory() {
+  return [](const Config& d, Registries&) { return std::make_unique<T>(d); };
+}
+
+}  // namespace
+
+void register_builtin_readers(Registries& registries) {
+  registries.readers.add("ngsim", reader_factory<NgsimReader>(),
+                         "NGSIM US-101 / I-80 trajectory exports (files, lane_width, main_lanes, "
+                         "auxiliary, segment, location)");
+  registries.readers.add("highd", reader_factory<HighdReader>(),
+                         "HighD recordings, resampled causally to frame_rate (files, segment)");
+  registries.readers.add("synthetic", reader_factory<SyntheticReader>(),
+                         "the simulated highway of [dataset.simulation] (IDM and MOBIL drivers)");
+}
+
+std::shared_ptr<Reader> make_reader(const Config& d, Registries* registries) {
+  Registries builtin;
+  if (!registries) {
+    register_builtin_readers(builtin);
+    registries = &builtin;
+  }
+  const std::string format = d.get_string("format");
+  const Registry<Reader>& readers = registries->readers;
+  if (!readers.has(format)) {
+    const std::vector<std::string> known = readers.names();
+    std::string hint = closest_match(format, known);
+    d.fail("format",
+           fmt::format("unknown reader '{}' ({}known: {})", format,
+                       hint.empty() ? "" : "did you mean '" + hint + "'? ", join(known, ", ")));
+  }
+  return readers.create(format, d, *registries);
+}
+
+}  // namespace zoo::data

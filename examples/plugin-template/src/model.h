@@ -1,0 +1,16 @@
+#pragma once
+// What plugin.cpp and the test need from model.cpp; model.cpp defines both.
+// ZOO_MODEL_NAME comes from CMakeLists.txt.
+#include <memory>
+
+#include <zoo/config.h>
+#include <zoo/model.h>
+#include <zoo/schema.h>
+
+namespace zoo_model {
+
+// The model's keys: the registry rejects any other key of its [model] table.
+zoo::Schema model_schema();
+std::unique_ptr<zoo::Model> make_model(const zoo::Config& config);
+
+}  // namespace zoo_model
