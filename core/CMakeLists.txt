@@ -17,6 +17,7 @@ add_library(zoo_core SHARED
   src/progress.cpp
   src/runtime.cpp
   src/schema.cpp
+  src/window_spec.cpp
   src/text.cpp
   src/trainer.cpp)
 add_library(zoo::core ALIAS zoo_core)

@@ -18,6 +18,8 @@ add_executable(zoo
   src/cmd_report.cpp
   src/cmd_run.cpp
   src/cmd_train.cpp
+  src/experiment.cpp
+  src/experiment_runner.cpp
   src/parallel_runs.cpp
   src/pipeline.cpp
   src/published.cpp

@@ -71,8 +71,8 @@ void Registries::merge(Registries&& other) {
   other.for_each(move_in);
 }
 
-std::shared_ptr<Model> Registries::create_model(const Config& root) {
-  return models.create_named(root.table("model"), *this);
+std::shared_ptr<Model> Registries::create_model(const Config& root, const WindowSpec& window) {
+  return models.create_named(root.table("model"), BuildContext{*this, window});
 }
 
 }  // namespace zoo

@@ -32,6 +32,8 @@ const char* key_type_name(KeyType type) {
       return "path";
     case KeyType::kTable:
       return "table";
+    case KeyType::kStage:
+      return "stage";
   }
   return "?";
 }
@@ -134,6 +136,10 @@ Schema& Schema::table(const std::string& name, const std::string& help) {
   return add({name, KeyType::kTable, "", std::nullopt, false, {}, help});
 }
 
+Schema& Schema::stage(const std::string& name, const std::string& help) {
+  return add({name, KeyType::kStage, "", std::nullopt, false, {}, help});
+}
+
 Schema& Schema::extend(const Schema& other) {
   for (const KeySpec& k : other.keys_)
     add(k);
@@ -143,6 +149,12 @@ Schema& Schema::extend(const Schema& other) {
 const KeySpec* Schema::find(const std::string& name) const {
   for (const KeySpec& k : keys_)
     if (k.name == name) return &k;
+  return nullptr;
+}
+
+const KeySpec* Schema::first_of(KeyType type) const {
+  for (const KeySpec& k : keys_)
+    if (k.type == type) return &k;
   return nullptr;
 }
 
@@ -243,7 +255,7 @@ std::filesystem::path Options::path(const std::string& key) const {
 }
 
 Config Options::table(const std::string& key) const {
-  spec(key, {KeyType::kTable});
+  spec(key, {KeyType::kTable, KeyType::kStage});
   return table_.table(key);
 }
 

@@ -102,7 +102,28 @@ struct TrainingState {
   bool stopped = false;    // early stopped: no epoch is left to run
   TermSums partial;
   std::vector<CurvePoint> curve;  // every completed epoch
+  std::string window;             // WindowSpec::describe() of the training batches
 };
+
+// The window shape of a batch.
+WindowSpec window_of(const Batch& batch) {
+  WindowSpec w;
+  w.history = batch.history_frames(), w.future = batch.future_frames();
+  w.frame_rate = 1.0 / batch.dt;
+  return w;
+}
+
+// "window" of a checkpoint ("" in one from before windows were recorded).
+std::string read_window(torch::serialize::InputArchive& archive) {
+  c10::IValue v;
+  return archive.try_read("window", v) ? v.toStringRef() : std::string();
+}
+
+void check_window(const fs::path& file, const std::string& stored, const WindowSpec* window) {
+  if (!window || stored.empty() || stored == window->describe()) return;
+  throw Error(fmt::format("{}: trained on windows of {}; this dataset's windows are {}",
+                          file.string(), stored, window->describe()));
+}
 
 // The curve as a [E, 4] double tensor (epoch, train, val, lr) and back.
 torch::Tensor curve_tensor(const std::vector<CurvePoint>& curve) {
@@ -162,6 +183,7 @@ void save_checkpoint(const fs::path& file, Model& model, torch::optim::Optimizer
   archive.write("stopped", torch::tensor(static_cast<int64_t>(s.stopped)));
   archive.write("curve", curve_tensor(s.curve));
   archive.write("config_hash", c10::IValue(hash));
+  archive.write("window", c10::IValue(s.window));
   std::vector<std::string> names;
   std::vector<double> sums;
   for (const auto& [k, v] : s.partial.sum)
@@ -259,11 +281,13 @@ Trainer::Trainer(TrainOptions options, fs::path dir, std::string config_hash,
       progress_(progress),
       log_(log) {}
 
-void Trainer::load_model(Model& model, const fs::path& checkpoint, const std::string& hash) {
+void Trainer::load_model(Model& model, const fs::path& checkpoint, const std::string& hash,
+                         const WindowSpec* window) {
   if (!model.module())
     throw Error(fmt::format("model '{}' has no parameters to load", model.name()));
   auto archive = open_checkpoint(checkpoint);
   check_hash(checkpoint, read_hash(archive), hash);
+  check_window(checkpoint, read_window(archive), window);
   load_model_archive(model, archive, checkpoint);
 }
 
@@ -306,6 +330,7 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
   if (resume) {
     auto archive = open_checkpoint(last);
     check_hash(last, read_hash(archive), config_hash_);
+    state.window = read_window(archive);
     load_model_archive(model, archive, last);
     torch::serialize::InputArchive optimizer_archive;
     archive.read("optimizer", optimizer_archive);
@@ -372,6 +397,7 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
         return finish(result);
       }
       Batch batch = train.batch(b, epoch);
+      if (state.window.empty()) state.window = window_of(batch).describe();
       if (device != torch::kCPU) batch = batch.to(device);
       optimizer.zero_grad();
       LossTerms terms = model.loss(batch);

@@ -38,13 +38,9 @@ VelocitySource velocity_source(const Config& w, const std::string& format, const
   return VelocitySource::kRecorded;
 }
 
-}  // namespace
-
-DatasetSpec DatasetSpec::from_config(const Config& d) {
-  return from_config(d, *make_reader(d));
-}
-
-DatasetSpec DatasetSpec::from_config(const Config& d, const Reader& reader) {
+// Every key of the [dataset] table but the reader's and the velocity (which
+// depends on the reader).
+DatasetSpec shape_of(const Config& d) {
   DatasetSpec s;
   s.name = d.get_string("name");
   s.format = d.get_string("format");
@@ -62,8 +58,6 @@ DatasetSpec DatasetSpec::from_config(const Config& d, const Reader& reader) {
   if (!(s.windows.behind >= 0)) w.fail("behind", "expected metres >= 0");
   if (!(s.windows.ahead >= 0)) w.fail("ahead", "expected metres >= 0");
   if (!(s.windows.label_seconds > 0)) w.fail("label_seconds", "expected seconds > 0");
-  s.windows.velocity = velocity_source(w, s.format, reader);
-
   Config sp = d.table("split");
   s.split.by_time = sp.get_choice("by", {"vehicle", "time"}, "vehicle") == "time";
   s.split.test_fraction = sp.get_double("test_fraction", 0.3);
@@ -74,6 +68,43 @@ DatasetSpec DatasetSpec::from_config(const Config& d, const Reader& reader) {
     if (!(v >= 0 && v < 1)) sp.fail(key, fmt::format("expected a fraction in [0, 1), got {}", v));
   }
   return s;
+}
+
+}  // namespace
+
+std::shared_ptr<Reader> make_reader(const Config& d, Registries* registries) {
+  Registries builtin;
+  if (!registries) {
+    register_builtin_readers(builtin);
+    registries = &builtin;
+  }
+  const std::string format = d.get_string("format");
+  const Registry<Reader>& readers = registries->readers;
+  if (!readers.has(format)) {
+    const std::vector<std::string> known = readers.names();
+    std::string hint = closest_match(format, known);
+    d.fail("format",
+           fmt::format("unknown reader '{}' ({}known: {})", format,
+                       hint.empty() ? "" : "did you mean '" + hint + "'? ", join(known, ", ")));
+  }
+  return readers.create(format, d, BuildContext{*registries, shape_of(d).window()});
+}
+
+
+DatasetSpec DatasetSpec::from_config(const Config& d) {
+  return from_config(d, *make_reader(d));
+}
+
+DatasetSpec DatasetSpec::from_config(const Config& d, const Reader& reader) {
+  DatasetSpec s = shape_of(d);
+  s.windows.velocity = velocity_source(d.table("windows"), s.format, reader);
+  return s;
+}
+
+WindowSpec DatasetSpec::window() const {
+  WindowSpec w;
+  w.history = windows.history, w.future = windows.future, w.frame_rate = frame_rate;
+  return w;
 }
 
 fs::path default_cache_dir() {

@@ -7,7 +7,6 @@
 #include <filesystem>
 
 #include <zoo/error.h>
-#include <zoo/text.h>
 
 #include "zoo/datasets/highd.h"
 #include "zoo/datasets/ngsim.h"
@@ -128,7 +127,7 @@ class HighdReader : public Reader {
 
 template <class T>
 Registry<Reader>::Factory reader_factory() {
-  return [](const Config& d, Registries&) { return std::make_unique<T>(d); };
+  return [](const Config& d, const BuildContext&) { return std::make_unique<T>(d); };
 }
 
 }  // namespace
@@ -141,24 +140,6 @@ void register_builtin_readers(Registries& registries) {
                          "HighD recordings, resampled causally to frame_rate (files, segment)");
   registries.readers.add("synthetic", reader_factory<SyntheticReader>(),
                          "the simulated highway of [dataset.simulation] (IDM and MOBIL drivers)");
-}
-
-std::shared_ptr<Reader> make_reader(const Config& d, Registries* registries) {
-  Registries builtin;
-  if (!registries) {
-    register_builtin_readers(builtin);
-    registries = &builtin;
-  }
-  const std::string format = d.get_string("format");
-  const Registry<Reader>& readers = registries->readers;
-  if (!readers.has(format)) {
-    const std::vector<std::string> known = readers.names();
-    std::string hint = closest_match(format, known);
-    d.fail("format",
-           fmt::format("unknown reader '{}' ({}known: {})", format,
-                       hint.empty() ? "" : "did you mean '" + hint + "'? ", join(known, ", ")));
-  }
-  return readers.create(format, d, *registries);
 }
 
 }  // namespace zoo::data

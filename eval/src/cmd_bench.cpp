@@ -97,7 +97,9 @@ int run(const Command& self, const std::vector<std::string>& args) {
   apply_runtime(common);
   Session session(common);
   Config config = session.load_config(file, common);
-  auto model = build_model(session, config, common.seed, common.device);
+  WindowSpec window;  // the benchmark's hand-made windows, 10 Hz
+  window.history = history, window.future = future;
+  auto model = build_model(session, config, window, common.seed, common.device);
   config.mark_used("train"), config.mark_used("eval"), config.mark_used("dataset");
   config.check_unused();
   auto module = model->module();

@@ -71,7 +71,11 @@ int run(const Command& self, const std::vector<std::string>& args) {
   }
   const int64_t epochs = TrainOptions::from_config(model_config.table("train")).epochs;
   model_config.mark_used("train"), model_config.mark_used("eval");
-  in.build = [&](uint64_t seed) { return build_model(session, model_config, seed, common.device); };
+  WindowSpec window;
+  window.history = shape.history, window.future = shape.future, window.frame_rate = 1.0 / shape.dt;
+  in.build = [&](uint64_t seed) {
+    return build_model(session, model_config, window, seed, common.device);
+  };
   in.checkpoint = checkpoint;
   in.edges = check::edge_scenes(shape);
   in.epochs = epochs > 1 ? std::vector<int64_t>{0, epochs - 1} : std::vector<int64_t>{0};
@@ -84,7 +88,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
   // An unknown key or a checkpoint that does not fit stops here, before any property.
   auto probe = in.build(in.seed);
   model_config.check_unused();
-  if (!checkpoint.empty()) Trainer::load_model(*probe, checkpoint);
+  if (!checkpoint.empty()) Trainer::load_model(*probe, checkpoint, {}, &window);
 
   std::cout << fmt::format("zoo check {} ({}): {}, T {}, F {}{}\n", probe->name(), model_file,
                            source, shape.history, shape.future,

@@ -29,14 +29,12 @@ int run(const Command& self, const std::vector<std::string>& args) {
   if (!config.has("model") && !config.has("dataset")) {
     throw Error(file + ": expected a [model] or a [dataset] table");
   }
-  int64_t future = 50;
-  if (config.has("dataset")) {
-    future =
-        data::check_dataset_config(config.table("dataset"), &session.registries).windows.future;
-  }
+  WindowSpec window;  // without a [dataset], the models are built for T 30, F 50 at 10 Hz
+  if (config.has("dataset"))
+    window = data::check_dataset_config(config.table("dataset"), &session.registries).window();
   if (config.has("model")) {
-    session.registries.create_model(config);
-    read_plan(config, future, common.seed, session.registries);  // [train] and [eval]
+    session.registries.create_model(config, window);
+    read_plan(config, window, common.seed, session.registries);  // [train] and [eval]
   }
   config.check_unused();
   std::cout << config.to_toml();

@@ -67,10 +67,13 @@ int run(const Command& self, const std::vector<std::string>& args) {
   torch::manual_seed(common.seed);
   Session session(common);
   Config config = session.load_config(file, common);
-  auto model = session.registries.create_model(config);
+  Batch batch = demo_batch();
+  WindowSpec window;
+  window.history = batch.history_frames(), window.future = batch.future_frames();
+  window.frame_rate = 1.0 / batch.dt;
+  auto model = session.registries.create_model(config, window);
   config.check_unused();
 
-  Batch batch = demo_batch();
   batch.validate();
   Prediction p = model->predict(batch, PredictOptions{});
   p.validate(batch);

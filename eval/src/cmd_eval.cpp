@@ -31,17 +31,18 @@ int run(const Command& self, const std::vector<std::string>& args) {
   apply_runtime(common);
   Session session(common);
   RunConfigs configs = load_run_configs(session, model_file, data_file, common);
-  auto model = build_model(session, configs.model, common.seed, common.device);
+  data::OpenedDataset dataset = open_dataset(configs.dataset, common, session.registries);
+  const WindowSpec window = dataset.spec.window();
+  auto model = build_model(session, configs.model, window, common.seed, common.device);
   if (model->trainable()) {
     if (checkpoint.empty()) {
       throw UsageError(
           fmt::format("model '{}' has parameters: --checkpoint FILE is required", model->name()));
     }
-    Trainer::load_model(*model, checkpoint);
+    Trainer::load_model(*model, checkpoint, {}, &window);
   }
-  data::OpenedDataset dataset = open_dataset(configs.dataset, common, session.registries);
   RunPlan plan =
-      read_plan(configs.model, dataset.spec.windows.future, common.seed, session.registries);
+      read_plan(configs.model, dataset.spec.window(), common.seed, session.registries);
   configs.model.check_unused();
   configs.dataset.check_unused();
   const ScoredSplit scored = evaluate_model(*model, plan, dataset, which, common);

@@ -11,34 +11,18 @@
 namespace zoo::cli {
 namespace {
 
-std::string component_description(const Registries& r, const std::string& kind,
-                                  const std::string& name) {
-  std::string out;
+// The registry entry's description and declared schema of component (kind, name).
+struct Described {
+  std::string description;
+  Schema schema;
+};
+Described describe(const Registries& r, const std::string& kind, const std::string& name) {
+  Described out;
   r.for_each([&](const auto& registry) {
-    if (registry.kind() == kind && registry.has(name)) out = registry.entry(name).description;
+    if (registry.kind() != kind || !registry.has(name)) return;
+    out = {registry.entry(name).description, registry.entry(name).schema};
   });
   return out;
-}
-
-const Schema& component_schema(const Registries& r, const std::string& kind,
-                               const std::string& name) {
-  static const Schema none;
-  const Schema* out = &none;
-  r.for_each([&](const auto& registry) {
-    if (registry.kind() == kind && registry.has(name)) out = &registry.entry(name).schema;
-  });
-  return *out;
-}
-
-// "schema": the declared keys (an empty array: the factory's reads are the schema).
-void write_schema(JsonWriter& w, const Schema& schema) {
-  w.key("schema").begin_array();
-  for (const KeySpec& k : schema.keys()) {
-    w.begin_object().key("key").value(k.name).key("type").value(key_type_name(k.type));
-    w.key("default").value(k.fallback).key("allowed").value(k.allowed());
-    w.key("help").value(k.help).end_object();
-  }
-  w.end_array();
 }
 
 int run(const Command& self, const std::vector<std::string>& args) {
@@ -68,8 +52,9 @@ int run(const Command& self, const std::vector<std::string>& args) {
       w.key("components").begin_array();
       for (const auto& [kind, name] : p.components) {
         w.begin_object().key("kind").value(kind).key("name").value(name);
-        w.key("description").value(component_description(session.registries, kind, name));
-        write_schema(w, component_schema(session.registries, kind, name));
+        const Described d = describe(session.registries, kind, name);
+        // "schema": the declared keys ([]: the factory's reads are its schema).
+        w.key("description").value(d.description).key("schema").raw(d.schema.to_json());
         w.end_object();
       }
       w.end_array().end_object();
@@ -84,7 +69,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
                              p.abi_version, p.torch_version, p.file.string(), p.description);
     for (const auto& [kind, name] : p.components) {
       std::cout << fmt::format("    {:<14} {:<18} {}\n", kind, name,
-                               component_description(session.registries, kind, name));
+                               describe(session.registries, kind, name).description);
     }
   }
   return kExitOk;

@@ -87,15 +87,16 @@ void draw_scenes(const fs::path& dir, const std::vector<int64_t>& ids, CommonOpt
     const fs::path config = run_dir / "config.toml";
     if (!fs::exists(config)) throw Error(config.string() + ": missing (is the run finished?)");
     RunConfigs configs = load_run_configs(session, config.string(), config.string(), common);
-    auto model = build_model(session, configs.model, common.seed, "cpu");
+    if (!dataset) dataset = open_dataset(configs.dataset, common, session.registries);
+    const WindowSpec window = dataset->spec.window();
+    auto model = build_model(session, configs.model, window, common.seed, "cpu");
     if (model->trainable()) {
       const fs::path best = run_dir / "checkpoint" / "best.pt";
       if (!fs::exists(best)) throw Error(best.string() + ": missing (is the run trained?)");
-      Trainer::load_model(*model, best);
+      Trainer::load_model(*model, best, {}, &window);
     }
-    if (!dataset) dataset = open_dataset(configs.dataset, common, session.registries);
     RunPlan plan =
-        read_plan(configs.model, dataset->spec.windows.future, common.seed, session.registries);
+        read_plan(configs.model, dataset->spec.window(), common.seed, session.registries);
     loaded.push_back({column, model, plan});
   }
   if (!dataset) throw Error(dir.string() + "/manifest.json: the experiment has no runs");

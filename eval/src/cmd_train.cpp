@@ -28,14 +28,15 @@ int run(const Command& self, const std::vector<std::string>& args) {
   apply_runtime(common);
   Session session(common);
   RunConfigs configs = load_run_configs(session, model_file, data_file, common);
-  auto model = build_model(session, configs.model, common.seed, common.device);
   data::OpenedDataset dataset = open_dataset(configs.dataset, common, session.registries);
+  auto model =
+      build_model(session, configs.model, dataset.spec.window(), common.seed, common.device);
   const std::filesystem::path dir = out.empty()
                                         ? std::filesystem::path("runs/train") /
                                               fmt::format("{}-{}", model->name(), dataset.spec.name)
                                         : std::filesystem::path(out);
   RunPlan plan =
-      read_plan(configs.model, dataset.spec.windows.future, common.seed, session.registries);
+      read_plan(configs.model, dataset.spec.window(), common.seed, session.registries);
   configs.model.check_unused();
   configs.dataset.check_unused();
   TrainOutcome outcome =

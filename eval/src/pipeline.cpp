@@ -32,10 +32,10 @@ RunConfigs load_run_configs(const Session& session, const std::string& model_fil
   return c;
 }
 
-std::shared_ptr<Model> build_model(Session& session, const Config& config, uint64_t seed,
-                                   const std::string& device) {
+std::shared_ptr<Model> build_model(Session& session, const Config& config, const WindowSpec& window,
+                                   uint64_t seed, const std::string& device) {
   torch::manual_seed(seed);
-  auto model = session.registries.create_model(config);
+  auto model = session.registries.create_model(config, window);
   if (auto m = model->module(); m && device == "cuda") m->to(torch::kCUDA);
   return model;
 }
@@ -80,8 +80,9 @@ const std::vector<std::string>& builtin_metric_names() {
 namespace {
 
 // [eval] metrics = [...]: registered names, the built-in ones among them.
-std::vector<std::pair<std::string, std::shared_ptr<Metric>>> read_metrics(const Config& e,
-                                                                          Registries& registries) {
+std::vector<std::pair<std::string, std::shared_ptr<Metric>>> read_metrics(
+    const Config& e, const BuildContext& context) {
+  const Registries& registries = context.registries;
   const std::vector<std::string>& builtin = builtin_metric_names();
   const std::vector<std::string> names = e.get_string_list("metrics", builtin);
   std::vector<std::pair<std::string, std::shared_ptr<Metric>>> out;
@@ -95,7 +96,7 @@ std::vector<std::pair<std::string, std::shared_ptr<Metric>>> read_metrics(const 
     if (std::count(names.begin(), names.end(), name) > 1)
       e.fail("metrics", fmt::format("'{}' is listed twice", name));
     if (std::find(builtin.begin(), builtin.end(), name) == builtin.end())
-      out.emplace_back(name, registries.metrics.create(name, e.table(name), registries));
+      out.emplace_back(name, registries.metrics.create(name, e.table(name), context));
   }
   for (const std::string& name : builtin) {
     if (std::find(names.begin(), names.end(), name) == names.end()) {
@@ -109,7 +110,8 @@ std::vector<std::pair<std::string, std::shared_ptr<Metric>>> read_metrics(const 
 
 }  // namespace
 
-RunPlan read_plan(const Config& c, int64_t future_frames, uint64_t seed, Registries& registries) {
+RunPlan read_plan(const Config& c, const WindowSpec& window, uint64_t seed,
+                  Registries& registries) {
   RunPlan plan;
   plan.seed = seed;
   Config train = c.table("train");
@@ -124,11 +126,11 @@ RunPlan read_plan(const Config& c, int64_t future_frames, uint64_t seed, Registr
   if (!(plan.miss_threshold > 0)) {
     e.fail("miss_threshold", fmt::format("expected metres > 0, got {}", plan.miss_threshold));
   }
-  plan.metrics = read_metrics(e, registries);
+  plan.metrics = read_metrics(e, BuildContext{registries, window});
   plan.predict.samples = e.get_int("samples", 0);
   if (plan.predict.samples < 0) e.fail("samples", "expected 0 (the model's default) or more");
   try {
-    eval::check_horizons_fit(plan.horizons, future_frames);
+    eval::check_horizons_fit(plan.horizons, window.future);
   } catch (const Error& err) {
     e.fail("horizons", err.what());
   }

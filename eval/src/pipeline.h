@@ -28,9 +28,10 @@ struct RunConfigs {
 RunConfigs load_run_configs(const Session& session, const std::string& model_file,
                             const std::string& dataset_file, const CommonOptions& common);
 
-// The [model] table of `config` built with torch seeded by `seed`, on `device`.
-std::shared_ptr<Model> build_model(Session& session, const Config& config, uint64_t seed,
-                                   const std::string& device);
+// The [model] table of `config` built for windows of `window` with torch
+// seeded by `seed`, on `device`.
+std::shared_ptr<Model> build_model(Session& session, const Config& config, const WindowSpec& window,
+                                   uint64_t seed, const std::string& device);
 
 // Opens the dataset (cache or build) with the reader `registries` has for
 // its format, logging to stderr unless quiet.
@@ -60,7 +61,8 @@ struct RunPlan {
 // The built-in metrics, computed by eval::Evaluation: the default of [eval]
 // metrics, and always computed (the reports read them).
 const std::vector<std::string>& builtin_metric_names();
-RunPlan read_plan(const Config& model_config, int64_t future_frames, uint64_t seed,
+// `window`: the dataset's (the horizons must fit its F; metrics are built for it).
+RunPlan read_plan(const Config& model_config, const WindowSpec& window, uint64_t seed,
                   Registries& registries);
 
 struct TrainOutcome {

@@ -28,6 +28,7 @@ add_executable(zoo_core_tests
   loader_test.cpp
   nn_test.cpp
   registry_test.cpp
+  schema_test.cpp
   text_test.cpp
   trainer_test.cpp)
 target_include_directories(zoo_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)

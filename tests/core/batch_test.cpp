@@ -137,3 +137,22 @@ TEST(Batch, SelectWindowsKeepsTheRowsInTheirOrder) {
   EXPECT_FALSE(q.samples.defined());
   q.validate(s);
 }
+
+// Prediction::to moves every field a model fills, extras included (what
+// the evaluator does with a CUDA model's predictions), in another dtype-
+// preserving copy; unfilled fields stay undefined.
+TEST(Batch, PredictionToCopiesEveryFieldAndEveryExtra) {
+  zoo::Prediction p;
+  p.point = torch::ones({2, zoo::kNumSlots, 4, 2});
+  p.samples = torch::zeros({2, zoo::kNumSlots, 3, 4, 2});
+  p.extras[zoo::extras::kEmbeddings] = torch::full({2, zoo::kNumSlots, 5}, 7.0);
+  p.extras[zoo::extras::kBehaviorFeatures] = torch::full({2, zoo::kNumSlots, 3, 6}, 2.0);
+  const zoo::Prediction q = p.to(torch::kCPU);
+  ASSERT_EQ(q.extras.size(), 2u);
+  EXPECT_TRUE(torch::equal(q.extras.at(zoo::extras::kEmbeddings), p.extras.at("embeddings")));
+  EXPECT_EQ(q.extras.at(zoo::extras::kBehaviorFeatures).sizes(), (std::vector<int64_t>{2, 9, 3, 6}));
+  EXPECT_TRUE(torch::equal(q.samples, p.samples));
+  EXPECT_FALSE(q.modes.defined());
+  EXPECT_FALSE(q.gaussian.defined());
+}
+

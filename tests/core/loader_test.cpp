@@ -54,6 +54,22 @@ TEST(Loader, LoadsAPluginAndRegistersItsComponents) {
   EXPECT_EQ(loader.plugins().size(), 1u);
 }
 
+// Two files of one plugin name on the path are an error naming both (which
+// of them would run is not for a user to guess); the same file twice is not.
+TEST(Loader, TwoPluginFilesOfOneNameAreAnErrorNamingBoth) {
+  zoo::test::TempDir dir;
+  const fs::path copy = dir.path / "libzoo_fixture_good_copy.so";
+  fs::copy_file(fixture("fixture_good"), copy);
+  zoo::Registries r;
+  zoo::PluginLoader loader(r);
+  ASSERT_NE(loader.load_file(fixture("fixture_good")), nullptr);
+  EXPECT_EQ(loader.load_file(fixture("fixture_good")), nullptr);  // the same file: skipped
+  EXPECT_EQ(error_of([&] { loader.load_file(copy); }),
+            "plugin 'fixture-good' is found twice: " + fixture("fixture_good").string() + " and " +
+                copy.string() + "; remove or rename one (the name is set in its ZOO_PLUGIN line)");
+  EXPECT_EQ(loader.plugins().size(), 1u);
+}
+
 TEST(Loader, MissingFile) {
   zoo::Registries r;
   zoo::PluginLoader loader(r);
@@ -158,7 +174,7 @@ TEST(Loader, LibraryStaysLoadedWhileAnObjectItMadeIsAlive) {
     auto loader = std::make_unique<zoo::PluginLoader>(*registries);
     loader->load_file(lib);
     model = registries->create_model(
-        zoo::Config::parse("[model]\nname = 'fixture-offset'\n", "m.toml"));
+        zoo::Config::parse("[model]\nname = 'fixture-offset'\n", "m.toml"), zoo::WindowSpec{});
     loader.reset();  // the loader goes first ...
     registries.reset();
   }

@@ -16,7 +16,7 @@ class NamedEncoder : public zoo::Encoder {
 };
 
 zoo::Registry<zoo::Encoder>::Factory encoder_factory() {
-  return [](const zoo::Config& c, zoo::Registries&) {
+  return [](const zoo::Config& c, const zoo::BuildContext&) {
     return std::make_unique<NamedEncoder>(c.get_int("dim", 16));
   };
 }
@@ -27,7 +27,7 @@ TEST(Registry, CreatesByNameWithTheComponentsConfigTable) {
   zoo::Registries r;
   r.encoders.add("graph", encoder_factory(), "pairwise");
   zoo::Config c = zoo::Config::parse("[model.encoder]\nname = 'graph'\ndim = 64\n", "m.toml");
-  auto e = r.encoders.create("graph", c.table("model.encoder"), r);
+  auto e = r.encoders.create("graph", c.table("model.encoder"), zoo::BuildContext{r, {}});
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(dynamic_cast<NamedEncoder&>(*e).dim, 64);
   EXPECT_EQ(r.encoders.names(), std::vector<std::string>{"graph"});
@@ -38,11 +38,11 @@ TEST(Registry, UnknownNameSuggestsTheClosestAndListsKnown) {
   zoo::Registries r;
   r.encoders.add("graph", encoder_factory());
   r.encoders.add("hypergraph", encoder_factory());
-  EXPECT_EQ(error_of([&] { r.encoders.create("hypergrph", zoo::Config(), r); }),
+  EXPECT_EQ(error_of([&] { r.encoders.create("hypergrph", zoo::Config(), zoo::BuildContext{r, {}}); }),
             "unknown encoder 'hypergrph' (did you mean 'hypergraph'? known: graph, hypergraph)");
-  EXPECT_EQ(error_of([&] { r.encoders.create("lstm", zoo::Config(), r); }),
+  EXPECT_EQ(error_of([&] { r.encoders.create("lstm", zoo::Config(), zoo::BuildContext{r, {}}); }),
             "unknown encoder 'lstm' (known: graph, hypergraph)");
-  EXPECT_EQ(error_of([&] { r.models.create("cv", zoo::Config(), r); }),
+  EXPECT_EQ(error_of([&] { r.models.create("cv", zoo::Config(), zoo::BuildContext{r, {}}); }),
             "unknown model 'cv' (known: none)");
 }
 
@@ -59,7 +59,7 @@ TEST(Registry, MergeIsAllOrNothing) {
   r.encoders.add("graph", encoder_factory());
   zoo::Registries other;
   other.models.add(
-      "fresh", [](const zoo::Config&, zoo::Registries&) { return std::unique_ptr<zoo::Model>(); });
+      "fresh", [](const zoo::Config&, const zoo::BuildContext&) { return std::unique_ptr<zoo::Model>(); });
   other.encoders.add("graph", encoder_factory());
   EXPECT_THROW(r.merge(std::move(other)), zoo::Error);
   EXPECT_FALSE(r.models.has("fresh"));
@@ -73,8 +73,8 @@ TEST(Registry, MergeIsAllOrNothing) {
 TEST(Registry, FactoryReturningNothingIsAnError) {
   zoo::Registries r;
   r.models.add("empty",
-               [](const zoo::Config&, zoo::Registries&) { return std::unique_ptr<zoo::Model>(); });
-  EXPECT_EQ(error_of([&] { r.models.create("empty", zoo::Config(), r); }),
+               [](const zoo::Config&, const zoo::BuildContext&) { return std::unique_ptr<zoo::Model>(); });
+  EXPECT_EQ(error_of([&] { r.models.create("empty", zoo::Config(), zoo::BuildContext{r, {}}); }),
             "model 'empty': its factory returned nothing");
 }
 
@@ -85,7 +85,7 @@ TEST(Registry, CreatedObjectHoldsItsLibraryUntilDestroyed) {
   zoo::Registry<zoo::Encoder>::Entry entry{library, encoder_factory(), "", "test", {}};
   r.encoders.add_entry("graph", std::move(entry));
   library.reset();
-  auto object = r.encoders.create("graph", zoo::Config(), r);
+  auto object = r.encoders.create("graph", zoo::Config(), zoo::BuildContext{r, {}});
   r.encoders.entries().clear();   // the registry lets go ...
   EXPECT_FALSE(watch.expired());  // ... the object still holds the library
   object.reset();

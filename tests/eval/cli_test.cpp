@@ -75,6 +75,44 @@ TEST(Cli, LoadingANonPluginLibraryIsOneLine) {
   EXPECT_EQ(missing.err, "plugin path /nonexistent/dir: no such file or folder\n");
 }
 
+// A key of GIRAFFE's graph builder (RHINO's [model.history_graph]) is
+// checked against the builder's own schema, naming the builder; `zoo config
+// schema` prints what each component declares, and `zoo plugins --json`
+// carries the same declarations.
+TEST(Cli, ComponentTablesAreCheckedAgainstTheirSchemas) {
+  Result r = run_zoo("config check " + kSource +
+                     "/configs/models/rhino.toml --set model.history_graph.graph_radus=50");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("model.history_graph.graph_radus: graph builder 'giraffe_agent_graph' has "
+                       "no key 'graph_radus' (did you mean 'graph_radius'?"),
+            std::string::npos)
+      << r.err;
+  // GIRAFFE's encoder keys are not the graph builder's.
+  Result e = run_zoo("config check " + kSource +
+                     "/configs/models/rhino.toml --set model.history_graph.hidden=8");
+  EXPECT_NE(e.err.find("graph builder 'giraffe_agent_graph' has no key 'hidden'"),
+            std::string::npos)
+      << e.err;
+
+  Result schema = run_zoo("config schema giraffe_dgcn --markdown");
+  ASSERT_EQ(schema.code, 0) << schema.err;
+  EXPECT_EQ(schema.out.rfind("| key | type | default | allowed | help |\n", 0), 0u) << schema.out;
+  EXPECT_NE(schema.out.find("| `hidden` | integer | `128` | >= 1 |"), std::string::npos);
+  Result text = run_zoo("config schema rhino");
+  EXPECT_NE(text.out.find("stage"), std::string::npos) << text.out;
+  Result undeclared = run_zoo("config schema nosuch");
+  EXPECT_EQ(undeclared.code, 1);
+  EXPECT_NE(undeclared.err.find("no component named 'nosuch'"), std::string::npos);
+  Result json = run_zoo("plugins --json");
+  const zoo::JsonValue v = zoo::parse_json(json.out, "plugins");
+  int with_schema = 0;
+  for (const zoo::JsonValue& p : v.at("plugins", "p").array)
+    for (const zoo::JsonValue& c : p.at("components", "p").array)
+      with_schema += !c.at("schema", "p").array.empty();
+  EXPECT_GE(with_schema, 10);  // every shipped model and GIRAFFE's and RHINO's parts
+}
+
 TEST(Cli, ConfigCheckReportsAMisspeltKeyWithTheSuggestion) {
   zoo::test::TempDir dir;
   auto file = dir.write("cv.toml", "[model]\nname = 'cv'\nframse = 3\n");

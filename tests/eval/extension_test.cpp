@@ -64,8 +64,8 @@ TEST(Extensions, TheExperimentReportShowsThePluginMetric) {
   EXPECT_NE(report.find("## Metric `fixture-final-error`"), std::string::npos) << report;
   EXPECT_NE(report.find("| mean_error |"), std::string::npos) << report;
   const std::string csv = zoo::test::slurp(dir.path / "runs" / "results.csv");
-  EXPECT_NE(csv.find("metric_fixture-final-error_per_horizon_abs_lat_20"), std::string::npos)
-      << csv;
+  EXPECT_NE(csv.find("metric_fixture-final-error_abs_lat_20,,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("metric_fixture-final-error_mean_error,,"), std::string::npos) << csv;
 }
 
 TEST(Extensions, BadReaderAndMetricKeysAreOneLineErrors) {
@@ -85,7 +85,7 @@ TEST(Extensions, BadReaderAndMetricKeysAreOneLineErrors) {
 
   const std::string data = dir.write("convoy.toml", kConvoy).string();
   std::string typo = kCv;
-  typo.replace(typo.find("'fixture-final-error']"), 21, "'fixture-final-eror']");
+  typo.replace(typo.find("'fixture-final-error']"), 22, "'fixture-final-eror']");
   Result m =
       run_zoo("eval " + dir.write("typo.toml", typo).string() + " --data " + data + kPlugin, env);
   EXPECT_EQ(m.code, 1);

@@ -144,6 +144,56 @@ TEST(Pipeline, RunTrainsEvaluatesReportsAndIsRepeatable) {
 
 // zoo report on hand-written run folders: the intention table appears when
 // a run has it, with the numbers of its metrics.json.
+// A checkpoint records the window shape it was trained on (WindowSpec):
+// evaluating it on a dataset of another shape is a one-line error, even
+// for a model whose parameters would load (V-LSTM's do not depend on F).
+TEST(Pipeline, ACheckpointRefusesADatasetOfAnotherWindowShape) {
+  Tiny t;
+  const fs::path out = t.dir.path / "train";
+  Result trained = t.zoo("train " + t.vlstm.string() + " --data " + t.dataset.string() +
+                         " --out " + out.string());
+  ASSERT_EQ(trained.code, 0) << trained.err;
+  std::string text = slurp(t.dataset);
+  text.replace(text.find("stride = 20"), 11, "stride = 20\nfuture = 30");
+  const fs::path shorter = t.dir.write("tiny-short.toml", text);
+  Result r = t.zoo("eval " + t.vlstm.string() + " --data " + shorter.string() +
+                   " --checkpoint " + (out / "checkpoint" / "best.pt").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("best.pt: trained on windows of T 30, F 50 at 10 Hz; this dataset's "
+                       "windows are T 30, F 30 at 10 Hz"),
+            std::string::npos)
+      << r.err;
+  Result same = t.zoo("eval " + t.vlstm.string() + " --data " + t.dataset.string() +
+                      " --checkpoint " + (out / "checkpoint" / "best.pt").string());
+  EXPECT_EQ(same.code, 0) << same.err;
+}
+
+// stage_run hands the trained run to the next through the stage key its
+// model's schema declares (Schema::stage): a model without one is refused
+// before anything trains.
+TEST(Pipeline, StageRunNeedsAModelThatDeclaresAStage) {
+  Tiny t;
+  const fs::path e = t.dir.write("e.toml", R"([experiment]
+name = "no-stage"
+dataset = "tiny-data.toml"
+runs = ["first", "second"]
+[runs.first]
+model = "tiny-vlstm.toml"
+[runs.second]
+model = "tiny-vlstm.toml"
+stage_run = "first"
+)");
+  Result r = t.zoo("run " + e.string() + " --out " + (t.dir.path / "runs").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("run second: stage_run needs a model that declares a stage key "
+                       "(zoo::Schema::stage); model 'vlstm' declares none"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(t.dir.path / "runs" / "first" / "checkpoint"));
+}
+
 TEST(Pipeline, ReportShowsIntentionAccuracyBesideTheClassShares) {
   zoo::test::TempDir dir;
   dir.write("manifest.json",
@@ -228,7 +278,11 @@ stage_run = "giraffe"
   EXPECT_EQ(slurp(moved / "giraffe/train.log"), giraffe_log);
   EXPECT_EQ(slurp(moved / "rhino/train.log"), rhino_log);
   EXPECT_EQ(slurp(moved / "rhino/metrics.json"), first);
-  fs::rename(moved, out);
+  fs::rename(moved, out);  // back, and its config.toml files pointed here again
+  ASSERT_EQ(
+      t.zoo("run " + experiment("[\"giraffe\", \"rhino\"]").string() + " --out " + out.string())
+          .code,
+      0);
 
   // zoo report --scene: each column's prediction for test windows 0 and 3,
   // and RHINO's hypergraph beside its matrices.

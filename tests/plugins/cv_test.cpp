@@ -16,7 +16,7 @@ struct Baselines {
   Baselines() { loader.load(ZOO_TEST_PLUGIN_DIR); }
   std::shared_ptr<zoo::Model> cv(const std::string& toml) {
     zoo::Config c = zoo::Config::parse(toml, "cv.toml");
-    auto model = registries.create_model(c);
+    auto model = registries.create_model(c, zoo::WindowSpec{});
     c.check_unused();
     return model;
   }
@@ -108,7 +108,7 @@ TEST(ConstantVelocity, BadConfigValuesAreOneLineErrors) {
 TEST(ConstantVelocity, ShippedConfigBuildsTheModel) {
   Baselines p;
   zoo::Config c = zoo::Config::load(ZOO_TEST_SOURCE_DIR "/configs/models/cv.toml");
-  auto model = p.registries.create_model(c);
+  auto model = p.registries.create_model(c, zoo::WindowSpec{});
   c.check_unused();
   EXPECT_EQ(model->name(), "cv");
   EXPECT_FALSE(model->trainable());

@@ -224,7 +224,7 @@ TEST(Grip, ShippedConfigBuildsTheModel) {
   for (const char* profile : {"", "quick"}) {
     zoo::Config c = zoo::Config::load(ZOO_TEST_SOURCE_DIR "/configs/models/grip.toml");
     if (*profile) c.apply_profile(profile);
-    auto model = p.registries.create_model(c);
+    auto model = p.registries.create_model(c, zoo::WindowSpec{});
     c.mark_used("train");
     c.check_unused();
     EXPECT_EQ(model->name(), "grip");

@@ -35,9 +35,7 @@ struct Rhino {
   }
   // The TOML of a small rhino plus `extra` lines (appended to the file).
   std::string toml(const std::string& extra = "") const {
-    return "[model]\nname = 'rhino'\ndim = 16\nsamples = 4\nhistory_frames = " +
-           std::to_string(kT) + "\nfuture_frames = " + std::to_string(kF) +
-           "\n[model.stage]\nconfig = '" + stage +
+    return "[model]\nname = 'rhino'\ndim = 16\nsamples = 4\n[model.stage]\nconfig = '" + stage +
            "'\n[model.history_encoder]\ndim = 8\nscales = [2, 3]\n"
            "[model.future_encoder]\ndim = 8\nscales = [2, 3]\n"
            "[model.generator]\nlatent_dim = 4\nlatent_width = 16\nhidden = 16\n" +
@@ -46,9 +44,15 @@ struct Rhino {
   std::shared_ptr<zoo::Model> model(const std::string& text, uint64_t seed = 0) {
     zoo::Config c = zoo::Config::parse(text, (dir.path / "rhino.toml").string(), dir.path);
     torch::manual_seed(seed);
-    auto m = registries.create_model(c);
+    auto m = registries.create_model(c, window());
     c.check_unused();
     return m;
+  }
+  // The windows of small_batch: T kT, F kF at 10 Hz.
+  static zoo::WindowSpec window() {
+    zoo::WindowSpec w;
+    w.history = kT, w.future = kF;
+    return w;
   }
 };
 
@@ -95,7 +99,7 @@ TEST(Rhino, TopologyInferenceGivesTheExactIncidencePerScale) {
   for (const char* duplicates : {"keep", "remove"}) {
     zoo::Config c = zoo::Config::parse(
         std::string("scales = [3]\nduplicates = '") + duplicates + "'\n", "t.toml");
-    auto builder = r.registries.graph_builders.create("rhino_hypergraph_topology", c, r.registries);
+    auto builder = r.registries.graph_builders.create("rhino_hypergraph_topology", c, zoo::BuildContext{r.registries, {}});
     c.check_unused();
     zoo::Graph g = builder->build(batch, q);
     ASSERT_EQ(g.incidence.sizes(), (std::vector<int64_t>{1, 9, 18}));
@@ -125,7 +129,7 @@ TEST(Rhino, TopologyInferenceGivesTheExactIncidencePerScale) {
   }
   // A group larger than the valid nodes takes them all.
   zoo::Config big = zoo::Config::parse("scales = [5]\n", "t.toml");
-  auto builder = r.registries.graph_builders.create("rhino_hypergraph_topology", big, r.registries);
+  auto builder = r.registries.graph_builders.create("rhino_hypergraph_topology", big, zoo::BuildContext{r.registries, {}});
   EXPECT_EQ(members(builder->build(batch, q).incidence[0], 9 + 3),
             (std::vector<int64_t>{0, 1, 2, 3}));
   // Agent-Behavior nodes: an infeasible behaviour joins nothing.
@@ -140,12 +144,12 @@ TEST(Rhino, TopologyInferenceGivesTheExactIncidencePerScale) {
 
   zoo::Config bad = zoo::Config::parse("scales = [1]\n", "t.toml");
   EXPECT_EQ(error_of([&] {
-              r.registries.graph_builders.create("rhino_hypergraph_topology", bad, r.registries);
+              r.registries.graph_builders.create("rhino_hypergraph_topology", bad, zoo::BuildContext{r.registries, {}});
             }),
             "t.toml: scales: expected group sizes >= 2, got 1");
   zoo::Config dup = zoo::Config::parse("duplicates = 'drop'\n", "t.toml");
   EXPECT_EQ(error_of([&] {
-              r.registries.graph_builders.create("rhino_hypergraph_topology", dup, r.registries);
+              r.registries.graph_builders.create("rhino_hypergraph_topology", dup, zoo::BuildContext{r.registries, {}});
             }),
             "t.toml: duplicates: expected 'keep' or 'remove', got 'drop'");
   EXPECT_NE(error_of([&] {
@@ -182,11 +186,9 @@ TEST(Rhino, ShippedConfigsAndAblationsPredictKSamplesPerAgent) {
     zoo::Config c =
         zoo::Config::load(std::string(ZOO_TEST_SOURCE_DIR) + "/configs/models/" + file + ".toml");
     c.apply_profile("quick");
-    c.set("model.history_frames", std::to_string(kT));
-    c.set("model.future_frames", std::to_string(kF));
     c.set("model.samples", "6");
     torch::manual_seed(0);
-    auto m = r.registries.create_model(c);
+    auto m = r.registries.create_model(c, Rhino::window());
     c.mark_used("train");
     c.mark_used("profile");
     c.check_unused();
@@ -337,8 +339,7 @@ TEST(Rhino, BadConfigValuesAndBatchesAreOneLineErrors) {
   auto model = r.model(r.toml());
   zoo::Batch other = zoo::Batch::empty(1, kT + 1, kF);
   EXPECT_EQ(error_of([&] { model->predict(other, {}); }),
-            "rhino: built for history_frames = 6 and future_frames = 5, got a batch with T = 7, "
-            "F = 5 (set model.history_frames / model.future_frames)");
+            "rhino: built for windows of T 6, F 5 (the dataset's), got a batch with T 7, F 5");
 }
 
 // Every other key of the model and its tables: a bad value is one line

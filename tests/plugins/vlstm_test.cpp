@@ -240,7 +240,9 @@ TEST(VLstm, BadConfigValuesAreOneLineErrors) {
   EXPECT_EQ(error_of([&] { p.vlstm("position_scale = 0\n"); }),
             "vlstm.toml: model.position_scale: expected a number > 0, got 0");
   EXPECT_EQ(error_of([&] { p.vlstm("encoder_hiden = 8\n"); }),
-            "vlstm.toml: model.encoder_hiden: unknown key (did you mean 'model.encoder_hidden'?)");
+            "vlstm.toml: model.encoder_hiden: model 'vlstm' has no key 'encoder_hiden' (did you mean "
+            "'encoder_hidden'? its keys: embedding, encoder_hidden, decoder_hidden, layers, dropout, "
+            "output, loss_agents, position_scale, future_anchor, velocity_scale)");
 }
 
 TEST(VLstm, ShippedConfigBuildsTheModel) {
@@ -248,7 +250,7 @@ TEST(VLstm, ShippedConfigBuildsTheModel) {
   for (const char* profile : {"", "quick"}) {
     zoo::Config c = zoo::Config::load(ZOO_TEST_SOURCE_DIR "/configs/models/vlstm.toml");
     if (*profile) c.apply_profile(profile);
-    auto model = p.registries.create_model(c);
+    auto model = p.registries.create_model(c, zoo::WindowSpec{});
     c.mark_used("train");  // the harness's table: zoo config check covers it (tests/eval)
     c.check_unused();
     EXPECT_EQ(model->name(), "vlstm");

@@ -24,6 +24,8 @@ class JsonWriter {
   JsonWriter& value(int v) { return value(static_cast<int64_t>(v)); }
   JsonWriter& value(bool v);
   JsonWriter& null();
+  // A value that is JSON text already (Schema::to_json), written as is.
+  JsonWriter& raw(std::string_view json);
   const std::string& str() const { return out_; }
 
  private:

@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "zoo/batch.h"
 #include "zoo/component.h"
@@ -53,6 +54,10 @@ class Model : public Component {
   // reason and the measured number instead of failing. Empty: every
   // property must pass.
   virtual std::map<std::string, std::string> check_exceptions() const { return {}; }
+  // The extras (Prediction::extras, zoo::extras keys) predict() fills, each
+  // with its shape after [B, N]: what a model holding this one as a stage
+  // sizes itself by (GIRAFFE: behavior_features [3, D']), without running it.
+  virtual std::map<std::string, std::vector<int64_t>> offered_extras() const { return {}; }
 };
 
 }  // namespace zoo

@@ -1,8 +1,9 @@
 #pragma once
 // Registry: one per component kind, name -> factory taking the component's
-// config table. Registries groups them; it is owned by whoever runs zoo (no
-// global state), filled by the plugin loader, and handed to factories so a
-// model can build its parts (or another model as a stage) by name. An entry
+// config table and a BuildContext: the Registries (owned by whoever runs
+// zoo, no global state, filled by the plugin loader), so a model can build
+// its parts (or another model as a stage) by name, and the WindowSpec of
+// the data it will see, so it sizes itself from the dataset. An entry
 // may carry the component's declared Schema (zoo/schema.h): create() then
 // checks the table against it before the factory runs.
 #include <functional>
@@ -20,10 +21,17 @@
 #include "zoo/model.h"
 #include "zoo/reader.h"
 #include "zoo/schema.h"
+#include "zoo/window_spec.h"
 
 namespace zoo {
 
 struct Registries;
+
+// What a factory receives beside its config table.
+struct BuildContext {
+  Registries& registries;  // to build parts and stages by name
+  WindowSpec window;       // the dataset's window shape (a reader: what [dataset.windows] says)
+};
 
 namespace detail {
 // Wraps `object` in a shared_ptr whose control block and deleter live in
@@ -38,7 +46,7 @@ std::shared_ptr<Component> adopt(std::unique_ptr<Component> object, std::shared_
 template <class T>
 class Registry {
  public:
-  using Factory = std::function<std::unique_ptr<T>(const Config& config, Registries& registries)>;
+  using Factory = std::function<std::unique_ptr<T>(const Config& config, const BuildContext& context)>;
 
   struct Entry {
     std::shared_ptr<void> library;  // keeps the plugin loaded; declared first, released last
@@ -80,10 +88,10 @@ class Registry {
   }
 
   std::shared_ptr<T> create(const std::string& name, const Config& config,
-                            Registries& registries) const {
+                            const BuildContext& context) const {
     const Entry& e = entry(name);
     if (e.schema.declared()) e.schema.check(config, kind_ + " '" + name + "'");
-    std::unique_ptr<T> object = e.factory(config, registries);
+    std::unique_ptr<T> object = e.factory(config, context);
     if (!object) throw Error(kind_ + " '" + name + "': its factory returned nothing");
     std::shared_ptr<Component> held = detail::adopt(std::move(object), e.library);
     return std::shared_ptr<T>(held, static_cast<T*>(held.get()));
@@ -91,7 +99,7 @@ class Registry {
 
   // The component named by table.name, built from that table; an unknown
   // name fails at that key ("FILE: model.name: unknown model 'x' ...").
-  std::shared_ptr<T> create_named(const Config& table, Registries& registries) const {
+  std::shared_ptr<T> create_named(const Config& table, const BuildContext& context) const {
     const std::string name = table.get_string("name");
     if (!has(name)) {
       try {
@@ -100,7 +108,7 @@ class Registry {
         table.fail("name", e.what());
       }
     }
-    return create(name, table, registries);
+    return create(name, table, context);
   }
 
   std::map<std::string, Entry>& entries() { return entries_; }
@@ -133,8 +141,9 @@ struct Registries {
   // throws before anything is added.
   void merge(Registries&& other);
 
-  // Builds the model named by config.table("model").get_string("name").
-  std::shared_ptr<Model> create_model(const Config& root);
+  // Builds the model named by config.table("model").get_string("name"),
+  // for windows of `window`.
+  std::shared_ptr<Model> create_model(const Config& root, const WindowSpec& window);
 };
 
 }  // namespace zoo

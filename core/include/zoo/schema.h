@@ -27,7 +27,18 @@
 
 namespace zoo {
 
-enum class KeyType { kInt, kNumber, kBool, kString, kChoice, kIntList, kNumberList, kPath, kTable };
+enum class KeyType {
+  kInt,
+  kNumber,
+  kBool,
+  kString,
+  kChoice,
+  kIntList,
+  kNumberList,
+  kPath,
+  kTable,
+  kStage,
+};
 
 // "integer", "number", ... as printed by the schema.
 const char* key_type_name(KeyType type);
@@ -70,6 +81,12 @@ class Schema {
   // A sub-table: another component's (checked when that one is built) or
   // one the component reads with Options::table and checks itself.
   Schema& table(const std::string& name, const std::string& help);
+  // A stage: the table of another model this one holds (RHINO's GIRAFFE),
+  // with the keys `config` (its model config), `checkpoint` and
+  // `checkpoint_hash`. `zoo run`'s stage_run hands a trained run to the
+  // model through the stage key its schema declares, and refuses a model
+  // that declares none.
+  Schema& stage(const std::string& name, const std::string& help);
   // Every key of `other` (a shared group such as future_anchor's).
   Schema& extend(const Schema& other);
 
@@ -78,6 +95,8 @@ class Schema {
   bool has(const std::string& name) const { return find(name) != nullptr; }
   // The declaration of `name`; nullptr when undeclared.
   const KeySpec* find(const std::string& name) const;
+  // The first key of `type`; nullptr when there is none.
+  const KeySpec* first_of(KeyType type) const;
 
   // Fails at the first key of `table` (other than `name`, which the
   // registry reads) this schema does not declare:

@@ -17,6 +17,7 @@
 #include "zoo/batch.h"
 #include "zoo/config.h"
 #include "zoo/model.h"
+#include "zoo/window_spec.h"
 
 namespace zoo {
 
@@ -104,9 +105,12 @@ class Trainer {
   static CheckpointInfo inspect(const std::filesystem::path& checkpoint);
 
   // Loads a checkpoint's model parameters into `model`; checks the hash
-  // when `config_hash` is not empty.
+  // when `config_hash` is not empty, and with `window` that the checkpoint
+  // was trained on windows of that shape (recorded from its training
+  // batches): "trained on windows of T 30, F 50 at 10 Hz; this dataset's
+  // windows are ...".
   static void load_model(Model& model, const std::filesystem::path& checkpoint,
-                         const std::string& config_hash = {});
+                         const std::string& config_hash = {}, const WindowSpec* window = nullptr);
 
   // Writes `model`'s parameters and buffers as a checkpoint that
   // load_model() reads (no optimizer state; 0 epochs), atomically.

@@ -115,26 +115,26 @@ double miss_threshold_from_config(const Config& config) {
 void register_builtin_metrics(Registries& registries) {
   registries.metrics.add(
       "rmse",
-      [](const Config& c, Registries&) -> std::unique_ptr<Metric> {
+      [](const Config& c, const BuildContext&) -> std::unique_ptr<Metric> {
         return std::make_unique<RmseMetric>(protocol_from_config(c), horizons_from_config(c));
       },
       "RMSE of the target per horizon (rmse, rmse_lat, rmse_lon), metres");
   registries.metrics.add(
       "displacement",
-      [](const Config& c, Registries&) -> std::unique_ptr<Metric> {
+      [](const Config& c, const BuildContext&) -> std::unique_ptr<Metric> {
         return std::make_unique<DisplacementMetric>(protocol_from_config(c),
                                                     miss_threshold_from_config(c));
       },
       "ADE, FDE and miss rate of the target (min over K for best-of-K), metres");
   registries.metrics.add(
       "nll",
-      [](const Config& c, Registries&) -> std::unique_ptr<Metric> {
+      [](const Config& c, const BuildContext&) -> std::unique_ptr<Metric> {
         return std::make_unique<NllMetric>(horizons_from_config(c));
       },
       "NLL of the target under the Gaussian mixture per horizon, nats");
   registries.metrics.add(
       "intention",
-      [](const Config&, Registries&) -> std::unique_ptr<Metric> {
+      [](const Config&, const BuildContext&) -> std::unique_ptr<Metric> {
         return std::make_unique<IntentionMetric>();
       },
       "L/K/R accuracy of the target's most probable mode, with each class's share and recall");

@@ -22,7 +22,6 @@ zoo::Schema model_schema() {
   return zoo::Schema()
       .integer("frames", 5, 1, "history frames the MLP reads")
       .integer("hidden", 32, 1, "width of the hidden layer")
-      .integer("future_frames", 50, 1, "F the output layer is sized for (the dataset's future)")
       .positive("position_scale", 10.0, "m per network unit");
 }
 
@@ -39,10 +38,14 @@ TORCH_MODULE(Net);
 
 class LinearMotionModel : public zoo::Model {
  public:
-  explicit LinearMotionModel(const zoo::Config& config) {
+  LinearMotionModel(const zoo::Config& config, const zoo::WindowSpec& window) : window_(window) {
     const zoo::Options o(config, model_schema());
     frames_ = o.integer("frames");
-    future_frames_ = o.integer("future_frames");
+    future_frames_ = window.future;  // F comes from the dataset, not from a key
+    if (frames_ > window.history) {
+      config.fail("frames", fmt::format("expected at most the dataset's {} history frames, got {}",
+                                        window.history, frames_));
+    }
     scale_ = o.number("position_scale");
     net_ = Net(frames_ * 5, o.integer("hidden"), future_frames_ * 2);
   }
@@ -74,15 +77,10 @@ class LinearMotionModel : public zoo::Model {
   // [B, N, F, 2]: positions in the target-centred frame (zoo/batch.h).
   at::Tensor forward(const zoo::Batch& batch) {
     const int64_t B = batch.batch_size(), N = batch.history.size(1), T = batch.history_frames();
+    window_.check(batch, name());  // one line when the batch has another T or F
     if (T < frames_) {
       throw zoo::Error(
           fmt::format("{}: reads {} history frames, the batch has {}", name(), frames_, T));
-    }
-    if (batch.future_frames() != future_frames_) {
-      throw zoo::Error(
-          fmt::format("{}: built for {} future frames, the batch has {} (set "
-                      "future_frames)",
-                      name(), future_frames_, batch.future_frames()));
     }
     // Only observed frames count (zoo check feeds garbage to the others):
     // positions relative to each agent's last observed one, unobserved
@@ -99,6 +97,7 @@ class LinearMotionModel : public zoo::Model {
     return zoo::nn::constant_velocity_rollout(batch) + correction;  // [B, N, F, 2]
   }
 
+  zoo::WindowSpec window_;
   int64_t frames_ = 0, future_frames_ = 0;
   double scale_ = 1.0;
   Net net_{nullptr};
@@ -106,8 +105,8 @@ class LinearMotionModel : public zoo::Model {
 
 }  // namespace
 
-std::unique_ptr<zoo::Model> make_model(const zoo::Config& config) {
-  return std::make_unique<LinearMotionModel>(config);
+std::unique_ptr<zoo::Model> make_model(const zoo::Config& config, const zoo::WindowSpec& window) {
+  return std::make_unique<LinearMotionModel>(config, window);
 }
 
 }  // namespace zoo_model

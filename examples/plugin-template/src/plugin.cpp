@@ -11,7 +11,9 @@ namespace {
 void register_components(zoo::Registries& registries) {
   registries.models.add(
       ZOO_MODEL_NAME,
-      [](const zoo::Config& config, zoo::Registries&) { return zoo_model::make_model(config); },
+      [](const zoo::Config& config, const zoo::BuildContext& context) {
+        return zoo_model::make_model(config, context.window);
+      },
       "an out-of-tree model plugin (examples/plugin-template)", zoo_model::model_schema());
 }
 

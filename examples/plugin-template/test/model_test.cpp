@@ -16,9 +16,10 @@ zoo::Config model_config() {
   return zoo::Config::parse("[model]\nname = '" ZOO_MODEL_NAME "'\n", "test.toml").table("model");
 }
 
+// Windows of T 30, F 50 at 10 Hz: what check_model's scenes have.
 std::shared_ptr<zoo::Model> build(uint64_t seed) {
   torch::manual_seed(seed);
-  return zoo_model::make_model(model_config());
+  return zoo_model::make_model(model_config(), zoo::WindowSpec{});
 }
 
 TEST(Model, PassesTheConformanceCheck) {
@@ -41,6 +42,17 @@ TEST(Model, LossFallsOnABatchItCanFit) {
     adam.step();
   }
   EXPECT_LT(model->loss(batch).at("total").item<double>(), 0.2 * first);
+}
+
+TEST(Model, RefusesABatchOfAnotherWindowShape) {
+  auto model = build(0);
+  try {
+    model->predict(zoo::Batch::empty(2, 30, 40), {});
+    FAIL() << "a batch of F 40 accepted";
+  } catch (const zoo::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("built for windows of T 30, F 50"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Model, RejectsAnUndeclaredKeyThroughTheSchema) {

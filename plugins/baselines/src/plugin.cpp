@@ -11,21 +11,21 @@ namespace {
 void register_components(zoo::Registries& registries) {
   registries.models.add(
       "cv",
-      [](const zoo::Config& config, zoo::Registries&) {
+      [](const zoo::Config& config, const zoo::BuildContext&) {
         return std::make_unique<zoo::baselines::ConstantVelocityModel>(config);
       },
       "constant velocity: each agent's recent mean velocity, extrapolated",
       zoo::baselines::ConstantVelocityModel::schema());
   registries.models.add(
       "vlstm",
-      [](const zoo::Config& config, zoo::Registries&) {
+      [](const zoo::Config& config, const zoo::BuildContext&) {
         return std::make_unique<zoo::baselines::VanillaLstmModel>(config);
       },
       "V-LSTM: LSTM encoder-decoder over each agent's own history (no interaction)",
       zoo::baselines::VanillaLstmModel::schema());
   registries.models.add(
       "slstm",
-      [](const zoo::Config& config, zoo::Registries&) {
+      [](const zoo::Config& config, const zoo::BuildContext&) {
         return std::make_unique<zoo::baselines::SocialLstmModel>(
             config, zoo::baselines::SocialLstmModel::Kind::SLstm);
       },
@@ -33,7 +33,7 @@ void register_components(zoo::Registries& registries) {
       zoo::baselines::SocialLstmModel::schema(zoo::baselines::SocialLstmModel::Kind::SLstm));
   registries.models.add(
       "cslstm",
-      [](const zoo::Config& config, zoo::Registries&) {
+      [](const zoo::Config& config, const zoo::BuildContext&) {
         return std::make_unique<zoo::baselines::SocialLstmModel>(
             config, zoo::baselines::SocialLstmModel::Kind::CsLstm);
       },
@@ -41,7 +41,7 @@ void register_components(zoo::Registries& registries) {
       zoo::baselines::SocialLstmModel::schema(zoo::baselines::SocialLstmModel::Kind::CsLstm));
   registries.models.add(
       "grip",
-      [](const zoo::Config& config, zoo::Registries&) {
+      [](const zoo::Config& config, const zoo::BuildContext&) {
         return std::make_unique<zoo::baselines::GripModel>(config);
       },
       "GRIP: graph convolution over the window's agents, GRU seq2seq for every agent",

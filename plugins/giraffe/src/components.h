@@ -11,6 +11,7 @@
 #include <zoo/graph_builder.h>
 #include <zoo/model.h>
 #include <zoo/schema.h>
+#include <zoo/window_spec.h>
 
 namespace zoo::giraffe {
 
@@ -105,7 +106,7 @@ class GiraffeGenerator : public Generator {
 // loss w_pred L_pred + w_int L_int + w_fut L_fut.
 class GiraffeModel : public Model {
  public:
-  explicit GiraffeModel(const Config& config);
+  GiraffeModel(const Config& config, const WindowSpec& window);
   ~GiraffeModel() override;
   std::string name() const override { return "giraffe"; }
   Prediction predict(const Batch& batch, const PredictOptions& options) override;
@@ -114,11 +115,14 @@ class GiraffeModel : public Model {
   std::map<std::string, std::string> notes() const override {
     return {{"point", "the most probable of the L/K/R modes"}};
   }
+  // embeddings [2 hidden], behavior_features [3, 2 hidden + 1 + 2 F].
+  std::map<std::string, std::vector<int64_t>> offered_extras() const override;
   std::shared_ptr<torch::nn::Module> module() override;
 
  private:
   std::unique_ptr<GiraffeOptions> options_;
   std::shared_ptr<GiraffeNetImpl> net_;
+  WindowSpec window_;
 };
 
 }  // namespace zoo::giraffe

@@ -17,9 +17,16 @@ struct GiraffeNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(GiraffeNet);
 
-GiraffeModel::GiraffeModel(const Config& config)
-    : options_(std::make_unique<GiraffeOptions>(parse_options(config, model_schema()))) {
+GiraffeModel::GiraffeModel(const Config& config, const WindowSpec& window)
+    : options_(std::make_unique<GiraffeOptions>(parse_options(config, model_schema()))),
+      window_(window) {
   net_ = GiraffeNet(*options_).ptr();
+}
+
+std::map<std::string, std::vector<int64_t>> GiraffeModel::offered_extras() const {
+  const int64_t h = 2 * options_->hidden;  // H~
+  return {{extras::kEmbeddings, {h}},
+          {extras::kBehaviorFeatures, {kNumManeuvers, h + 1 + 2 * window_.future}}};
 }
 GiraffeModel::~GiraffeModel() = default;
 std::shared_ptr<torch::nn::Module> GiraffeModel::module() {

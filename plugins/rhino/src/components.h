@@ -72,7 +72,7 @@ class HypergraphEncoder : public Encoder {
 // residual motion generator draw K futures per agent.
 class RhinoModel : public Model {
  public:
-  RhinoModel(const Config& config, Registries& registries);
+  RhinoModel(const Config& config, const BuildContext& context);
   ~RhinoModel() override;
   std::string name() const override { return "rhino"; }
   Prediction predict(const Batch& batch, const PredictOptions& options) override;

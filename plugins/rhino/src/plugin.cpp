@@ -9,7 +9,7 @@ void register_components(zoo::Registries& r) {
   using namespace zoo::rhino;
   r.graph_builders.add(
       "rhino_hypergraph_topology",
-      [](const zoo::Config& c, zoo::Registries&) {
+      [](const zoo::Config& c, const zoo::BuildContext&) {
         return std::make_unique<HypergraphTopologyBuilder>(c);
       },
       "multi-scale hypergraph topology: per node and scale its J most affine nodes "
@@ -17,14 +17,14 @@ void register_components(zoo::Registries& r) {
       topology_schema());
   r.encoders.add(
       "rhino_hypergraph_encoder",
-      [](const zoo::Config& c, zoo::Registries&) { return std::make_unique<HypergraphEncoder>(c); },
+      [](const zoo::Config& c, const zoo::BuildContext&) { return std::make_unique<HypergraphEncoder>(c); },
       "hypergraph relational encoder: node-to-hyperedge (strength, Gumbel categories), "
       "hyperedge-to-node, scales concatenated",
       hypergraph_encoder_schema());
   r.models.add(
       "rhino",
-      [](const zoo::Config& c, zoo::Registries& registries) {
-        return std::make_unique<RhinoModel>(c, registries);
+      [](const zoo::Config& c, const zoo::BuildContext& context) {
+        return std::make_unique<RhinoModel>(c, context);
       },
       "RHINO: hypergraph relational reasoning over GIRAFFE's L/K/R candidates, CVAE, "
       "two-stage residual motion generator (K samples)",

@@ -73,15 +73,15 @@ Config component_table(const Config& config, const std::string& key, const std::
 
 }  // namespace
 
-RhinoModel::RhinoModel(const Config& config, Registries& registries)
+RhinoModel::RhinoModel(const Config& config, const BuildContext& context)
     : options_(std::make_unique<RhinoOptions>()), parts_(std::make_unique<Parts>()) {
   RhinoOptions& o = *options_;
   const Config& c = config;
   const Options in(c, model_schema());
   o.dim = in.integer("dim");
   o.samples = in.integer("samples");
-  o.train_samples = in.integer("train_samples");
-  if (o.train_samples == 0) o.train_samples = o.samples;
+  // Absent, train_samples follows samples (not the declared 20).
+  o.train_samples = in.has("train_samples") ? in.integer("train_samples") : o.samples;
   o.position_scale = in.number("position_scale");
   o.velocity_scale = in.number("velocity_scale");
   o.alpha = in.number("loss_pred_weight");
@@ -91,8 +91,9 @@ RhinoModel::RhinoModel(const Config& config, Registries& registries)
   o.prior_variance = in.number("prior_variance");
   o.all_agents = in.choice("loss_agents") == "all";
   o.anchor = zoo::nn::future_anchor_from_config(c);
-  o.gen.history_frames = in.integer("history_frames");
-  o.gen.future_frames = in.integer("future_frames");
+  // T and F from the dataset (BuildContext::window), not from keys.
+  o.gen.history_frames = context.window.history;
+  o.gen.future_frames = context.window.future;
   // RHINO's own sub-tables, each checked against its schema.
   auto sub = [&in](const char* key, const Schema& schema) {
     Config t = in.table(key);
@@ -115,36 +116,39 @@ RhinoModel::RhinoModel(const Config& config, Registries& registries)
   const Config& s = stage.config();
   Config stage_config = Config::load(s.get_path("config"));
   if (std::string p = stage.text("profile"); !p.empty()) stage_config.apply_profile(p);
-  parts_->stage = registries.create_model(stage_config);
+  Registries& registries = context.registries;
+  parts_->stage = registries.create_model(stage_config, context.window);
   // checkpoint_hash (set by zoo run's stage_run): the hash the stage was trained under.
   if (stage.has("checkpoint"))
-    Trainer::load_model(*parts_->stage, stage.path("checkpoint"), stage.text("checkpoint_hash"));
+    Trainer::load_model(*parts_->stage, stage.path("checkpoint"), stage.text("checkpoint_hash"),
+                        &context.window);
   o.finetune = stage.flag("finetune");
   if (!parts_->stage->module()) s.fail("config", "the stage model has no parameters");
   if (!o.finetune)
     for (auto& p : parts_->stage->module()->parameters())
       p.set_requires_grad(false);
 
-  // A dry run of the stage sizes the future encoder's input.
-  Batch probe = Batch::empty(1, o.gen.history_frames, o.gen.future_frames);
-  Prediction sp = parts_->stage->predict(probe, {});
-  if (!sp.extras.count(extras::kBehaviorFeatures))
+  // The stage says what it offers (Model::offered_extras): the width of its
+  // Agent-Behavior node features sizes the future encoder's input.
+  const auto offered = parts_->stage->offered_extras();
+  const auto behaviour = offered.find(extras::kBehaviorFeatures);
+  if (behaviour == offered.end() || behaviour->second.empty())
     s.fail("config", "the stage model does not offer extras['behavior_features'] (GIRAFFE does)");
-  const int64_t behaviour_width = sp.extras.at(extras::kBehaviorFeatures).size(-1);
+  const int64_t behaviour_width = behaviour->second.back();
 
   auto make_encoder = [&](const char* key, int64_t in) {
     Config t = component_table(c, key, "rhino_hypergraph_encoder");
     if (!t.has("in_features")) t.set("in_features", std::to_string(in));
-    auto e = registries.encoders.create_named(t, registries);
+    auto e = registries.encoders.create_named(t, context);
     if (e->out_features() < 1)
       t.fail("name", "this encoder does not say its output width (Encoder::out_features)");
     return e;
   };
   Config hg = component_table(c, "history_graph", "giraffe_agent_graph");
-  parts_->history_graph = registries.graph_builders.create_named(hg, registries);
+  parts_->history_graph = registries.graph_builders.create_named(hg, context);
   Config fg = component_table(c, "future_graph",
                               o.multimodal ? "giraffe_behavior_graph" : "giraffe_agent_graph");
-  parts_->future_graph = registries.graph_builders.create_named(fg, registries);
+  parts_->future_graph = registries.graph_builders.create_named(fg, context);
   parts_->history_encoder = make_encoder("history_encoder", o.dim);
   parts_->future_encoder = make_encoder("future_encoder", behaviour_width);
   const int64_t history_width = parts_->history_encoder->out_features();
@@ -195,8 +199,7 @@ static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptio
   const int64_t B = h.size(0), N = h.size(1), T = h.size(2), F = batch.future_frames();
   if (T != o.gen.history_frames || F != o.gen.future_frames) {
     throw Error(fmt::format(
-        "rhino: built for history_frames = {} and future_frames = {}, got a batch with T = {}, "
-        "F = {} (set model.history_frames / model.future_frames)",
+        "rhino: built for windows of T {}, F {} (the dataset's), got a batch with T {}, F {}",
         o.gen.history_frames, o.gen.future_frames, T, F));
   }
   // The stage's L/K/R candidates and Agent-Behavior node features.

@@ -42,11 +42,8 @@ Schema model_schema() {
   return Schema()
       .integer("dim", 128, 1, "d: history embedding (and the encoders' input)")
       .integer("samples", 20, 1, "K samples at prediction")
-      .integer("train_samples", 0, 0,
-               "K drawn per training step (the variety loss' min over "
-               "K); 0: samples")
-      .integer("history_frames", 30, 1, "T the model is built for")
-      .integer("future_frames", 50, 1, "F the model is built for")
+      .integer("train_samples", 20, 1,
+               "K drawn per training step (the variety loss' min over K); absent: samples")
       .positive("position_scale", 10.0, "m per network unit")
       .positive("velocity_scale", 10.0, "m/s per network unit")
       .extend(nn::future_anchor_schema())
@@ -57,7 +54,7 @@ Schema model_schema() {
       .positive("prior_variance", 0.5, "lambda of the prior N(0, lambda I) in the KL term")
       .choice("loss_agents", {"all", "target"}, "all",
               "\"all\" present agents with a future, or \"target\"")
-      .table("stage", "the GIRAFFE that proposes the candidates (keys below)")
+      .stage("stage", "the GIRAFFE that proposes the candidates (keys below)")
       .table("inputs", "multimodal (below)")
       .table("generator", "the PDL and the motion generator (keys below)")
       .table("history_graph", "a graph builder: name (default giraffe_agent_graph) and its keys")

@@ -29,6 +29,8 @@ struct DatasetSpec {
   static DatasetSpec from_config(const Config& dataset, const Reader& reader);
   // The same with one of the built-in readers.
   static DatasetSpec from_config(const Config& dataset);
+  // The window shape models are built for (BuildContext::window).
+  WindowSpec window() const;
 };
 
 struct OpenedDataset {
