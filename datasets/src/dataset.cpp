@@ -90,7 +90,6 @@ std::shared_ptr<Reader> make_reader(const Config& d, Registries* registries) {
   return readers.create(format, d, BuildContext{*registries, shape_of(d).window()});
 }
 
-
 DatasetSpec DatasetSpec::from_config(const Config& d) {
   return from_config(d, *make_reader(d));
 }

@@ -41,8 +41,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
     }
     Trainer::load_model(*model, checkpoint, {}, &window);
   }
-  RunPlan plan =
-      read_plan(configs.model, dataset.spec.window(), common.seed, session.registries);
+  RunPlan plan = read_plan(configs.model, dataset.spec.window(), common.seed, session.registries);
   configs.model.check_unused();
   configs.dataset.check_unused();
   const ScoredSplit scored = evaluate_model(*model, plan, dataset, which, common);

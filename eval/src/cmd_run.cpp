@@ -100,14 +100,13 @@ int run(const Command& self, const std::vector<std::string>& args) {
   Session session(common);
   const std::optional<uint64_t> seed =
       vm["seed"].defaulted() ? std::nullopt : std::optional<uint64_t>(common.seed);
-  Experiment experiment =
-      Experiment::read(session.load_config(file, common), seed, dataset_index);
+  Experiment experiment = Experiment::read(session.load_config(file, common), seed, dataset_index);
   const fs::path dir = out.empty() ? fs::path("runs") / experiment.name : fs::path(out);
   if (experiment.per_dataset && dataset_index < 0) {
-    return run_per_dataset(args, experiment.dataset_files, dir,
-                           Manifest{experiment.name, common.profile, experiment.seeds, "", 0, {},
-                                    {}, {}, {}, {}},
-                           common);
+    return run_per_dataset(
+        args, experiment.dataset_files, dir,
+        Manifest{experiment.name, common.profile, experiment.seeds, "", 0, {}, {}, {}, {}, {}},
+        common);
   }
   ExperimentRunner runner(session, std::move(experiment), dir, common);
   if (!only.empty()) {

@@ -35,8 +35,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
                                         ? std::filesystem::path("runs/train") /
                                               fmt::format("{}-{}", model->name(), dataset.spec.name)
                                         : std::filesystem::path(out);
-  RunPlan plan =
-      read_plan(configs.model, dataset.spec.window(), common.seed, session.registries);
+  RunPlan plan = read_plan(configs.model, dataset.spec.window(), common.seed, session.registries);
   configs.model.check_unused();
   configs.dataset.check_unused();
   TrainOutcome outcome =

@@ -167,7 +167,8 @@ Manifest Experiment::manifest(const std::string& profile, const std::string& dat
   Manifest m{name, profile, seeds, dataset_name, frame_rate, {}, {}, published, {}, comparisons};
   for (const RunSpec& r : runs) {
     m.runs.push_back(r.name);
-    if (m.columns.empty() || m.columns.back().first != r.column) m.columns.push_back({r.column, {}});
+    if (m.columns.empty() || m.columns.back().first != r.column)
+      m.columns.push_back({r.column, {}});
     m.columns.back().second.push_back(r.name);
   }
   return m;

@@ -48,8 +48,7 @@ ExperimentRunner::ExperimentRunner(Session& session, Experiment experiment, fs::
   for (RunSpec& r : x_.runs) {
     models_.push_back(
         build_model(session_, r.model, dataset_.spec.window(), r.seed, common_.device));
-    plans_.push_back(
-        read_plan(r.model, dataset_.spec.window(), r.seed, session_.registries));
+    plans_.push_back(read_plan(r.model, dataset_.spec.window(), r.seed, session_.registries));
     r.model.check_unused();
   }
   attach_stages();
@@ -72,11 +71,13 @@ void ExperimentRunner::attach_stages() {
         throw Error(
             fmt::format("run {}: stage_run '{}' is not a trained model", r.name, r.stage_run));
       const std::string model = r.model.table("model").get_string("name");
-      const KeySpec* stage = session_.registries.models.entry(model).schema.first_of(KeyType::kStage);
+      const KeySpec* stage =
+          session_.registries.models.entry(model).schema.first_of(KeyType::kStage);
       if (!stage)
-        throw Error(fmt::format("run {}: stage_run needs a model that declares a stage key "
-                                "(zoo::Schema::stage); model '{}' declares none",
-                                r.name, model));
+        throw Error(
+            fmt::format("run {}: stage_run needs a model that declares a stage key "
+                        "(zoo::Schema::stage); model '{}' declares none",
+                        r.name, model));
       const fs::path best = fs::absolute(dir_ / r.stage_run / "checkpoint" / "best.pt");
       r.model.set("model." + stage->name + ".checkpoint", toml_string(best.string()));
       r.model.set("model." + stage->name + ".checkpoint_hash", toml_string(hashes_[stage_of_[i]]));
@@ -99,8 +100,8 @@ void ExperimentRunner::execute(std::size_t i) {
   }
   Model& model = *models_[i];
   const fs::path run_dir = dir_ / r.name;
-  info(common_, fmt::format("run {} ({}/{}): model {}", r.name, i + 1, x_.runs.size(),
-                            model.name()));
+  info(common_,
+       fmt::format("run {} ({}/{}): model {}", r.name, i + 1, x_.runs.size(), model.name()));
   write_file_atomic(run_dir / "config.toml", resolved_run_config({r.model, x_.dataset}));
   eval::EvaluationInfo about{model.name(), dataset_.spec.name, "test", model.notes(), {}, {}};
   if (model.trainable()) {
@@ -110,8 +111,8 @@ void ExperimentRunner::execute(std::size_t i) {
     Trainer::load_model(model, outcome.best, hashes_[i]);
     about.training = training_summary(run_dir / "checkpoint" / "last.pt", plans_[i].train);
   }
-  write_run_results(run_dir, evaluate_model(model, plans_[i], dataset_, data::Split::kTest, common_),
-                    about);
+  write_run_results(run_dir,
+                    evaluate_model(model, plans_[i], dataset_, data::Split::kTest, common_), about);
 }
 
 void ExperimentRunner::run_one(const std::string& name) {
@@ -141,8 +142,8 @@ void ExperimentRunner::run_all(int jobs, const std::vector<std::string>& args) {
     argv.insert(argv.end(), {"--only", x_.runs[i].name, "--threads", std::to_string(threads)});
     children.push_back({x_.runs[i].name, argv, dir_ / x_.runs[i].name / "run.log", stage_of_[i]});
   }
-  info(common_, fmt::format("{} runs, {} at a time, --threads {} each", x_.runs.size(), jobs,
-                            threads));
+  info(common_,
+       fmt::format("{} runs, {} at a time, --threads {} each", x_.runs.size(), jobs, threads));
   run_in_parallel(children, jobs, common_.quiet);
 }
 

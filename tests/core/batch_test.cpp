@@ -150,9 +150,9 @@ TEST(Batch, PredictionToCopiesEveryFieldAndEveryExtra) {
   const zoo::Prediction q = p.to(torch::kCPU);
   ASSERT_EQ(q.extras.size(), 2u);
   EXPECT_TRUE(torch::equal(q.extras.at(zoo::extras::kEmbeddings), p.extras.at("embeddings")));
-  EXPECT_EQ(q.extras.at(zoo::extras::kBehaviorFeatures).sizes(), (std::vector<int64_t>{2, 9, 3, 6}));
+  EXPECT_EQ(q.extras.at(zoo::extras::kBehaviorFeatures).sizes(),
+            (std::vector<int64_t>{2, 9, 3, 6}));
   EXPECT_TRUE(torch::equal(q.samples, p.samples));
   EXPECT_FALSE(q.modes.defined());
   EXPECT_FALSE(q.gaussian.defined());
 }
-

@@ -38,11 +38,17 @@ TEST(Registry, UnknownNameSuggestsTheClosestAndListsKnown) {
   zoo::Registries r;
   r.encoders.add("graph", encoder_factory());
   r.encoders.add("hypergraph", encoder_factory());
-  EXPECT_EQ(error_of([&] { r.encoders.create("hypergrph", zoo::Config(), zoo::BuildContext{r, {}}); }),
+  EXPECT_EQ(error_of([&] {
+              r.encoders.create("hypergrph", zoo::Config(), zoo::BuildContext{r, {}});
+            }),
             "unknown encoder 'hypergrph' (did you mean 'hypergraph'? known: graph, hypergraph)");
-  EXPECT_EQ(error_of([&] { r.encoders.create("lstm", zoo::Config(), zoo::BuildContext{r, {}}); }),
+  EXPECT_EQ(error_of([&] {
+              r.encoders.create("lstm", zoo::Config(), zoo::BuildContext{r, {}});
+            }),
             "unknown encoder 'lstm' (known: graph, hypergraph)");
-  EXPECT_EQ(error_of([&] { r.models.create("cv", zoo::Config(), zoo::BuildContext{r, {}}); }),
+  EXPECT_EQ(error_of([&] {
+              r.models.create("cv", zoo::Config(), zoo::BuildContext{r, {}});
+            }),
             "unknown model 'cv' (known: none)");
 }
 
@@ -58,8 +64,9 @@ TEST(Registry, MergeIsAllOrNothing) {
   zoo::Registries r;
   r.encoders.add("graph", encoder_factory());
   zoo::Registries other;
-  other.models.add(
-      "fresh", [](const zoo::Config&, const zoo::BuildContext&) { return std::unique_ptr<zoo::Model>(); });
+  other.models.add("fresh", [](const zoo::Config&, const zoo::BuildContext&) {
+    return std::unique_ptr<zoo::Model>();
+  });
   other.encoders.add("graph", encoder_factory());
   EXPECT_THROW(r.merge(std::move(other)), zoo::Error);
   EXPECT_FALSE(r.models.has("fresh"));
@@ -72,9 +79,12 @@ TEST(Registry, MergeIsAllOrNothing) {
 
 TEST(Registry, FactoryReturningNothingIsAnError) {
   zoo::Registries r;
-  r.models.add("empty",
-               [](const zoo::Config&, const zoo::BuildContext&) { return std::unique_ptr<zoo::Model>(); });
-  EXPECT_EQ(error_of([&] { r.models.create("empty", zoo::Config(), zoo::BuildContext{r, {}}); }),
+  r.models.add("empty", [](const zoo::Config&, const zoo::BuildContext&) {
+    return std::unique_ptr<zoo::Model>();
+  });
+  EXPECT_EQ(error_of([&] {
+              r.models.create("empty", zoo::Config(), zoo::BuildContext{r, {}});
+            }),
             "model 'empty': its factory returned nothing");
 }
 

@@ -54,7 +54,8 @@ TEST(Schema, RangesAndRequiredKeysAreOneLineErrors) {
   };
   EXPECT_EQ(error("hidden = 0\n", "hidden"), "e.toml: e.hidden: expected an integer >= 1, got 0");
   EXPECT_EQ(error("scale = 0.0\n", "scale"), "e.toml: e.scale: expected a number > 0, got 0");
-  EXPECT_EQ(error("dropout = -1\n", "dropout"), "e.toml: e.dropout: expected a number >= 0, got -1");
+  EXPECT_EQ(error("dropout = -1\n", "dropout"),
+            "e.toml: e.dropout: expected a number >= 0, got -1");
   EXPECT_EQ(error("basis = 'cheb'\n", "basis"),
             "e.toml: e.basis: expected 'diffusion' or 'chebyshev', got 'cheb'");
   EXPECT_EQ(error_of([&] { zoo::Options(table(""), encoder_schema()).integer("in_features"); }),
@@ -74,22 +75,26 @@ TEST(Schema, CheckRejectsUndeclaredKeysNamingTheComponentAndTheClosestKey) {
 }
 
 TEST(Schema, DeclarationsAreCheckedThemselves) {
-  EXPECT_NE(error_of([] { zoo::Schema().integer("a", 1, 1, "").integer("a", 2, 1, ""); })
-                .find("declared twice"),
+  EXPECT_NE(error_of([] {
+              zoo::Schema().integer("a", 1, 1, "").integer("a", 2, 1, "");
+            }).find("declared twice"),
             std::string::npos);
-  EXPECT_NE(error_of([] { zoo::Schema().choice("b", {"x", "y"}, "z", ""); })
-                .find("not one of its choices"),
+  EXPECT_NE(error_of([] {
+              zoo::Schema().choice("b", {"x", "y"}, "z", "");
+            }).find("not one of its choices"),
             std::string::npos);
   EXPECT_NE(error_of([] { zoo::Schema().integer("c", 0, 1, ""); }).find("below its minimum"),
             std::string::npos);
   EXPECT_NE(error_of([] { zoo::Schema().text("name", "", ""); }).find("reserved"),
             std::string::npos);
   // Reading a key the component did not declare is the component's bug.
-  EXPECT_NE(error_of([] { zoo::Options(table(""), encoder_schema()).integer("width"); })
-                .find("does not declare"),
+  EXPECT_NE(error_of([] {
+              zoo::Options(table(""), encoder_schema()).integer("width");
+            }).find("does not declare"),
             std::string::npos);
-  EXPECT_NE(error_of([] { zoo::Options(table(""), encoder_schema()).number("hidden"); })
-                .find("declared as integer"),
+  EXPECT_NE(error_of([] {
+              zoo::Options(table(""), encoder_schema()).number("hidden");
+            }).find("declared as integer"),
             std::string::npos);
 }
 

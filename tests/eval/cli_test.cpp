@@ -119,8 +119,8 @@ TEST(Cli, ConfigCheckReportsAMisspeltKeyWithTheSuggestion) {
   Result r = run_zoo("config check " + file.string());
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.err, file.string() +
-                ": model.framse: model 'cv' has no key 'framse' (did you mean 'frames'? its "
-                "keys: frames)\n");
+                       ": model.framse: model 'cv' has no key 'framse' (did you mean 'frames'? its "
+                       "keys: frames)\n");
 
   auto typo = dir.write("typo.toml", "[model]\nname = 'cvv'\n");
   Result t = run_zoo("config check " + typo.string());

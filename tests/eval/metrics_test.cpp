@@ -403,8 +403,8 @@ TEST(Metrics, IntentionAccuracyWithClassSharesAndRecall) {
   }
   zoo::Registries registries;
   zoo::eval::register_builtin_metrics(registries);
-  auto metric =
-      registries.metrics.create("intention", zoo::Config::parse("", "i.toml"), zoo::BuildContext{registries, {}});
+  auto metric = registries.metrics.create("intention", zoo::Config::parse("", "i.toml"),
+                                          zoo::BuildContext{registries, {}});
   metric->add(p, batch);
   zoo::MetricResult r = metric->result();
   EXPECT_DOUBLE_EQ(r.scalars.at("windows"), 6);
@@ -449,8 +449,9 @@ TEST(Metrics, RegisteredMetricsReadTheirConfig) {
   EXPECT_DOUBLE_EQ(rmse->result().scalars.at("windows"), 0);
   EXPECT_TRUE(std::isnan(rmse->result().per_horizon.at("rmse").at(2)));
 
-  auto d = registries.metrics.create(
-      "displacement", zoo::Config::parse("miss_threshold = 20.0\n", "d.toml"), zoo::BuildContext{registries, {}});
+  auto d = registries.metrics.create("displacement",
+                                     zoo::Config::parse("miss_threshold = 20.0\n", "d.toml"),
+                                     zoo::BuildContext{registries, {}});
   d->add(point_prediction(batch, {kTwoWindows[0]}), batch);
   EXPECT_DOUBLE_EQ(d->result().scalars.at("miss_rate"), 0.0);
   EXPECT_DOUBLE_EQ(d->result().scalars.at("fde"), 10.0);
@@ -460,8 +461,10 @@ TEST(Metrics, BadConfigValuesAreOneLineErrors) {
   zoo::Registries registries;
   zoo::eval::register_builtin_metrics(registries);
   auto error_for = [&](const std::string& name, const std::string& toml) {
-    return error_of(
-        [&] { registries.metrics.create(name, zoo::Config::parse(toml, "m.toml"), zoo::BuildContext{registries, {}}); });
+    return error_of([&] {
+      registries.metrics.create(name, zoo::Config::parse(toml, "m.toml"),
+                                zoo::BuildContext{registries, {}});
+    });
   };
   std::string e = error_for("rmse", "protocol = \"best-of-k\"\n");
   EXPECT_EQ(

@@ -150,14 +150,14 @@ TEST(Pipeline, RunTrainsEvaluatesReportsAndIsRepeatable) {
 TEST(Pipeline, ACheckpointRefusesADatasetOfAnotherWindowShape) {
   Tiny t;
   const fs::path out = t.dir.path / "train";
-  Result trained = t.zoo("train " + t.vlstm.string() + " --data " + t.dataset.string() +
-                         " --out " + out.string());
+  Result trained = t.zoo("train " + t.vlstm.string() + " --data " + t.dataset.string() + " --out " +
+                         out.string());
   ASSERT_EQ(trained.code, 0) << trained.err;
   std::string text = slurp(t.dataset);
   text.replace(text.find("stride = 20"), 11, "stride = 20\nfuture = 30");
   const fs::path shorter = t.dir.write("tiny-short.toml", text);
-  Result r = t.zoo("eval " + t.vlstm.string() + " --data " + shorter.string() +
-                   " --checkpoint " + (out / "checkpoint" / "best.pt").string());
+  Result r = t.zoo("eval " + t.vlstm.string() + " --data " + shorter.string() + " --checkpoint " +
+                   (out / "checkpoint" / "best.pt").string());
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.err_lines(), 1) << r.err;
   EXPECT_NE(r.err.find("best.pt: trained on windows of T 30, F 50 at 10 Hz; this dataset's "

@@ -100,7 +100,8 @@ TEST(Giraffe, InfeasibleModesGetProbabilityExactlyZero) {
 TEST(Giraffe, AgentGraphHasDistanceWeightsAndNoEdgesForAbsentSlots) {
   Giraffe g;
   zoo::Config c = zoo::Config::parse("graph_scale = 10.0\ngraph_radius = 20.0\n", "graph.toml");
-  auto builder = g.registries.graph_builders.create("giraffe_agent_graph", c, zoo::BuildContext{g.registries, {}});
+  auto builder = g.registries.graph_builders.create("giraffe_agent_graph", c,
+                                                    zoo::BuildContext{g.registries, {}});
   zoo::Batch batch = small_batch(1, 5, 3);  // slot 0 at (0, 0), 1 at (26, 0.2), 4 at (3, 3.6)
   zoo::Graph graph = builder->build(batch, {});
   const auto& a = graph.adjacency;  // [1, 9, 9]
@@ -137,7 +138,8 @@ TEST(Giraffe, BehaviorGraphIsTheKroneckerExpansionWithInfeasibleNodesIsolated) {
   for (const char* relation : {"full", "same"}) {
     zoo::Config c = zoo::Config::parse(
         std::string("graph_scale = 10.0\nbehavior_relation = '") + relation + "'\n", "b.toml");
-    auto builder = g.registries.graph_builders.create("giraffe_behavior_graph", c, zoo::BuildContext{g.registries, {}});
+    auto builder = g.registries.graph_builders.create("giraffe_behavior_graph", c,
+                                                      zoo::BuildContext{g.registries, {}});
     c.check_unused();
     zoo::Graph graph = builder->build(batch, features);
     const auto& a = graph.adjacency;  // [1, 27, 27], node i*3+m
@@ -165,11 +167,13 @@ TEST(Giraffe, BehaviorGraphIsTheKroneckerExpansionWithInfeasibleNodesIsolated) {
   }
   zoo::Config bad = zoo::Config::parse("behavior_relation = 'some'\n", "b.toml");
   EXPECT_EQ(zoo::test::error_of([&] {
-              g.registries.graph_builders.create("giraffe_behavior_graph", bad, zoo::BuildContext{g.registries, {}});
+              g.registries.graph_builders.create("giraffe_behavior_graph", bad,
+                                                 zoo::BuildContext{g.registries, {}});
             }),
             "b.toml: behavior_relation: expected 'full' or 'same', got 'some'");
   zoo::Config ok = zoo::Config::parse("", "b.toml");
-  auto builder = g.registries.graph_builders.create("giraffe_behavior_graph", ok, zoo::BuildContext{g.registries, {}});
+  auto builder = g.registries.graph_builders.create("giraffe_behavior_graph", ok,
+                                                    zoo::BuildContext{g.registries, {}});
   EXPECT_NE(zoo::test::error_of([&] {
               builder->build(batch, torch::zeros({1, 9, 2}));
             }).find("expected node features [B=1, N=9, 3, D]"),
@@ -199,7 +203,8 @@ TEST(Giraffe, ExposesEmbeddingsAndTheAgentBehaviorGraphToALaterStage) {
   EXPECT_EQ(v.select(1, 2).abs().sum().item<float>(), 0.0f);  // absent slot
 
   zoo::Config c = zoo::Config::parse("", "b.toml");
-  auto builder = g.registries.graph_builders.create("giraffe_behavior_graph", c, zoo::BuildContext{g.registries, {}});
+  auto builder = g.registries.graph_builders.create("giraffe_behavior_graph", c,
+                                                    zoo::BuildContext{g.registries, {}});
   zoo::Graph graph = builder->build(batch, v);
   EXPECT_EQ(graph.features.sizes(), (std::vector<int64_t>{2, 27, 47}));
   EXPECT_FALSE(graph.node_mask[0][2].item<bool>());  // infeasible R of the target: isolated
@@ -225,8 +230,8 @@ TEST(Giraffe, OffersTheExtrasItFills) {
   Giraffe g;
   zoo::WindowSpec window;
   window.history = 8, window.future = 6;
-  auto model = g.build("giraffe", "hidden = 8\nembedding = 4\nlatent = 8\ndecoder_hidden = 8\n", 0,
-                       window);
+  auto model =
+      g.build("giraffe", "hidden = 8\nembedding = 4\nlatent = 8\ndecoder_hidden = 8\n", 0, window);
   const zoo::Prediction p = model->predict(small_batch(2, 8, 6), {});
   const auto offered = model->offered_extras();
   ASSERT_EQ(offered.size(), p.extras.size());
@@ -252,8 +257,10 @@ TEST(Giraffe, ComponentsRejectKeysTheyDoNotDeclare) {
             }),
             "parts.toml: graph.hidden: graph builder 'giraffe_agent_graph' has no key 'hidden' "
             "(its keys: graph_radius, graph_scale)");
-  const std::string encoder = zoo::test::error_of(
-      [&] { g.registries.encoders.create("giraffe_dgcn", c.table("encoder"), zoo::BuildContext{g.registries, {}}); });
+  const std::string encoder = zoo::test::error_of([&] {
+    g.registries.encoders.create("giraffe_dgcn", c.table("encoder"),
+                                 zoo::BuildContext{g.registries, {}});
+  });
   EXPECT_EQ(encoder.rfind("parts.toml: encoder.hiden: encoder 'giraffe_dgcn' has no key 'hiden' "
                           "(did you mean 'hidden'? its keys: graph_radius, ",
                           0),
@@ -261,7 +268,8 @@ TEST(Giraffe, ComponentsRejectKeysTheyDoNotDeclare) {
       << encoder;
   // The decoder's in_features has no default: the caller knows H~'s width.
   EXPECT_EQ(zoo::test::error_of([&] {
-              g.registries.generators.create("giraffe_decoder", c.table("decoder"), zoo::BuildContext{g.registries, {}});
+              g.registries.generators.create("giraffe_decoder", c.table("decoder"),
+                                             zoo::BuildContext{g.registries, {}});
             }),
             "parts.toml: decoder.in_features: missing, expected an integer");
 }
@@ -274,7 +282,8 @@ TEST(Giraffe, DiffusionConvMatchesHandComputation) {
     zoo::Config c = zoo::Config::parse(
         std::string("in_features = 1\nout_features = 1\norder = 2\nbasis = '") + basis + "'\n",
         "dgcn.toml");
-    auto encoder = g.registries.encoders.create("giraffe_diffusion_conv", c, zoo::BuildContext{g.registries, {}});
+    auto encoder = g.registries.encoders.create("giraffe_diffusion_conv", c,
+                                                zoo::BuildContext{g.registries, {}});
     c.check_unused();
     torch::NoGradGuard no_grad;
     auto params = encoder->module()->named_parameters();
@@ -305,11 +314,12 @@ TEST(Giraffe, EncoderAndGeneratorComposeIntoAPrediction) {
       "[graph]\n[encoder]\nhidden = 8\nembedding = 4\n[decoder]\nin_features = 16\n"
       "latent = 8\ndecoder_hidden = 8\n",
       "parts.toml");
-  auto builder =
-      g.registries.graph_builders.create("giraffe_agent_graph", c.table("graph"), zoo::BuildContext{g.registries, {}});
-  auto encoder = g.registries.encoders.create("giraffe_dgcn", c.table("encoder"), zoo::BuildContext{g.registries, {}});
-  auto generator =
-      g.registries.generators.create("giraffe_decoder", c.table("decoder"), zoo::BuildContext{g.registries, {}});
+  auto builder = g.registries.graph_builders.create("giraffe_agent_graph", c.table("graph"),
+                                                    zoo::BuildContext{g.registries, {}});
+  auto encoder = g.registries.encoders.create("giraffe_dgcn", c.table("encoder"),
+                                              zoo::BuildContext{g.registries, {}});
+  auto generator = g.registries.generators.create("giraffe_decoder", c.table("decoder"),
+                                                  zoo::BuildContext{g.registries, {}});
   c.check_unused();
   zoo::Batch batch = small_batch(2, 5, 4);
   zoo::Graph graph = builder->build(batch, {});

@@ -99,7 +99,8 @@ TEST(Rhino, TopologyInferenceGivesTheExactIncidencePerScale) {
   for (const char* duplicates : {"keep", "remove"}) {
     zoo::Config c = zoo::Config::parse(
         std::string("scales = [3]\nduplicates = '") + duplicates + "'\n", "t.toml");
-    auto builder = r.registries.graph_builders.create("rhino_hypergraph_topology", c, zoo::BuildContext{r.registries, {}});
+    auto builder = r.registries.graph_builders.create("rhino_hypergraph_topology", c,
+                                                      zoo::BuildContext{r.registries, {}});
     c.check_unused();
     zoo::Graph g = builder->build(batch, q);
     ASSERT_EQ(g.incidence.sizes(), (std::vector<int64_t>{1, 9, 18}));
@@ -129,7 +130,8 @@ TEST(Rhino, TopologyInferenceGivesTheExactIncidencePerScale) {
   }
   // A group larger than the valid nodes takes them all.
   zoo::Config big = zoo::Config::parse("scales = [5]\n", "t.toml");
-  auto builder = r.registries.graph_builders.create("rhino_hypergraph_topology", big, zoo::BuildContext{r.registries, {}});
+  auto builder = r.registries.graph_builders.create("rhino_hypergraph_topology", big,
+                                                    zoo::BuildContext{r.registries, {}});
   EXPECT_EQ(members(builder->build(batch, q).incidence[0], 9 + 3),
             (std::vector<int64_t>{0, 1, 2, 3}));
   // Agent-Behavior nodes: an infeasible behaviour joins nothing.
@@ -144,12 +146,14 @@ TEST(Rhino, TopologyInferenceGivesTheExactIncidencePerScale) {
 
   zoo::Config bad = zoo::Config::parse("scales = [1]\n", "t.toml");
   EXPECT_EQ(error_of([&] {
-              r.registries.graph_builders.create("rhino_hypergraph_topology", bad, zoo::BuildContext{r.registries, {}});
+              r.registries.graph_builders.create("rhino_hypergraph_topology", bad,
+                                                 zoo::BuildContext{r.registries, {}});
             }),
             "t.toml: scales: expected group sizes >= 2, got 1");
   zoo::Config dup = zoo::Config::parse("duplicates = 'drop'\n", "t.toml");
   EXPECT_EQ(error_of([&] {
-              r.registries.graph_builders.create("rhino_hypergraph_topology", dup, zoo::BuildContext{r.registries, {}});
+              r.registries.graph_builders.create("rhino_hypergraph_topology", dup,
+                                                 zoo::BuildContext{r.registries, {}});
             }),
             "t.toml: duplicates: expected 'keep' or 'remove', got 'drop'");
   EXPECT_NE(error_of([&] {
@@ -316,8 +320,9 @@ TEST(Rhino, BadConfigValuesAndBatchesAreOneLineErrors) {
   EXPECT_EQ(error("hidden = 16", "hidden = 16\ncurve_degree = -1"),
             file + ": model.generator.curve_degree: expected an integer >= 0, got -1");
   EXPECT_EQ(error("samples = 4", "samples = 4\nfuture_anchor = 'cv'"),
-            file + ": model.future_anchor: expected 'constant-velocity' or 'last-position', got "
-                   "'cv'");
+            file +
+                ": model.future_anchor: expected 'constant-velocity' or 'last-position', got "
+                "'cv'");
   EXPECT_EQ(
       error("[model.history_encoder]\ndim = 8", "[model.history_encoder]\ndim = 8\ntau = 0.0"),
       file + ": model.history_encoder.tau: expected a number > 0, got 0");

@@ -239,10 +239,11 @@ TEST(VLstm, BadConfigValuesAreOneLineErrors) {
             "vlstm.toml: model.loss_agents: expected 'target' or 'all', got 'neighbours'");
   EXPECT_EQ(error_of([&] { p.vlstm("position_scale = 0\n"); }),
             "vlstm.toml: model.position_scale: expected a number > 0, got 0");
-  EXPECT_EQ(error_of([&] { p.vlstm("encoder_hiden = 8\n"); }),
-            "vlstm.toml: model.encoder_hiden: model 'vlstm' has no key 'encoder_hiden' (did you mean "
-            "'encoder_hidden'? its keys: embedding, encoder_hidden, decoder_hidden, layers, dropout, "
-            "output, loss_agents, position_scale, future_anchor, velocity_scale)");
+  EXPECT_EQ(
+      error_of([&] { p.vlstm("encoder_hiden = 8\n"); }),
+      "vlstm.toml: model.encoder_hiden: model 'vlstm' has no key 'encoder_hiden' (did you mean "
+      "'encoder_hidden'? its keys: embedding, encoder_hidden, decoder_hidden, layers, dropout, "
+      "output, loss_agents, position_scale, future_anchor, velocity_scale)");
 }
 
 TEST(VLstm, ShippedConfigBuildsTheModel) {

@@ -46,7 +46,8 @@ std::shared_ptr<Component> adopt(std::unique_ptr<Component> object, std::shared_
 template <class T>
 class Registry {
  public:
-  using Factory = std::function<std::unique_ptr<T>(const Config& config, const BuildContext& context)>;
+  using Factory =
+      std::function<std::unique_ptr<T>(const Config& config, const BuildContext& context)>;
 
   struct Entry {
     std::shared_ptr<void> library;  // keeps the plugin loaded; declared first, released last

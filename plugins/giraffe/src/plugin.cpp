@@ -7,7 +7,9 @@ namespace {
 
 template <class T>
 auto factory() {
-  return [](const zoo::Config& config, const zoo::BuildContext&) { return std::make_unique<T>(config); };
+  return [](const zoo::Config& config, const zoo::BuildContext&) {
+    return std::make_unique<T>(config);
+  };
 }
 
 void register_components(zoo::Registries& r) {
@@ -29,12 +31,13 @@ void register_components(zoo::Registries& r) {
   r.generators.add("giraffe_decoder", factory<GiraffeGenerator>(),
                    "GIRAFFE's intention predictor (masked L/K/R) and multi-modal Gaussian decoder",
                    decoder_schema());
-  r.models.add("giraffe",
-               [](const zoo::Config& config, const zoo::BuildContext& context) {
-                 return std::make_unique<GiraffeModel>(config, context.window);
-               },
-               "GIRAFFE: DGCN interaction encoder, intention predictor, multi-modal decoder",
-               model_schema());
+  r.models.add(
+      "giraffe",
+      [](const zoo::Config& config, const zoo::BuildContext& context) {
+        return std::make_unique<GiraffeModel>(config, context.window);
+      },
+      "GIRAFFE: DGCN interaction encoder, intention predictor, multi-modal decoder",
+      model_schema());
 }
 
 }  // namespace

@@ -17,7 +17,9 @@ void register_components(zoo::Registries& r) {
       topology_schema());
   r.encoders.add(
       "rhino_hypergraph_encoder",
-      [](const zoo::Config& c, const zoo::BuildContext&) { return std::make_unique<HypergraphEncoder>(c); },
+      [](const zoo::Config& c, const zoo::BuildContext&) {
+        return std::make_unique<HypergraphEncoder>(c);
+      },
       "hypergraph relational encoder: node-to-hyperedge (strength, Gumbel categories), "
       "hyperedge-to-node, scales concatenated",
       hypergraph_encoder_schema());
