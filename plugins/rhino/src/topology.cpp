@@ -69,9 +69,11 @@ std::vector<int64_t> group_sizes_from(const Options& options) {
   return scales;
 }
 
-HypergraphTopologyBuilder::HypergraphTopologyBuilder(const Config& config)
-    : group_sizes_(group_sizes_from(Options(config, topology_schema()))),
-      remove_duplicates_(Options(config, topology_schema()).choice("duplicates") == "remove") {}
+HypergraphTopologyBuilder::HypergraphTopologyBuilder(const Config& config) {
+  const Options in(config, topology_schema());
+  group_sizes_ = group_sizes_from(in);
+  remove_duplicates_ = in.choice("duplicates") == "remove";
+}
 HypergraphTopologyBuilder::~HypergraphTopologyBuilder() = default;
 
 Graph HypergraphTopologyBuilder::build(const Batch& batch, const at::Tensor& node_embeddings) {
