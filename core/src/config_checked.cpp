@@ -49,12 +49,7 @@ std::string chosen(const Config& config, const std::string& key, const std::stri
                    const std::vector<std::string>& choices) {
   for (const std::string& c : choices)
     if (v == c) return v;
-  std::vector<std::string> quoted;
-  for (const std::string& c : choices)
-    quoted.push_back("'" + c + "'");
-  const std::string expected =
-      choices.size() == 2 ? quoted[0] + " or " + quoted[1] : "one of " + join(quoted, ", ");
-  config.fail(key, fmt::format("expected {}, got '{}'", expected, v));
+  config.fail(key, fmt::format("expected {}, got '{}'", either_of(choices), v));
 }
 
 }  // namespace

@@ -40,14 +40,6 @@ const char* key_type_name(KeyType type) {
 
 namespace {
 
-std::string quoted_list(const std::vector<std::string>& items) {
-  std::vector<std::string> q;
-  for (const std::string& s : items)
-    q.push_back("'" + s + "'");
-  if (q.size() == 2) return q[0] + " or " + q[1];
-  return "one of " + join(q, ", ");
-}
-
 // 60.0 rather than 60: a number key reads as one.
 std::string number_text(double v) {
   if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e15)
@@ -58,7 +50,7 @@ std::string number_text(double v) {
 }  // namespace
 
 std::string KeySpec::allowed() const {
-  if (type == KeyType::kChoice) return quoted_list(choices);
+  if (type == KeyType::kChoice) return either_of(choices);
   if (!min) return "";
   const std::string bound =
       type == KeyType::kInt ? std::to_string(static_cast<int64_t>(*min)) : fmt::format("{}", *min);

@@ -51,4 +51,12 @@ std::string join(const std::vector<std::string>& parts, std::string_view separat
   return out;
 }
 
+std::string either_of(const std::vector<std::string>& choices) {
+  std::vector<std::string> quoted;
+  for (const std::string& c : choices)
+    quoted.push_back("'" + c + "'");
+  if (quoted.size() == 2) return quoted[0] + " or " + quoted[1];
+  return "one of " + join(quoted, ", ");
+}
+
 }  // namespace zoo

@@ -80,12 +80,10 @@ std::shared_ptr<Reader> make_reader(const Config& d, Registries* registries) {
   }
   const std::string format = d.get_string("format");
   const Registry<Reader>& readers = registries->readers;
-  if (!readers.has(format)) {
-    const std::vector<std::string> known = readers.names();
-    std::string hint = closest_match(format, known);
-    d.fail("format",
-           fmt::format("unknown reader '{}' ({}known: {})", format,
-                       hint.empty() ? "" : "did you mean '" + hint + "'? ", join(known, ", ")));
+  try {
+    readers.entry(format);  // "unknown reader 'x' (did you mean ...? known: ...)"
+  } catch (const Error& unknown) {
+    d.fail("format", unknown.what());
   }
   return readers.create(format, d, BuildContext{*registries, shape_of(d).window()});
 }

@@ -87,11 +87,10 @@ std::vector<std::pair<std::string, std::shared_ptr<Metric>>> read_metrics(
   const std::vector<std::string> names = e.get_string_list("metrics", builtin);
   std::vector<std::pair<std::string, std::shared_ptr<Metric>>> out;
   for (const std::string& name : names) {
-    if (!registries.metrics.has(name)) {
-      std::string hint = closest_match(name, registries.metrics.names());
-      e.fail("metrics", fmt::format("unknown metric '{}' ({}known: {})", name,
-                                    hint.empty() ? "" : "did you mean '" + hint + "'? ",
-                                    join(registries.metrics.names(), ", ")));
+    try {
+      registries.metrics.entry(name);  // "unknown metric 'x' (did you mean ...? known: ...)"
+    } catch (const Error& unknown) {
+      e.fail("metrics", unknown.what());
     }
     if (std::count(names.begin(), names.end(), name) > 1)
       e.fail("metrics", fmt::format("'{}' is listed twice", name));

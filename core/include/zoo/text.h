@@ -19,4 +19,8 @@ std::string fnv1a_hex(std::string_view data);
 
 std::string join(const std::vector<std::string>& parts, std::string_view separator);
 
+// What a choice key takes, for messages and tables: "'a' or 'b'", or
+// "one of 'a', 'b', 'c'".
+std::string either_of(const std::vector<std::string>& choices);
+
 }  // namespace zoo
