@@ -8,3 +8,10 @@ target_compile_definitions(zoo_datasets_bench PRIVATE ZOO_SOURCE_DIR="${PROJECT_
 set_target_properties(zoo_datasets_bench PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench
   BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+
+# The matrix-product ceiling of this machine (fp32 and bf16), for the models'
+# profiles: build/bench/zoo_gemm_bench --threads 2
+find_package(Torch REQUIRED)
+add_executable(zoo_gemm_bench gemm_bench.cpp)
+target_link_libraries(zoo_gemm_bench PRIVATE ${TORCH_LIBRARIES} benchmark::benchmark)
+set_target_properties(zoo_gemm_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

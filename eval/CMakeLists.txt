@@ -8,6 +8,7 @@ add_executable(zoo
   src/cli.cpp
   src/bootstrap.cpp
   src/cmd_bench.cpp
+  src/op_profile.cpp
   src/cmd_check.cpp
   src/cmd_config.cpp
   src/cmd_config_schema.cpp

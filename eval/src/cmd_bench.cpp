@@ -1,5 +1,7 @@
-// zoo bench MODEL.toml [--batch 1,64] [--json]: inference and training-step
-// time per batch size (median after warm-up) and the peak resident memory.
+// zoo bench MODEL.toml [--batch 1,64] [--json] [--profile-ops]: inference and
+// training-step time per batch size (median after warm-up), the peak resident
+// memory and, with --profile-ops, where the time goes per op kind and the
+// matrix-product FLOPs per window (op_profile.h).
 #include <fmt/format.h>
 #include <sys/resource.h>
 #include <torch/torch.h>
@@ -7,13 +9,16 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <zoo/datasets/road.h>
 #include <zoo/error.h>
 #include <zoo/json.h>
+#include <zoo/precision.h>
 
 #include "commands.h"
+#include "op_profile.h"
 #include "pipeline.h"
 
 namespace zoo::cli {
@@ -62,17 +67,68 @@ double median_ms(int warmup, int repeats, F&& step) {
   return ms[ms.size() / 2];
 }
 
-struct Timing {
-  int64_t batch;
-  double inference_ms;
-  double train_ms = -1;  // < 0: the model does not train
+// The ops of `repeats` profiled runs of `step`, per run.
+struct StepProfile {
+  std::vector<OpStat> ops;  // self time and FLOPs per run
+  double flops = 0.0;       // matrix-product FLOPs per run
+  double self_ms = 0.0;     // the ops' self times per run, summed (time inside LibTorch)
 };
+
+template <class F>
+StepProfile profile_ms(int repeats, const std::string& by_shape, F&& step) {
+  OpProfile profile(by_shape);
+  for (int i = 0; i < repeats; ++i)
+    step();
+  StepProfile p;
+  p.ops = profile.stop();
+  const double n = static_cast<double>(repeats);
+  for (OpStat& op : p.ops) {
+    op.self_ms /= n, op.flops /= n;
+    p.flops += op.flops, p.self_ms += op.self_ms;
+  }
+  return p;
+}
+
+struct Timing {
+  int64_t batch = 0;
+  double inference_ms = 0.0;
+  double train_ms = -1;  // < 0: the model does not train
+  std::optional<StepProfile> inference_profile, train_profile;
+};
+
+// The top ops of a profile, one line each, and what the products reached.
+void print_profile(const char* what, const StepProfile& p, double step_ms, int64_t B, int top) {
+  const double per_window = 1.0 / static_cast<double>(B);
+  std::cout << fmt::format(
+      "  {} (b {}): {:.1f} MFLOP a window in matrix products, {:.1f} GFLOP/s over the "
+      "unprofiled step; ops' self time {:.1f} ms of {:.1f} ms (profiled)\n",
+      what, B, p.flops * per_window * 1e-6, p.flops / step_ms * 1e-6, p.self_ms, step_ms);
+  std::cout << "    op                                       calls   self ms     %   MFLOP/win  GFLOP/s\n";
+  for (int i = 0; i < top && i < static_cast<int>(p.ops.size()); ++i) {
+    const OpStat& op = p.ops[static_cast<std::size_t>(i)];
+    std::string rate = op.flops > 0 ? fmt::format("{:8.1f}", op.flops / op.self_ms * 1e-6) : "";
+    std::string flops = op.flops > 0 ? fmt::format("{:10.2f}", op.flops * per_window * 1e-6) : "";
+    std::cout << fmt::format("    {:40} {:6} {:8.2f} {:5.1f}  {:>10} {:>8}\n", op.name, op.calls,
+                             op.self_ms, 100.0 * op.self_ms / p.self_ms, flops, rate);
+  }
+}
+
+void write_profile(JsonWriter& w, const StepProfile& p, int64_t B, int top) {
+  w.begin_object().key("mflop_per_window").value(p.flops / static_cast<double>(B) * 1e-6);
+  w.key("self_ms").value(p.self_ms).key("ops").begin_array();
+  for (int i = 0; i < top && i < static_cast<int>(p.ops.size()); ++i) {
+    const OpStat& op = p.ops[static_cast<std::size_t>(i)];
+    w.begin_object().key("op").value(op.name).key("calls").value(op.calls);
+    w.key("self_ms").value(op.self_ms).key("mflop").value(op.flops * 1e-6).end_object();
+  }
+  w.end_array().end_object();
+}
 
 int run(const Command& self, const std::vector<std::string>& args) {
   CommonOptions common;
-  std::string file, batches = "1,64";
-  bool json = false;
-  int warmup = 3, repeats = 10;
+  std::string file, batches = "1,64", by_shape, precision_text = "fp32";
+  bool json = false, profile_ops = false;
+  int warmup = 3, repeats = 10, top = 15;
   int64_t history = 30, future = 50;
   po::options_description desc("options");
   desc.add_options()("model", po::value<std::string>(&file)->required(), "model config")(
@@ -82,7 +138,14 @@ int run(const Command& self, const std::vector<std::string>& args) {
       "repeats", po::value<int>(&repeats)->default_value(repeats), "timed runs (median reported)")(
       "history", po::value<int64_t>(&history)->default_value(history), "T frames")(
       "future", po::value<int64_t>(&future)->default_value(future), "F frames")(
-      "json", po::bool_switch(&json), "print one JSON object on stdout");
+      "json", po::bool_switch(&json), "print one JSON object on stdout")(
+      "profile-ops", po::bool_switch(&profile_ops),
+      "then profile --repeats more runs: self time and FLOPs per op kind")(
+      "top", po::value<int>(&top)->default_value(top), "ops listed per profile")(
+      "precision", po::value<std::string>(&precision_text)->default_value(precision_text),
+      "fp32 or bf16 matrix products at inference (training stays fp32)")(
+      "by-shape", po::value<std::string>(&by_shape),
+      "with --profile-ops: list this op once per input shapes (aten::mm)");
   add_common_options(desc, common);
   po::positional_options_description positional;
   positional.add("model", 1);
@@ -102,9 +165,18 @@ int run(const Command& self, const std::vector<std::string>& args) {
     }
   }
   if (sizes.empty()) throw UsageError("--batch: expected at least one batch size");
-  if (warmup < 0 || repeats < 1 || history < 1 || future < 1) {
-    throw UsageError("--warmup >= 0, --repeats >= 1, --history >= 1 and --future >= 1");
+  if (warmup < 0 || repeats < 1 || history < 1 || future < 1 || top < 1) {
+    throw UsageError(
+        "--warmup >= 0, --repeats >= 1, --history >= 1, --future >= 1 and --top >= 1");
   }
+  Precision precision = Precision::kFloat32;
+  try {
+    precision = precision_from_name(precision_text, "--precision");
+  } catch (const Error& e) {
+    throw UsageError(e.what());
+  }
+  if (precision != Precision::kFloat32 && common.device != "cpu")
+    throw UsageError("--precision bf16 is for the CPU; on cuda use fp32");
   apply_runtime(common);
   Session session(common);
   Config config = session.load_config(file, common);
@@ -120,23 +192,29 @@ int run(const Command& self, const std::vector<std::string>& args) {
   for (int64_t B : sizes) {
     Batch batch = bench_batch(B, history, future);
     if (cuda) batch = batch.to(torch::kCUDA);
-    Timing t{B, 0.0};
+    Timing t;
+    t.batch = B;
     if (module) module->eval();
-    t.inference_ms = median_ms(warmup, repeats, [&] {
+    auto infer = [&] {
       torch::NoGradGuard no_grad;
+      PrecisionScope scope(precision);
       Prediction p = model->predict(batch, {});
       if (cuda) p.point.cpu();  // wait for the device
-    });
+    };
+    t.inference_ms = median_ms(warmup, repeats, infer);
+    if (profile_ops) t.inference_profile = profile_ms(repeats, by_shape, infer);
     if (model->trainable() && module) {
       module->train();
       torch::optim::Adam optimizer(module->parameters(), torch::optim::AdamOptions(1e-3));
-      t.train_ms = median_ms(warmup, repeats, [&] {
+      auto train = [&] {
         optimizer.zero_grad();
         LossTerms terms = model->loss(batch);
         terms.at("total").backward();
         optimizer.step();
         if (cuda) terms.at("total").item<double>();
-      });
+      };
+      t.train_ms = median_ms(warmup, repeats, train);
+      if (profile_ops) t.train_profile = profile_ms(repeats, by_shape, train);
     }
     timings.push_back(t);
   }
@@ -155,6 +233,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
   if (json) {
     JsonWriter w;
     w.begin_object().key("model").value(model->name()).key("device").value(common.device);
+    w.key("precision").value(precision_name(precision));
     w.key("threads")
         .value(at::get_num_threads())
         .key("history")
@@ -170,15 +249,26 @@ int run(const Command& self, const std::vector<std::string>& args) {
         figures(w, t.train_ms, t.batch);
       else
         w.null();
+      if (t.inference_profile) {
+        w.key("profile").begin_object().key("inference");
+        write_profile(w, *t.inference_profile, t.batch, top);
+        w.key("train_step");
+        if (t.train_profile)
+          write_profile(w, *t.train_profile, t.batch, top);
+        else
+          w.null();
+        w.end_object();
+      }
       w.end_object();
     }
     w.end_array().key("peak_rss_mb").value(peak_mb).end_object();
     std::cout << w.str() << "\n";
     return kExitOk;
   }
-  std::cout << fmt::format("{} on {} ({} threads), T={} F={}, median of {} after {} warm-up\n",
-                           model->name(), common.device, at::get_num_threads(), history, future,
-                           repeats, warmup);
+  std::cout << fmt::format(
+      "{} on {} ({} threads, {} inference), T={} F={}, median of {} after {} warm-up\n",
+      model->name(), common.device, at::get_num_threads(), precision_name(precision), history,
+      future, repeats, warmup);
   std::cout
       << "batch  inference ms/batch  ms/window  windows/s   train ms/batch  ms/window  windows/s\n";
   for (const Timing& t : timings) {
@@ -190,6 +280,10 @@ int run(const Command& self, const std::vector<std::string>& args) {
                              t.inference_ms / B, 1000.0 * B / t.inference_ms, train);
   }
   std::cout << fmt::format("peak resident memory: {:.1f} MB\n", peak_mb);
+  for (const Timing& t : timings) {
+    if (t.inference_profile) print_profile("inference", *t.inference_profile, t.inference_ms, t.batch, top);
+    if (t.train_profile) print_profile("training step", *t.train_profile, t.train_ms, t.batch, top);
+  }
   return kExitOk;
 }
 

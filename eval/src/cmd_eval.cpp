@@ -14,14 +14,16 @@ namespace {
 
 int run(const Command& self, const std::vector<std::string>& args) {
   CommonOptions common;
-  std::string model_file, data_file, checkpoint, split = "test";
+  std::string model_file, data_file, checkpoint, split = "test", precision;
   bool json = false;
   po::options_description desc("options");
   desc.add_options()("model", po::value<std::string>(&model_file)->required(), "model config")(
       "data", po::value<std::string>(&data_file)->required(), "dataset config")(
       "checkpoint", po::value<std::string>(&checkpoint), "trained parameters (best.pt)")(
       "split", po::value<std::string>(&split), "train, val or test (default test)")(
-      "json", po::bool_switch(&json), "print one JSON object on stdout");
+      "json", po::bool_switch(&json), "print one JSON object on stdout")(
+      "precision", po::value<std::string>(&precision),
+      "fp32 or bf16 matrix products (default: [eval] precision, else fp32)");
   add_common_options(desc, common);
   po::positional_options_description positional;
   positional.add("model", 1);
@@ -42,6 +44,11 @@ int run(const Command& self, const std::vector<std::string>& args) {
     Trainer::load_model(*model, checkpoint, {}, &window);
   }
   RunPlan plan = read_plan(configs.model, dataset.spec.window(), common.seed, session.registries);
+  try {
+    if (!precision.empty()) plan.precision = precision_from_name(precision, "--precision");
+  } catch (const Error& e) {
+    throw UsageError(e.what());
+  }
   configs.model.check_unused();
   configs.dataset.check_unused();
   const ScoredSplit scored = evaluate_model(*model, plan, dataset, which, common);

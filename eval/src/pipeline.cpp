@@ -129,6 +129,17 @@ RunPlan read_plan(const Config& c, const WindowSpec& window, uint64_t seed,
   plan.predict.samples = e.get_int("samples", 0);
   if (plan.predict.samples < 0) e.fail("samples", "expected 0 (the model's default) or more");
   try {
+    plan.precision = precision_from_name(e.get_string("precision", "fp32"), "precision");
+  } catch (const Error& err) {
+    e.fail("precision", std::string(err.what()).substr(std::string("precision: ").size()));
+  }
+  // Models may skip the slots no metric reads (PredictOptions::target_only);
+  // false predicts every slot (the same scores, more work).
+  plan.predict.target_only =
+      e.get_bool("target_only", true) &&
+      std::all_of(plan.metrics.begin(), plan.metrics.end(),
+                  [](const auto& m) { return m.second->reads_target_only(); });
+  try {
     eval::check_horizons_fit(plan.horizons, window.future);
   } catch (const Error& err) {
     e.fail("horizons", err.what());
@@ -273,13 +284,20 @@ ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::Opened
   const bool cuda =
       module && !module->parameters().empty() && module->parameters().front().is_cuda();
   torch::NoGradGuard no_grad;
+  if (cuda && plan.precision != Precision::kFloat32)
+    throw Error("[eval] precision = \"bf16\" is for the CPU; on cuda use \"fp32\"");
   Progress bar(common.quiet ? nullptr : &std::cerr, "eval " + model.name(), source.num_windows(),
                "windows");
   int64_t done = 0;
   for (int64_t b = 0; b < source.num_batches(); ++b) {
     Batch batch = source.batch(b, 0);
-    Prediction p = model.predict(cuda ? batch.to(torch::kCUDA) : batch, plan.predict);
+    Prediction p;
+    {
+      PrecisionScope precision(plan.precision);
+      p = model.predict(cuda ? batch.to(torch::kCUDA) : batch, plan.predict);
+    }
     if (cuda) p = p.to(torch::kCPU);
+    if (plan.precision != Precision::kFloat32) p = to_float(p);
     evaluation.add(p, batch);
     for (auto& [name, metric] : plan.metrics)
       metric->add(p, batch);

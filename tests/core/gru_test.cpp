@@ -1,4 +1,6 @@
-// ProjectedGru against torch's own GRU with the same weights.
+// ProjectedGru against torch's own GRU with the same weights; the fused
+// inference cell (gru_cell without autograd) and gru_last_hidden against the
+// GRU equations and torch's GRU.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -43,6 +45,114 @@ TEST(ProjectedGru, UnrollEqualsTheSameInputAtEveryStep) {
   ours.outputs.sum().backward();
   for (const auto& param : p.ours->parameters())
     EXPECT_GT(param.grad().abs().sum().item<double>(), 0.0);
+}
+
+// The GRU equations written out (torch's gate order r, z, n), in double.
+torch::Tensor reference_cell(torch::Tensor gi, torch::Tensor gh, torch::Tensor h) {
+  gi = gi.to(torch::kDouble), gh = gh.to(torch::kDouble), h = h.to(torch::kDouble);
+  const int64_t H = h.size(1);
+  auto r = torch::sigmoid(gi.narrow(1, 0, H) + gh.narrow(1, 0, H));
+  auto z = torch::sigmoid(gi.narrow(1, H, H) + gh.narrow(1, H, H));
+  auto n = torch::tanh(gi.narrow(1, 2 * H, H) + r * gh.narrow(1, 2 * H, H));
+  return (1 - z) * n + z * h;
+}
+
+double max_diff(const torch::Tensor& a, const torch::Tensor& b) {
+  return (a.to(torch::kDouble) - b.to(torch::kDouble)).abs().max().item<double>();
+}
+
+TEST(FusedGruCell, MatchesTheEquationsAtWidthsThatLeaveVectorTails) {
+  torch::manual_seed(5);
+  torch::NoGradGuard no_grad;  // the fused path
+  for (int64_t H : {1, 7, 16, 37, 64}) {
+    auto gi = torch::randn({9, 3 * H}) * 3, gh = torch::randn({9, 3 * H}) * 3;
+    auto h = torch::randn({9, H});
+    auto out = zoo::nn::gru_cell(gi, gh, h);
+    EXPECT_EQ(out.sizes(), h.sizes());
+    EXPECT_LT(max_diff(out, reference_cell(gi, gh, h)), 2e-6) << "H = " << H;
+  }
+}
+
+TEST(FusedGruCell, AddsTheBiasesItIsGivenAndReadsStridedRows) {
+  torch::manual_seed(6);
+  torch::NoGradGuard no_grad;
+  const int64_t H = 19;
+  auto all = torch::randn({6, 4, 3 * H});  // [R, T, 3H]: a step's rows are 4 * 3H apart
+  auto gi = all.select(1, 2), gh = torch::randn({6, 3 * H});
+  auto b_ih = torch::randn({3 * H}), b_hh = torch::randn({3 * H});
+  auto h = torch::randn({6, H});
+  ASSERT_FALSE(gi.is_contiguous());
+  auto out = zoo::nn::gru_cell(gi, gh, h, b_ih, b_hh);
+  EXPECT_LT(max_diff(out, reference_cell(gi + b_ih, gh + b_hh, h)), 2e-6);
+  // One bias only: the other is zero.
+  EXPECT_LT(max_diff(zoo::nn::gru_cell(gi, gh, h, {}, b_hh), reference_cell(gi, gh + b_hh, h)),
+            2e-6);
+}
+
+TEST(FusedGruCell, TakesBf16GatesAndSaturatesWithoutNans) {
+  torch::manual_seed(7);
+  torch::NoGradGuard no_grad;
+  const int64_t H = 33;
+  auto gi = (torch::randn({5, 3 * H}) * 4).to(torch::kBFloat16);
+  auto gh = (torch::randn({5, 3 * H}) * 4).to(torch::kBFloat16);
+  auto h = torch::randn({5, H});
+  EXPECT_LT(max_diff(zoo::nn::gru_cell(gi, gh, h), reference_cell(gi, gh, h)), 2e-6);
+  // Pre-activations far beyond the range of exp: gates at exactly 0 or 1.
+  auto big = torch::full({2, 3}, 500.0f), small = torch::full({2, 3}, -500.0f);
+  auto h1 = torch::full({2, 1}, 0.25f);
+  auto out = zoo::nn::gru_cell(big, big, h1);  // r = z = 1: h' = h
+  EXPECT_TRUE(torch::isfinite(out).all().item<bool>());
+  EXPECT_NEAR(out[0][0].item<double>(), 0.25, 1e-6);
+  out = zoo::nn::gru_cell(small, small, h1);  // r = z = 0, n = tanh(-500) = -1
+  EXPECT_NEAR(out[0][0].item<double>(), -1.0, 1e-6);
+}
+
+TEST(FusedGruCell, AgreesWithTheDifferentiablePath) {
+  torch::manual_seed(8);
+  const int64_t H = 24;
+  auto gi = torch::randn({7, 3 * H}).requires_grad_(), gh = torch::randn({7, 3 * H});
+  auto h = torch::randn({7, H});
+  auto with_grad = zoo::nn::gru_cell(gi, gh, h);  // torch ops, for autograd
+  ASSERT_TRUE(with_grad.requires_grad());
+  torch::Tensor fused;
+  {
+    torch::NoGradGuard no_grad;
+    fused = zoo::nn::gru_cell(gi, gh, h);
+  }
+  EXPECT_LT(max_diff(fused, with_grad.detach()), 2e-6);
+}
+
+// gru_last_hidden without autograd against torch's GRU, for inputs whose
+// projection fits the 16 MB of all steps at once and for one that does not
+// (2800 rows x 30 steps x 192 gates, projected step by step).
+TEST(GruLastHidden, MatchesTorchGruBothWaysOfProjecting) {
+  torch::manual_seed(9);
+  for (int64_t rows : {12, 2800}) {
+    torch::nn::GRU gru(torch::nn::GRUOptions(3, 64).batch_first(true));
+    auto x = torch::randn({rows, 30, 3});
+    torch::NoGradGuard no_grad;
+    auto expected = std::get<1>(gru(x))[-1];
+    auto ours = zoo::nn::gru_last_hidden(*gru, x);
+    EXPECT_EQ(ours.sizes(), expected.sizes());
+    EXPECT_LT(max_diff(ours, expected), 1e-5) << rows << " rows";
+  }
+  // With autograd it is torch's GRU itself: gradients reach the weights.
+  torch::nn::GRU gru(torch::nn::GRUOptions(4, 8).batch_first(true));
+  zoo::nn::gru_last_hidden(*gru, torch::randn({3, 5, 4})).sum().backward();
+  EXPECT_GT(gru->all_weights()[1].grad().abs().sum().item<double>(), 0.0);
+}
+
+TEST(ProjectedGru, InferenceEqualsTheTrainingPath) {
+  torch::manual_seed(10);
+  Pair p(6, 40);
+  auto x = torch::randn({11, 8, 6});
+  auto trained = p.ours(x).outputs;
+  ASSERT_TRUE(trained.requires_grad());
+  torch::NoGradGuard no_grad;
+  EXPECT_LT(max_diff(p.ours(x).outputs, trained.detach()), 2e-6);
+  EXPECT_LT(max_diff(p.ours->unroll(x.select(1, 0), 5).outputs,
+                     std::get<0>(p.reference(x.select(1, 0).unsqueeze(1).expand({11, 5, 6})))),
+            1e-5);
 }
 
 }  // namespace

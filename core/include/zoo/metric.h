@@ -20,6 +20,10 @@ class Metric : public Component {
   virtual void reset() = 0;
   virtual void add(const Prediction& prediction, const Batch& batch) = 0;
   virtual MetricResult result() const = 0;
+  // Whether add() reads only the target's (slot 0's) prediction. Then zoo
+  // eval and zoo run let models skip the other slots
+  // (PredictOptions::target_only); a metric of all agents returns false.
+  virtual bool reads_target_only() const { return true; }
 };
 
 }  // namespace zoo

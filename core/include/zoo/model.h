@@ -15,6 +15,12 @@ struct PredictOptions {
   // Keep autograd through predict (a stage being fine-tuned by the model
   // that holds it); off, predict runs under no_grad in eval mode.
   bool keep_grad = false;
+  // Only the target (slot 0) need be predicted: what every built-in metric
+  // reads (zoo eval and zoo run set it when every metric of the run says
+  // Metric::reads_target_only). The target's prediction is the same either
+  // way; the other slots may then be zeros. Interaction models still encode
+  // every agent; a model that gains nothing from it may ignore it.
+  bool target_only = false;
 };
 
 // A predictor: wires its builders, encoders and generators from its config

@@ -142,14 +142,17 @@ VanillaLstmModel::Rollout VanillaLstmModel::forward(const Batch& batch, const at
   return out;
 }
 
-Prediction VanillaLstmModel::predict(const Batch& batch, const PredictOptions&) {
+Prediction VanillaLstmModel::predict(const Batch& batch, const PredictOptions& options) {
   torch::NoGradGuard no_grad;
   zoo::nn::EvalScope eval(*net_);
   const int64_t B = batch.batch_size(), N = batch.history.size(1);
-  // Every slot runs, so that the rows (and the floating-point results of
-  // each) do not depend on which other slots hold agents; the slots without
-  // an observed agent are zeroed after.
-  Rollout r = forward(batch, torch::ones_like(batch.agent_mask));
+  // Every slot runs (with target_only, slot 0 of every window), so that the
+  // rows (and the floating-point results of each) do not depend on which
+  // other slots hold agents; the slots without an observed agent are zeroed
+  // after.
+  auto rows = torch::ones_like(batch.agent_mask);  // [B, N]
+  if (options.target_only) rows = rows & (torch::arange(N, batch.maneuver.options()) == 0);
+  Rollout r = forward(batch, rows);
   auto keep = (batch.agent_mask & r.seen).to(batch.history.scalar_type());  // [B, N]
   Prediction p;
   p.point = scatter_rows(r.mean, r.index, B, N) * keep.view({B, N, 1, 1});  // [B, N, F, 2]

@@ -66,7 +66,7 @@ Encoding DgcnEncoderNetImpl::forward(const Batch& batch, const torch::Tensor& ad
 
   // History encoding: every slot runs, absent ones are zeroed after.
   auto e = torch::leaky_relu(embed(features.view({B * N, T, kFeatures})), 0.1);  // [BN, T, E]
-  auto h_last = std::get<1>(gru(e))[-1].view({B, N, o.hidden}) *
+  auto h_last = zoo::nn::gru_last_hidden(*gru, e).view({B, N, o.hidden}) *
                 present.unsqueeze(-1);  // [B, N, H] H_T, the history branch input
 
   // eq. H~_T: diffusion over the observed agent graph.

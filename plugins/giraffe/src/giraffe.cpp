@@ -38,13 +38,16 @@ Prediction GiraffeModel::predict(const Batch& batch, const PredictOptions& optio
   std::optional<EvalScope> eval;
   if (!options.keep_grad) no_grad.emplace(), eval.emplace(*net_);
   auto h = net_->encoder->forward(batch, agent_adjacency(batch, *options_)).h;  // [B, N, 2H]
-  auto out = net_->decoder->forward(h, batch);
+  auto out = net_->decoder->forward(h, batch, options.target_only);
   PredictionTensors t = to_prediction(out, batch);
   Prediction p;
   p.modes = t.modes, p.mode_prob = t.mode_prob, p.point = t.point, p.gaussian = t.gaussian;
   p.extras[extras::kEmbeddings] = h;  // H~ [B, N, 2H]
-  p.extras[extras::kBehaviorFeatures] =
-      behavior_features(h, t.mode_prob, t.modes, batch, *options_);  // [B, N, 3, 2H + 1 + 2F]
+  // Every agent's candidates: not with target_only (a stage that reads them
+  // asks for every slot, as RHINO does).
+  if (!options.target_only)
+    p.extras[extras::kBehaviorFeatures] =
+        behavior_features(h, t.mode_prob, t.modes, batch, *options_);  // [B, N, 3, 2H + 1 + 2F]
   return p;
 }
 

@@ -117,8 +117,9 @@ struct MultiModalDecoderImpl : torch::nn::Module {
     torch::Tensor mode_prob;  // [B, N, 3]    M^ (exactly 0 for infeasible modes)
     torch::Tensor gaussian;   // [B, N, 3, F, 5] mu_x, mu_y, sigma_x, sigma_y, rho (metres)
   };
-  // Every agent and mode.
-  Output forward(const torch::Tensor& h, const Batch& batch);
+  // Every agent and mode; with `target_only` the modes of slot 0 alone
+  // (the other slots' Gaussians zeros).
+  Output forward(const torch::Tensor& h, const Batch& batch, bool target_only = false);
   // The intention predictor alone: h [B, N, D] -> M^ [B, N, 3].
   torch::Tensor intention(const torch::Tensor& h, const Batch& batch);
   // R rows: h [R, D], the mode's probability p [R], mode [R] (long), the

@@ -75,7 +75,7 @@ ResidualStageImpl::ResidualStageImpl(int64_t sample_width, int64_t agent_width,
 }
 
 torch::Tensor ResidualStageImpl::encode(const torch::Tensor& past) {
-  return std::get<1>(gru(past))[-1];  // [R, H]
+  return zoo::nn::gru_last_hidden(*gru, past);  // [R, H]
 }
 
 std::pair<torch::Tensor, torch::Tensor> ResidualStageImpl::heads(const Code& code,

@@ -10,6 +10,7 @@
 #include <torch/torch.h>
 
 #include <zoo/batch.h>
+#include <zoo/nn/gru.h>
 
 namespace zoo::rhino {
 

@@ -192,9 +192,11 @@ struct Forward {
 
 }  // namespace
 
-// One pass for K samples. `training`: posterior Z and stage gradients when fine-tuning.
+// One pass for K samples. `training`: posterior Z and stage gradients when
+// fine-tuning. `target_only`: generate the target's futures alone (every
+// agent is still encoded; the same Gaussian draws as for every agent).
 static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptions& o,
-                   const Batch& batch, int64_t K, bool training) {
+                   const Batch& batch, int64_t K, bool training, bool target_only = false) {
   const auto& h = batch.history;  // [B, N, T, 4]
   const int64_t B = h.size(0), N = h.size(1), T = h.size(2), F = batch.future_frames();
   if (T != o.gen.history_frames || F != o.gen.future_frames) {
@@ -219,7 +221,7 @@ static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptio
       torch::cat({torch::cat({relative, velocity}, -1) * observed, observed, xy * observed},
                  -1);  // [B, N, T, 7]
   auto e = torch::leaky_relu(net.embed(features.view({B * N, T, kFeatures})), 0.1);
-  auto h_hist = std::get<1>(net.gru(e))[-1].view({B, N, o.dim}) *
+  auto h_hist = zoo::nn::gru_last_hidden(*net.gru, e).view({B, N, o.dim}) *
                 seen.unsqueeze(-1).to(h.scalar_type());  // [B, N, d]
   Graph hg = parts.history_graph->build(batch, h_hist);
   if (!hg.features.defined()) hg.features = h_hist;
@@ -232,10 +234,15 @@ static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptio
   if (!fg.features.defined()) fg.features = node_input;
   auto v_f = parts.future_encoder->encode(batch, &fg).reshape({B, N, -1});  // [B, N, W_F]
 
-  // The present agents only, from here on.
+  // The present agents only, from here on (with target_only, the targets).
   Forward f;
-  f.agents = seen.reshape({B * N}).nonzero().squeeze(-1);  // [A]
-  const int64_t A = f.agents.size(0);
+  auto present = seen.reshape({B * N}).nonzero().squeeze(-1);  // [P]
+  torch::Tensor among;  // [A] the generated rows among the present agents (target_only)
+  f.agents = present;
+  if (target_only) {
+    among = (present % N == 0).nonzero().squeeze(-1);
+    f.agents = present.index_select(0, among);
+  }
   auto pick = [&](const torch::Tensor& t) { return t.flatten(0, 1).index_select(0, f.agents); };
   auto vt = pick(v_t), vf = pick(v_f);  // [A, W_T], [A, W_F]
   f.anchor = pick(zoo::nn::future_anchor(batch, o.anchor));
@@ -251,7 +258,9 @@ static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptio
       f.prior_mu = p.mu, f.prior_logvar = p.logvar;
       if (!training) mu = p.mu, logvar = p.logvar;  // inference samples the learned prior
     }
-    auto eps = torch::randn({A, K, mu.size(-1)}, mu.options());
+    // Drawn for every present agent, so that the target's Z does not depend on target_only.
+    auto eps = torch::randn({present.size(0), K, mu.size(-1)}, mu.options());
+    if (target_only) eps = eps.index_select(0, among);
     code.sample = mu.unsqueeze(1) + (0.5 * logvar).exp().unsqueeze(1) * eps;  // Z ~ N(mu, s^2)
     code.agent = vt;                                                          // V^p = [Z, V_T]
   } else {
@@ -267,7 +276,7 @@ Prediction RhinoModel::predict(const Batch& batch, const PredictOptions& options
   std::optional<zoo::nn::EvalScope> eval;
   if (!options.keep_grad) no_grad.emplace(), eval.emplace(*net_);
   const int64_t K = options.samples > 0 ? options.samples : o.samples;
-  Forward f = run(*net_, *parts_, o, batch, K, false);
+  Forward f = run(*net_, *parts_, o, batch, K, false, options.target_only);
   const int64_t B = batch.batch_size(), N = batch.history.size(1), F = batch.future_frames();
   const int64_t A = f.agents.size(0);
   auto samples = f.anchor.unsqueeze(1) + f.out.future * o.position_scale;  // [A, K, F, 2]

@@ -7,9 +7,28 @@
 #include <cstdint>
 
 #include <torch/nn/module.h>
+#include <torch/nn/modules/rnn.h>
 #include <torch/nn/pimpl.h>
 
 namespace zoo::nn {
+
+// One GRU step from the gate pre-activations gi = x W_ih^T + b_ih and
+// gh = h W_hh^T + b_hh ([R, 3H] each, gates r, z, n) and h [R, H]:
+// r = s(gi_r + gh_r), z = s(gi_z + gh_z), n = tanh(gi_n + r gh_n),
+// h' = (1 - z) n + z h -> [R, H]. b_ih, b_hh [3H], when given, are added to
+// gi and gh here (gi, gh then the products alone: no bias copied into every
+// row first, as addmm does). When no gradient is recorded (inference) the
+// gate arithmetic is one fused pass over memory (float or bf16 gates);
+// otherwise, for autograd, the same equations as torch ops. The two agree
+// to about 1e-6.
+torch::Tensor gru_cell(const torch::Tensor& gi, const torch::Tensor& gh, const torch::Tensor& h,
+                       const torch::Tensor& b_ih = {}, const torch::Tensor& b_hh = {});
+
+// The last hidden state [R, H] of a one-layer, one-direction, batch-first
+// torch GRU over x [R, T, I] from a zero state: std::get<1>(gru(x))[-1].
+// Without autograd: the inputs of all steps projected in one product, then
+// gru_cell per step (the parameters and checkpoints are the GRU's own).
+torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x);
 
 struct ProjectedGruImpl : torch::nn::Module {
   ProjectedGruImpl(int64_t input_size, int64_t hidden_size);

@@ -1,0 +1,72 @@
+// The matrix-product throughput this machine reaches with LibTorch's BLAS
+// (OpenBLAS for fp32, oneDNN for bf16), at the shapes zoo's models run and
+// at a large square one: the ceiling each model's profile is held against
+// (zoo bench --profile-ops prints a model's FLOPs and GFLOP/s).
+//   build/bench/zoo_gemm_bench [--threads N] [--benchmark_filter=...]
+// Reported counter: GFLOP/s (2 m k n per product).
+#include <benchmark/benchmark.h>
+#include <torch/torch.h>
+
+#include <cstdlib>
+#include <cstring>
+
+namespace {
+
+void product(benchmark::State& state, torch::ScalarType type) {
+  const int64_t m = state.range(0), k = state.range(1), n = state.range(2);
+  auto a = torch::randn({m, k}).to(type), b = torch::randn({k, n}).to(type);
+  auto bias = torch::randn({n}).to(type);
+  auto out = torch::empty({m, n}, a.options());
+  for (auto _ : state) {
+    torch::addmm_out(out, bias, a, b);
+    benchmark::DoNotOptimize(out.data_ptr());
+  }
+  state.counters["GFLOP/s"] = benchmark::Counter(2e-9 * static_cast<double>(m * k * n),
+                                                 benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void fp32(benchmark::State& state) {
+  product(state, torch::kFloat);
+}
+void bf16(benchmark::State& state) {
+  product(state, torch::kBFloat16);
+}
+
+// m x k x n: a large square product; GIRAFFE's decoder step at b 64 (1728
+// rows, hidden 128 -> 3 gates); RHINO's second-stage GRU step (11520 rows of
+// K 20 x 576 agents, hidden 64); the same at b 1 (27 and 180 rows); a
+// per-frame output layer (86400 rows).
+void shapes(benchmark::internal::Benchmark* b) {
+  b->Args({1024, 1024, 1024})
+      ->Args({1728, 128, 384})
+      ->Args({11520, 64, 192})
+      ->Args({27, 128, 384})
+      ->Args({180, 64, 192})
+      ->Args({86400, 128, 128})
+      ->Unit(benchmark::kMicrosecond);
+}
+BENCHMARK(fp32)->Apply(shapes);
+BENCHMARK(bf16)->Apply(shapes);
+
+}  // namespace
+
+// --threads N (default 2): LibTorch's intra-op threads, as zoo bench --threads.
+int main(int argc, char** argv) {
+  int threads = 2;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::strcmp(argv[i], "--threads") == 0) threads = std::atoi(argv[i + 1]);
+  torch::set_num_threads(threads > 0 ? threads : 1);
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    if (i > 0 && std::strcmp(argv[i], "--threads") == 0) {
+      ++i;
+      continue;
+    }
+    rest.push_back(argv[i]);
+  }
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

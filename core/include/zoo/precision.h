@@ -1,0 +1,42 @@
+#pragma once
+// Reduced precision for inference: the matrix products in bf16, everything
+// else in fp32 (LibTorch's CPU autocast). On CPUs with AVX-512 BF16 the
+// products run about 3.8x faster (build/bench/zoo_gemm_bench); docs/results
+// /README.md gives each model's speed and accuracy in both. Torch-free.
+#include <string>
+
+#include <zoo/prediction.h>
+
+namespace zoo {
+
+enum class Precision { kFloat32, kBFloat16 };
+
+// "fp32" or "bf16"; anything else throws zoo::Error naming `where` (a key or
+// a flag) and the two choices.
+Precision precision_from_name(const std::string& name, const std::string& where);
+std::string precision_name(Precision precision);
+
+// Whether this CPU multiplies bf16 in hardware (AVX-512 BF16); without it
+// bf16 is emulated and slower than fp32.
+bool cpu_has_bf16();
+
+// While alive, the matrix products (mm, addmm, bmm, linear, matmul, ...) of
+// this thread run in `precision` on the CPU; fp32 changes nothing. Nests.
+class PrecisionScope {
+ public:
+  explicit PrecisionScope(Precision precision);
+  ~PrecisionScope();
+  PrecisionScope(const PrecisionScope&) = delete;
+  PrecisionScope& operator=(const PrecisionScope&) = delete;
+
+ private:
+  bool active_ = false;
+  bool was_enabled_ = false;
+  int previous_type_ = 0;  // at::ScalarType of the enclosing scope
+};
+
+// Every floating-point tensor of `p` (extras included) as fp32: what the
+// metrics read, whatever precision the model ran in.
+Prediction to_float(const Prediction& p);
+
+}  // namespace zoo

@@ -1,0 +1,59 @@
+#include "zoo/precision.h"
+
+#include <ATen/ATen.h>
+#include <ATen/autocast_mode.h>
+#include <fmt/format.h>
+
+#include "zoo/error.h"
+
+namespace zoo {
+
+Precision precision_from_name(const std::string& name, const std::string& where) {
+  if (name == "fp32") return Precision::kFloat32;
+  if (name == "bf16") return Precision::kBFloat16;
+  throw Error(fmt::format("{}: expected \"fp32\" or \"bf16\", got \"{}\"", where, name));
+}
+
+std::string precision_name(Precision precision) {
+  return precision == Precision::kBFloat16 ? "bf16" : "fp32";
+}
+
+bool cpu_has_bf16() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  return __builtin_cpu_supports("avx512bf16");
+#else
+  return false;
+#endif
+}
+
+PrecisionScope::PrecisionScope(Precision precision) {
+  if (precision != Precision::kBFloat16) return;
+  active_ = true;
+  was_enabled_ = at::autocast::is_cpu_enabled();
+  previous_type_ = static_cast<int>(at::autocast::get_autocast_cpu_dtype());
+  at::autocast::set_cpu_enabled(true);
+  at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
+  at::autocast::increment_nesting();
+}
+
+PrecisionScope::~PrecisionScope() {
+  if (!active_) return;
+  // The weights cast to bf16 are cached while any scope is open.
+  if (at::autocast::decrement_nesting() == 0) at::autocast::clear_cache();
+  at::autocast::set_cpu_enabled(was_enabled_);
+  at::autocast::set_autocast_cpu_dtype(static_cast<at::ScalarType>(previous_type_));
+}
+
+Prediction to_float(const Prediction& p) {
+  auto f = [](const at::Tensor& t) {
+    return t.defined() && t.is_floating_point() ? t.to(at::kFloat) : t;
+  };
+  Prediction out;
+  out.modes = f(p.modes), out.mode_prob = f(p.mode_prob), out.samples = f(p.samples);
+  out.point = f(p.point), out.gaussian = f(p.gaussian);
+  for (const auto& [name, t] : p.extras)
+    out.extras[name] = f(t);
+  return out;
+}
+
+}  // namespace zoo
