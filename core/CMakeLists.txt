@@ -17,6 +17,7 @@ add_library(zoo_core SHARED
   src/nn/rollout.cpp
   src/plugin_loader.cpp
   src/precision.cpp
+  src/prefetch.cpp
   src/progress.cpp
   src/runtime.cpp
   src/schema.cpp

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "zoo/error.h"
+#include "zoo/prefetch.h"
 #include "zoo/progress.h"
 #include "zoo/text.h"
 
@@ -263,8 +264,9 @@ std::map<std::string, double> validation_terms(Model& model, BatchSource& val,
   model.module()->eval();
   torch::NoGradGuard no_grad;
   TermSums sums;
+  BatchPrefetcher batches(val, 0, 0);
   for (int64_t b = 0; b < val.num_batches(); ++b) {
-    Batch batch = val.batch(b, 0);
+    Batch batch = batches.next();  // val.batch(b, 0)
     if (device != torch::kCPU) batch = batch.to(device);
     sums.add(to_doubles(model.loss(batch), epoch, b));
   }
@@ -388,6 +390,7 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     Progress bar(progress_, fmt::format("epoch {}/{}", epoch + 1, options_.epochs),
                  train.num_windows(), "windows");
     int64_t windows_done = 0;
+    BatchPrefetcher batches(train, state.batch, epoch);  // built while the model runs
     for (int64_t b = state.batch; b < train.num_batches(); ++b) {
       if (InterruptGuard::requested()) {
         state.epoch = epoch, state.batch = b;
@@ -396,7 +399,7 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
         result.interrupted = true;
         return finish(result);
       }
-      Batch batch = train.batch(b, epoch);
+      Batch batch = batches.next();  // train.batch(b, epoch)
       if (state.window.empty()) state.window = window_of(batch).describe();
       if (device != torch::kCPU) batch = batch.to(device);
       optimizer.zero_grad();

@@ -8,6 +8,7 @@
 
 #include <zoo/datasets/loader.h>
 #include <zoo/error.h>
+#include <zoo/prefetch.h>
 #include <zoo/progress.h>
 #include <zoo/runtime.h>
 #include <zoo/text.h>
@@ -289,8 +290,9 @@ ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::Opened
   Progress bar(common.quiet ? nullptr : &std::cerr, "eval " + model.name(), source.num_windows(),
                "windows");
   int64_t done = 0;
+  BatchPrefetcher batches(source, 0, 0);  // built while the model runs
   for (int64_t b = 0; b < source.num_batches(); ++b) {
-    Batch batch = source.batch(b, 0);
+    Batch batch = batches.next();  // source.batch(b, 0)
     Prediction p;
     {
       PrecisionScope precision(plan.precision);

@@ -27,6 +27,8 @@ add_executable(zoo_core_tests
   gru_test.cpp
   loader_test.cpp
   nn_test.cpp
+  precision_test.cpp
+  prefetch_test.cpp
   registry_test.cpp
   schema_test.cpp
   text_test.cpp

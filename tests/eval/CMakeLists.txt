@@ -1,7 +1,9 @@
 # The eval suite: every *_test.cpp here (the CLI end to end, metrics, ...).
 file(GLOB ZOO_EVAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-# sweep.cpp, bootstrap.cpp, svg.cpp and scene_figures.cpp are torch-free and tested directly.
+# sweep.cpp, bootstrap.cpp, svg.cpp and scene_figures.cpp are torch-free and tested directly;
+# op_profile.cpp too (it needs only LibTorch's RecordFunction).
 add_executable(zoo_eval_tests ${ZOO_EVAL_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/eval/src/sweep.cpp
+  ${PROJECT_SOURCE_DIR}/eval/src/op_profile.cpp
   ${PROJECT_SOURCE_DIR}/eval/src/bootstrap.cpp
   ${PROJECT_SOURCE_DIR}/eval/src/svg.cpp ${PROJECT_SOURCE_DIR}/eval/src/scene_figures.cpp)
 target_include_directories(zoo_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common

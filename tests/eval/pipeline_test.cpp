@@ -372,6 +372,32 @@ TEST(Pipeline, TrainThenEvalJson) {
   EXPECT_EQ(wrong.err_lines(), 1) << wrong.err;
   EXPECT_EQ(t.zoo("eval " + t.vlstm.string() + " --data " + t.dataset.string() + " --split x").code,
             2);
+
+  // Every slot predicted ([eval] target_only = false) scores the same as the
+  // target alone; bf16 products score close to fp32 (this barely trained
+  // model's RMSE is about 125 m).
+  const std::string base = "eval " + t.vlstm.string() + " --data " + t.dataset.string() +
+                           " --checkpoint " + (out / "checkpoint/best.pt").string() + " --json";
+  Result every = t.zoo(base + " --set eval.target_only=false");
+  ASSERT_EQ(every.code, 0) << every.err;
+  auto rmse = [](const Result& r) {
+    return zoo::parse_json(r.out, "stdout").at("rmse", "stdout").at("50", "stdout").number;
+  };
+  EXPECT_NEAR(rmse(every), rmse(eval), 1e-6);
+  Result bf16 = t.zoo(base + " --precision bf16");
+  ASSERT_EQ(bf16.code, 0) << bf16.err;
+  EXPECT_NE(rmse(bf16), rmse(eval));  // the products did run in bf16 ...
+  EXPECT_NEAR(rmse(bf16), rmse(eval), 0.01 * rmse(eval));  // ... to within 1 % here
+  for (const char* bad : {" --set eval.target_only=3", " --set 'eval.precision=\"fp16\"'"}) {
+    Result r = t.zoo(base + bad);
+    EXPECT_EQ(r.code, 1) << bad;
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+  }
+  Result flag = t.zoo(base + " --precision fp16");
+  EXPECT_EQ(flag.code, 2);
+  EXPECT_NE(flag.err.find("--precision: expected \"fp32\" or \"bf16\", got \"fp16\""),
+            std::string::npos)
+      << flag.err;
 }
 
 TEST(Pipeline, BenchJsonHasTheFiguresPerBatchSize) {
@@ -395,6 +421,27 @@ TEST(Pipeline, BenchJsonHasTheFiguresPerBatchSize) {
   ASSERT_EQ(cv.code, 0) << cv.err;
   EXPECT_NE(cv.out.find("\"train_step\":null"), std::string::npos) << cv.out;
   EXPECT_EQ(run_zoo("bench " + kSource + "/configs/models/cv.toml --batch 0").code, 2);
+  // --profile-ops: the ops by self time with their FLOPs; bf16 products.
+  Result profiled = run_zoo("bench " + kSource +
+                            "/configs/models/vlstm.toml --profile quick --batch 2 --warmup 0 "
+                            "--repeats 1 --json --threads 1 --profile-ops --precision bf16");
+  ASSERT_EQ(profiled.code, 0) << profiled.err;
+  zoo::JsonValue pv = zoo::parse_json(profiled.out, "stdout");
+  EXPECT_EQ(pv.at("precision", "stdout").string, "bf16");
+  const zoo::JsonValue& prof = pv.at("batches", "stdout").array.at(0).at("profile", "stdout");
+  for (const char* phase : {"inference", "train_step"}) {
+    const zoo::JsonValue& p = prof.at(phase, "stdout");
+    EXPECT_GT(p.at("mflop_per_window", "stdout").number, 0) << phase;
+    bool product = false;
+    for (const zoo::JsonValue& op : p.at("ops", "stdout").array) {
+      const std::string name = op.at("op", "stdout").string;
+      if (op.at("mflop", "stdout").number > 0) product = true;
+      EXPECT_GE(op.at("calls", "stdout").number, 1) << name;
+    }
+    EXPECT_TRUE(product) << phase;
+  }
+  EXPECT_EQ(run_zoo("bench " + kSource + "/configs/models/cv.toml --top 0").code, 2);
+  EXPECT_EQ(run_zoo("bench " + kSource + "/configs/models/cv.toml --precision half").code, 2);
   EXPECT_EQ(run_zoo("bench " + kSource + "/configs/models/cv.toml --batch 1,x").code, 2);
 }
 

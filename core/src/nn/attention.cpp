@@ -29,6 +29,10 @@ AttentionOutputs masked_attention(const AttentionInputs& in) {
   return {torch::einsum("rhqs,rshd->rqhd", {weights, in.value}), weights};
 }
 
+torch::Tensor layer_norm_fp32(torch::nn::LayerNorm& norm, const torch::Tensor& x) {
+  return norm(x.to(torch::kFloat));
+}
+
 torch::Tensor split_heads(const torch::Tensor& x, int64_t heads) {
   auto shape = x.sizes().vec();
   const int64_t width = shape.back();

@@ -70,7 +70,7 @@ struct GavaImpl : torch::nn::Module {
     in.mask = w > 0;
     in.bias = torch::log(w.clamp_min(1e-12));
     auto seen = masked_attention(in).output.flatten(1);  // [B, K d]
-    return norm(h + gate(seen));                         // [B, H]
+    return zoo::nn::layer_norm_fp32(norm, h + gate(seen));                         // [B, H]
   }
 
   GavaOptions options;

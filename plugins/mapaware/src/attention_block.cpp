@@ -31,8 +31,8 @@ torch::Tensor AttentionBlockImpl::forward(const torch::Tensor& query, const torc
   in.value = zoo::nn::split_heads(v(memory), heads);  // [R, S, h, d/h]
   in.mask = mask;
   auto attended = out(zoo::nn::masked_attention(in).output.flatten(2));  // [R, Q, d]
-  auto x = norm1(query + dropout(attended));
-  return norm2(x + dropout(feed_forward->forward(x)));  // [R, Q, d]
+  auto x = zoo::nn::layer_norm_fp32(norm1, query + dropout(attended));
+  return zoo::nn::layer_norm_fp32(norm2, x + dropout(feed_forward->forward(x)));  // [R, Q, d]
 }
 
 }  // namespace zoo::mapaware

@@ -4,6 +4,7 @@
 // temporal attention), GaVa (the visual-sector attention), GameFormer and
 // MultiPath++. This header includes torch; the SDK's other headers do not.
 #include <torch/nn/module.h>
+#include <torch/nn/modules/normalization.h>
 #include <torch/nn/modules/linear.h>
 #include <torch/nn/pimpl.h>
 
@@ -26,6 +27,11 @@ struct AttentionOutputs {
 // query with no allowed key gets zero weights and a zero output (finite
 // gradients too: masked logits are -1e9, not -inf).
 AttentionOutputs masked_attention(const AttentionInputs& in);
+
+// norm(x) with x in fp32: under zoo::PrecisionScope a product hands bf16 to
+// the layer norm, which on the CPU takes only its weights' type. In fp32
+// the same as norm(x).
+torch::Tensor layer_norm_fp32(torch::nn::LayerNorm& norm, const torch::Tensor& x);
 
 // Splits the last dimension into heads: [R, S, h d] -> [R, S, h, d].
 torch::Tensor split_heads(const torch::Tensor& x, int64_t heads);
