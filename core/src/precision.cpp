@@ -11,7 +11,9 @@ namespace zoo {
 Precision precision_from_name(const std::string& name, const std::string& where) {
   if (name == "fp32") return Precision::kFloat32;
   if (name == "bf16") return Precision::kBFloat16;
-  throw Error(fmt::format("{}: expected \"fp32\" or \"bf16\", got \"{}\"", where, name));
+  if (name == "auto") return cpu_has_bf16() ? Precision::kBFloat16 : Precision::kFloat32;
+  throw Error(
+      fmt::format("{}: expected \"fp32\", \"bf16\" or \"auto\", got \"{}\"", where, name));
 }
 
 std::string precision_name(Precision precision) {

@@ -12,11 +12,13 @@ TEST(Precision, NamesAndBadNames) {
   EXPECT_EQ(zoo::precision_from_name("fp32", "k"), zoo::Precision::kFloat32);
   EXPECT_EQ(zoo::precision_from_name("bf16", "k"), zoo::Precision::kBFloat16);
   EXPECT_EQ(zoo::precision_name(zoo::Precision::kBFloat16), "bf16");
+  EXPECT_EQ(zoo::precision_from_name("auto", "k"),
+            zoo::cpu_has_bf16() ? zoo::Precision::kBFloat16 : zoo::Precision::kFloat32);
   try {
     zoo::precision_from_name("fp16", "--precision");
     FAIL() << "fp16 accepted";
   } catch (const zoo::Error& e) {
-    EXPECT_STREQ(e.what(), "--precision: expected \"fp32\" or \"bf16\", got \"fp16\"");
+    EXPECT_STREQ(e.what(), "--precision: expected \"fp32\", \"bf16\" or \"auto\", got \"fp16\"");
   }
 }
 

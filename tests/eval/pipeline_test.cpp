@@ -395,7 +395,7 @@ TEST(Pipeline, TrainThenEvalJson) {
   }
   Result flag = t.zoo(base + " --precision fp16");
   EXPECT_EQ(flag.code, 2);
-  EXPECT_NE(flag.err.find("--precision: expected \"fp32\" or \"bf16\", got \"fp16\""),
+  EXPECT_NE(flag.err.find("--precision: expected \"fp32\", \"bf16\" or \"auto\", got \"fp16\""),
             std::string::npos)
       << flag.err;
 }

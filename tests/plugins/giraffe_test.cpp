@@ -414,7 +414,7 @@ TEST(Giraffe, ShippedConfigBuildsTheModel) {
     zoo::Config c = zoo::Config::load(ZOO_TEST_SOURCE_DIR "/configs/models/giraffe.toml");
     if (*profile) c.apply_profile(profile);
     auto model = g.registries.create_model(c, zoo::WindowSpec{});
-    c.mark_used("train");
+    c.mark_used("train"), c.mark_used("eval");
     c.check_unused();
     EXPECT_EQ(model->name(), "giraffe");
     EXPECT_EQ(c.get_int("model.hidden"), *profile ? 32 : 128);

@@ -217,7 +217,7 @@ TEST(Grip, ShippedConfigBuildsTheModel) {
     zoo::Config c = zoo::Config::load(ZOO_TEST_SOURCE_DIR "/configs/models/grip.toml");
     if (*profile) c.apply_profile(profile);
     auto model = p.registries.create_model(c, zoo::WindowSpec{});
-    c.mark_used("train");
+    c.mark_used("train"), c.mark_used("eval");
     c.check_unused();
     EXPECT_EQ(model->name(), "grip");
     zoo::Batch batch = small_batch(2);

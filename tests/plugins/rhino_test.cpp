@@ -193,7 +193,7 @@ TEST(Rhino, ShippedConfigsAndAblationsPredictKSamplesPerAgent) {
     c.set("model.samples", "6");
     torch::manual_seed(0);
     auto m = r.registries.create_model(c, Rhino::window());
-    c.mark_used("train");
+    c.mark_used("train"), c.mark_used("eval");
     c.mark_used("profile");
     c.check_unused();
     zoo::Prediction p = m->predict(batch, {});

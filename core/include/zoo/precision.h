@@ -11,8 +11,9 @@ namespace zoo {
 
 enum class Precision { kFloat32, kBFloat16 };
 
-// "fp32" or "bf16"; anything else throws zoo::Error naming `where` (a key or
-// a flag) and the two choices.
+// "fp32", "bf16", or "auto" (bf16 where the CPU has it, cpu_has_bf16(),
+// else fp32); anything else throws zoo::Error naming `where` (a key or a
+// flag) and the choices.
 Precision precision_from_name(const std::string& name, const std::string& where);
 std::string precision_name(Precision precision);
 

@@ -208,6 +208,7 @@ std::string Evaluation::to_json(const EvaluationInfo& info) const {
   w.key("model").value(info.model);
   w.key("dataset").value(info.dataset);
   w.key("split").value(info.split);
+  if (!info.precision.empty()) w.key("precision").value(info.precision);
   if (!info.model_notes.empty()) {
     w.key("model_notes").begin_object();
     for (const auto& [k, v] : info.model_notes)

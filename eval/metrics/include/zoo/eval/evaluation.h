@@ -46,6 +46,9 @@ struct EvaluationInfo {
   // The results of the metrics named in [eval] metrics beyond the built-in
   // ones (plugins' metrics), by name: metrics.json "metrics".
   std::map<std::string, MetricResult> metrics;
+  // The precision of the model's products ("fp32", "bf16"; [eval]
+  // precision): metrics.json "precision" when set.
+  std::string precision;
 };
 
 // The numbers of one protocol; NaN where nothing was observed.
