@@ -38,6 +38,10 @@ target_link_libraries(zoo_core
   PUBLIC ${TORCH_LIBRARIES} fmt::fmt ${CMAKE_DL_LIBS}
   PRIVATE tomlplusplus::tomlplusplus)
 target_link_options(zoo_core PRIVATE -Wl,--no-undefined)
+# omp_set_num_threads (src/nn/gru.cpp): the OpenMP runtime LibTorch and
+# OpenBLAS already use.
+find_package(OpenMP REQUIRED)
+target_link_libraries(zoo_core PRIVATE OpenMP::OpenMP_CXX)
 set_target_properties(zoo_core PROPERTIES
   OUTPUT_NAME zoo_core
   VERSION ${PROJECT_VERSION}

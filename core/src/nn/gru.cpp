@@ -4,6 +4,7 @@
 #include <vector>
 
 #include <ATen/Parallel.h>
+#include <omp.h>
 #include <ATen/record_function.h>
 #include <torch/torch.h>
 
@@ -28,6 +29,26 @@ bool fusable(const torch::Tensor& gi, const torch::Tensor& gh, const torch::Tens
          (type == torch::kFloat || type == torch::kBFloat16) && h.scalar_type() == torch::kFloat &&
          !records_grad(gi) && !records_grad(gh) && !records_grad(h);
 }
+
+// One thread for the products and gate passes of a recurrent loop whose
+// steps are small (batch 1): waking the other threads for a [27, 128] x
+// [128, 384] product costs more than it saves (GIRAFFE at batch 1: 6.3 ms
+// with two threads, 4.7 ms with one). OpenBLAS and ATen's OpenMP loops read
+// the calling thread's OpenMP thread count.
+class SerialWhenSmall {
+ public:
+  explicit SerialWhenSmall(int64_t values_per_step)
+      : previous_(omp_get_max_threads()), active_(values_per_step < 32768 && previous_ > 1) {
+    if (active_) omp_set_num_threads(1);
+  }
+  ~SerialWhenSmall() {
+    if (active_) omp_set_num_threads(previous_);
+  }
+
+ private:
+  int previous_;
+  bool active_;
+};
 
 }  // namespace
 
@@ -83,6 +104,7 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   if (all_steps)
     gi_all = torch::addmm(weights[2], x.reshape({R * T, I}), w_ih).view({R, T, 3 * H});
   auto h = torch::zeros({R, H}, x.options().dtype(torch::kFloat));
+  SerialWhenSmall serial(R * 3 * H);
   for (int64_t t = 0; t < T; ++t) {
     if (all_steps) {
       h = gru_cell(gi_all.select(1, t), torch::mm(h, w_hh), h, {}, weights[3]);  // [R, H]
@@ -112,6 +134,7 @@ ProjectedGruImpl::Output ProjectedGruImpl::run(int64_t rows, int64_t steps, cons
   std::vector<torch::Tensor> outputs;
   outputs.reserve(static_cast<std::size_t>(steps));
   auto w_hh = weight_hh.t();
+  SerialWhenSmall serial(rows * 3 * H);
   for (int64_t t = 0; t < steps; ++t) {
     const torch::Tensor& gi = input_at(t);                   // [R, 3H]
     h = gru_cell(gi, torch::mm(h, w_hh), h, {}, bias_hh);  // [R, H]
