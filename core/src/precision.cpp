@@ -4,16 +4,36 @@
 #include <ATen/autocast_mode.h>
 #include <fmt/format.h>
 
+#include <optional>
+
 #include "zoo/error.h"
 
 namespace zoo {
 
-Precision precision_from_name(const std::string& name, const std::string& where) {
+namespace {
+
+std::optional<Precision> parse(const std::string& name) {
   if (name == "fp32") return Precision::kFloat32;
   if (name == "bf16") return Precision::kBFloat16;
   if (name == "auto") return cpu_has_bf16() ? Precision::kBFloat16 : Precision::kFloat32;
-  throw Error(
-      fmt::format("{}: expected \"fp32\", \"bf16\" or \"auto\", got \"{}\"", where, name));
+  return std::nullopt;
+}
+
+std::string expected(const std::string& name) {
+  return fmt::format("expected \"fp32\", \"bf16\" or \"auto\", got \"{}\"", name);
+}
+
+}  // namespace
+
+Precision precision_from_name(const std::string& name, const std::string& where) {
+  if (auto p = parse(name)) return *p;
+  throw Error(where + ": " + expected(name));
+}
+
+Precision precision_from_config(const Config& table, const std::string& key) {
+  const std::string name = table.get_string(key, "fp32");
+  if (auto p = parse(name)) return *p;
+  table.fail(key, expected(name));
 }
 
 std::string precision_name(Precision precision) {

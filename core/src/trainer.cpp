@@ -65,6 +65,7 @@ TrainOptions TrainOptions::from_config(const Config& c) {
   o.weight_decay = c.get_non_negative("weight_decay", o.weight_decay);
   o.patience = c.get_int_at_least("patience", 0, o.patience);
   o.min_delta = c.get_non_negative("min_delta", o.min_delta);
+  o.precision = precision_from_config(c, "precision");
   if (!(o.lr_decay > 0 && o.lr_decay <= 1)) {
     c.fail("lr_decay", fmt::format("expected a number in (0, 1], got {}", o.lr_decay));
   }
@@ -403,7 +404,11 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
       if (state.window.empty()) state.window = window_of(batch).describe();
       if (device != torch::kCPU) batch = batch.to(device);
       optimizer.zero_grad();
-      LossTerms terms = model.loss(batch);
+      LossTerms terms;
+      {
+        PrecisionScope precision(options_.precision);
+        terms = model.loss(batch);
+      }
       auto total = terms.find("total");
       if (total == terms.end())
         throw Error(fmt::format("model '{}': loss has no 'total' term", model.name()));

@@ -103,7 +103,8 @@ void print_profile(const char* what, const StepProfile& p, double step_ms, int64
       "  {} (b {}): {:.1f} MFLOP a window in matrix products, {:.1f} GFLOP/s over the "
       "unprofiled step; ops' self time {:.1f} ms of {:.1f} ms (profiled)\n",
       what, B, p.flops * per_window * 1e-6, p.flops / step_ms * 1e-6, p.self_ms, step_ms);
-  std::cout << "    op                                       calls   self ms     %   MFLOP/win  GFLOP/s\n";
+  std::cout << "    op                                       calls   self ms     %   MFLOP/win  "
+               "GFLOP/s\n";
   for (int i = 0; i < top && i < static_cast<int>(p.ops.size()); ++i) {
     const OpStat& op = p.ops[static_cast<std::size_t>(i)];
     std::string rate = op.flops > 0 ? fmt::format("{:8.1f}", op.flops / op.self_ms * 1e-6) : "";
@@ -126,7 +127,7 @@ void write_profile(JsonWriter& w, const StepProfile& p, int64_t B, int top) {
 
 int run(const Command& self, const std::vector<std::string>& args) {
   CommonOptions common;
-  std::string file, batches = "1,64", by_shape, precision_text = "fp32";
+  std::string file, batches = "1,64", by_shape, precision_text = "fp32", train_precision_text;
   bool json = false, profile_ops = false;
   int warmup = 3, repeats = 10, top = 15;
   int64_t history = 30, future = 50;
@@ -143,7 +144,9 @@ int run(const Command& self, const std::vector<std::string>& args) {
       "then profile --repeats more runs: self time and FLOPs per op kind")(
       "top", po::value<int>(&top)->default_value(top), "ops listed per profile")(
       "precision", po::value<std::string>(&precision_text)->default_value(precision_text),
-      "fp32 or bf16 matrix products at inference (training stays fp32)")(
+      "fp32, bf16 or auto: the matrix products at inference")(
+      "train-precision", po::value<std::string>(&train_precision_text),
+      "the same for the training step (default: [train] precision, else fp32)")(
       "by-shape", po::value<std::string>(&by_shape),
       "with --profile-ops: list this op once per input shapes (aten::mm)");
   add_common_options(desc, common);
@@ -166,23 +169,27 @@ int run(const Command& self, const std::vector<std::string>& args) {
   }
   if (sizes.empty()) throw UsageError("--batch: expected at least one batch size");
   if (warmup < 0 || repeats < 1 || history < 1 || future < 1 || top < 1) {
-    throw UsageError(
-        "--warmup >= 0, --repeats >= 1, --history >= 1, --future >= 1 and --top >= 1");
+    throw UsageError("--warmup >= 0, --repeats >= 1, --history >= 1, --future >= 1 and --top >= 1");
   }
-  Precision precision = Precision::kFloat32;
+  Precision precision = Precision::kFloat32, train_precision = Precision::kFloat32;
   try {
     precision = precision_from_name(precision_text, "--precision");
+    if (!train_precision_text.empty())
+      train_precision = precision_from_name(train_precision_text, "--train-precision");
   } catch (const Error& e) {
     throw UsageError(e.what());
   }
-  if (precision != Precision::kFloat32 && common.device != "cpu")
-    throw UsageError("--precision bf16 is for the CPU; on cuda use fp32");
+  if ((precision != Precision::kFloat32 || train_precision != Precision::kFloat32) &&
+      common.device != "cpu")
+    throw UsageError("bf16 precision is for the CPU; on cuda use fp32");
   apply_runtime(common);
   Session session(common);
   Config config = session.load_config(file, common);
   WindowSpec window;  // the benchmark's hand-made windows, 10 Hz
   window.history = history, window.future = future;
   auto model = build_model(session, config, window, common.seed, common.device);
+  if (train_precision_text.empty())
+    train_precision = TrainOptions::from_config(config.table("train")).precision;
   config.mark_used("train"), config.mark_used("eval"), config.mark_used("dataset");
   config.check_unused();
   auto module = model->module();
@@ -208,7 +215,11 @@ int run(const Command& self, const std::vector<std::string>& args) {
       torch::optim::Adam optimizer(module->parameters(), torch::optim::AdamOptions(1e-3));
       auto train = [&] {
         optimizer.zero_grad();
-        LossTerms terms = model->loss(batch);
+        LossTerms terms;
+        {
+          PrecisionScope scope(train_precision);
+          terms = model->loss(batch);
+        }
         terms.at("total").backward();
         optimizer.step();
         if (cuda) terms.at("total").item<double>();
@@ -234,6 +245,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
     JsonWriter w;
     w.begin_object().key("model").value(model->name()).key("device").value(common.device);
     w.key("precision").value(precision_name(precision));
+    w.key("train_precision").value(precision_name(train_precision));
     w.key("threads")
         .value(at::get_num_threads())
         .key("history")
@@ -266,9 +278,10 @@ int run(const Command& self, const std::vector<std::string>& args) {
     return kExitOk;
   }
   std::cout << fmt::format(
-      "{} on {} ({} threads, {} inference), T={} F={}, median of {} after {} warm-up\n",
-      model->name(), common.device, at::get_num_threads(), precision_name(precision), history,
-      future, repeats, warmup);
+      "{} on {} ({} threads, {} inference, {} training), T={} F={}, median of {} after {} "
+      "warm-up\n",
+      model->name(), common.device, at::get_num_threads(), precision_name(precision),
+      precision_name(train_precision), history, future, repeats, warmup);
   std::cout
       << "batch  inference ms/batch  ms/window  windows/s   train ms/batch  ms/window  windows/s\n";
   for (const Timing& t : timings) {
@@ -281,7 +294,8 @@ int run(const Command& self, const std::vector<std::string>& args) {
   }
   std::cout << fmt::format("peak resident memory: {:.1f} MB\n", peak_mb);
   for (const Timing& t : timings) {
-    if (t.inference_profile) print_profile("inference", *t.inference_profile, t.inference_ms, t.batch, top);
+    if (t.inference_profile)
+      print_profile("inference", *t.inference_profile, t.inference_ms, t.batch, top);
     if (t.train_profile) print_profile("training step", *t.train_profile, t.train_ms, t.batch, top);
   }
   return kExitOk;

@@ -52,8 +52,13 @@ int run(const Command& self, const std::vector<std::string>& args) {
   configs.model.check_unused();
   configs.dataset.check_unused();
   const ScoredSplit scored = evaluate_model(*model, plan, dataset, which, common);
-  eval::EvaluationInfo about{model->name(), dataset.spec.name, split, model->notes(), {}, {}};
-  about.precision = precision_name(plan.precision);
+  eval::EvaluationInfo about{model->name(),
+                             dataset.spec.name,
+                             split,
+                             model->notes(),
+                             {},
+                             {},
+                             precision_name(plan.precision)};
   about.metrics = scored.metrics;
   const std::string metrics = scored.evaluation.to_json(about);
   if (json) {

@@ -103,8 +103,13 @@ void ExperimentRunner::execute(std::size_t i) {
   info(common_,
        fmt::format("run {} ({}/{}): model {}", r.name, i + 1, x_.runs.size(), model.name()));
   write_file_atomic(run_dir / "config.toml", resolved_run_config({r.model, x_.dataset}));
-  eval::EvaluationInfo about{model.name(), dataset_.spec.name, "test", model.notes(), {}, {}};
-  about.precision = precision_name(plans_[i].precision);
+  eval::EvaluationInfo about{model.name(),
+                             dataset_.spec.name,
+                             "test",
+                             model.notes(),
+                             {},
+                             {},
+                             precision_name(plans_[i].precision)};
   if (model.trainable()) {
     adopt_trained_checkpoint(run_dir, hashes_[i], plans_[i].train.epochs, runs_root_, common_);
     TrainOutcome outcome =

@@ -30,7 +30,7 @@ struct Frame : at::ObserverContext {
 std::mutex g_mutex;
 std::map<std::string, OpStat> g_stats;
 bool g_active = false;
-std::string g_by_shape;  // the op listed once per input shapes
+std::string g_by_shape;                    // the op listed once per input shapes
 thread_local std::vector<Frame*> t_stack;  // the ops in flight on this thread, innermost last
 
 std::string join(const std::vector<int64_t>& shape) {

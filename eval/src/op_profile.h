@@ -12,10 +12,10 @@
 namespace zoo::cli {
 
 struct OpStat {
-  std::string name;       // "aten::addmm", "MmBackward0", "zoo::gru_cell", ...
-  int64_t calls = 0;      // over the profiled runs
-  double self_ms = 0.0;   // time in the op itself, not in the ops it called
-  double flops = 0.0;     // matrix products only: 2 m k n per product
+  std::string name;      // "aten::addmm", "MmBackward0", "zoo::gru_cell", ...
+  int64_t calls = 0;     // over the profiled runs
+  double self_ms = 0.0;  // time in the op itself, not in the ops it called
+  double flops = 0.0;    // matrix products only: 2 m k n per product
 };
 
 // Only one OpProfile at a time (the callbacks are process-wide).

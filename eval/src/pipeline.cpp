@@ -129,11 +129,7 @@ RunPlan read_plan(const Config& c, const WindowSpec& window, uint64_t seed,
   plan.metrics = read_metrics(e, BuildContext{registries, window});
   plan.predict.samples = e.get_int("samples", 0);
   if (plan.predict.samples < 0) e.fail("samples", "expected 0 (the model's default) or more");
-  try {
-    plan.precision = precision_from_name(e.get_string("precision", "fp32"), "precision");
-  } catch (const Error& err) {
-    e.fail("precision", std::string(err.what()).substr(std::string("precision: ").size()));
-  }
+  plan.precision = precision_from_config(e, "precision");
   // Models may skip the slots no metric reads (PredictOptions::target_only);
   // false predicts every slot (the same scores, more work).
   plan.predict.target_only =

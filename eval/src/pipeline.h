@@ -53,9 +53,9 @@ struct RunPlan {
   data::LoaderOptions eval_loader;  // [eval] batch_size, max_windows
   eval::Horizons horizons;
   double miss_threshold = 2.0;
-  PredictOptions predict;  // [eval] samples, target_only
+  PredictOptions predict;                     // [eval] samples, target_only
   Precision precision = Precision::kFloat32;  // [eval] precision: of the products at evaluation
-  uint64_t seed = 0;       // torch's RNG is reset to it before evaluating (sampling models)
+  uint64_t seed = 0;  // torch's RNG is reset to it before evaluating (sampling models)
   // [eval] metrics beyond the built-in ones (which eval::Evaluation always
   // computes), each built from `registries` with its table [eval.NAME].
   std::vector<std::pair<std::string, std::shared_ptr<Metric>>> metrics;

@@ -41,11 +41,14 @@ class TinyModel : public zoo::Model {
     return p;
   }
   zoo::LossTerms loss(const zoo::Batch& batch) override {
+    // The precision the trainer runs products in ([train] precision).
+    product_type_ = torch::mm(torch::ones({1, 2}), torch::ones({2, 1})).scalar_type();
     auto err = (forward(batch) - batch.future).pow(2).sum(-1).select(1, 0).mean();
     if (poison_) err = err * std::numeric_limits<float>::quiet_NaN();
     return {{"total", err}, {"mse", err}, {"w", net_->w.detach().sum()}};
   }
   bool poison_ = false;
+  torch::ScalarType product_type_ = torch::kDouble;
 
  private:
   std::shared_ptr<TinyNet> net_;
@@ -302,6 +305,21 @@ TEST(Trainer, NonFiniteLossIsAnErrorNamingTheBatch) {
       "epoch 1 batch 0: loss term 'mse' is nan (try a lower lr or grad_clip)");
 }
 
+TEST(Trainer, RunsTheLossProductsInTheConfiguredPrecision) {
+  at::set_num_threads(1);
+  for (auto precision : {zoo::Precision::kFloat32, zoo::Precision::kBFloat16}) {
+    zoo::test::TempDir dir;
+    TinyModel model;
+    Source train(2, 3);
+    zoo::TrainOptions o = options(1);
+    o.precision = precision;
+    zoo::Trainer(o, dir.path, "h", nullptr, nullptr).fit(model, train, nullptr, false);
+    EXPECT_EQ(model.product_type_,
+              precision == zoo::Precision::kBFloat16 ? torch::kBFloat16 : torch::kFloat);
+  }
+  EXPECT_EQ(torch::mm(torch::ones({1, 2}), torch::ones({2, 1})).scalar_type(), torch::kFloat);
+}
+
 TEST(Trainer, OptionsFromConfigRejectBadValues) {
   auto opts = zoo::TrainOptions::from_config(
       zoo::Config::parse("[train]\nepochs = 3\nlr = 0.01\nlr_decay = 0.5\n", "t.toml")
@@ -328,6 +346,14 @@ TEST(Trainer, OptionsFromConfigRejectBadValues) {
   EXPECT_EQ(bad("patience = -1\n"), "t.toml: train.patience: expected an integer >= 0, got -1");
   EXPECT_EQ(bad("min_delta = -0.5\n"), "t.toml: train.min_delta: expected a number >= 0, got -0.5");
   EXPECT_EQ(bad("patience = 2.5\n"), "t.toml: train.patience: expected an integer, got a float");
+  EXPECT_EQ(bad("precision = 'fp16'\n"),
+            "t.toml: train.precision: expected \"fp32\", \"bf16\" or \"auto\", got \"fp16\"");
+  EXPECT_EQ(bad("precision = 16\n"), "t.toml: train.precision: expected a string, got an integer");
+  EXPECT_EQ(opts.precision, zoo::Precision::kFloat32);  // the default
+  EXPECT_EQ(zoo::TrainOptions::from_config(
+                zoo::Config::parse("[train]\nprecision = 'bf16'\n", "t.toml").table("train"))
+                .precision,
+            zoo::Precision::kBFloat16);
   auto early = zoo::TrainOptions::from_config(
       zoo::Config::parse("[train]\npatience = 4\nmin_delta = 0.01\n", "t.toml").table("train"));
   EXPECT_EQ(early.patience, 4);

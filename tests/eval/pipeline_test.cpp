@@ -386,7 +386,7 @@ TEST(Pipeline, TrainThenEvalJson) {
   EXPECT_NEAR(rmse(every), rmse(eval), 1e-6);
   Result bf16 = t.zoo(base + " --precision bf16");
   ASSERT_EQ(bf16.code, 0) << bf16.err;
-  EXPECT_NE(rmse(bf16), rmse(eval));  // the products did run in bf16 ...
+  EXPECT_NE(rmse(bf16), rmse(eval));                       // the products did run in bf16 ...
   EXPECT_NEAR(rmse(bf16), rmse(eval), 0.01 * rmse(eval));  // ... to within 1 % here
   for (const char* bad : {" --set eval.target_only=3", " --set 'eval.precision=\"fp16\"'"}) {
     Result r = t.zoo(base + bad);

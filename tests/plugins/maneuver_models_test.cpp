@@ -130,7 +130,8 @@ TEST(ManeuverModels, ShippedConfigsBuildTheModels) {
           zoo::Config::load(std::string(ZOO_TEST_SOURCE_DIR "/configs/models/") + name + ".toml");
       if (*profile) c.apply_profile(profile);
       auto model = p.registries.create_model(c, zoo::WindowSpec{});
-      c.mark_used("train"), c.mark_used("eval");  // the harness's table: zoo config check covers it (tests/eval)
+      c.mark_used("train"),
+          c.mark_used("eval");  // the harness's table: zoo config check covers it (tests/eval)
       c.check_unused();
       EXPECT_EQ(model->name(), name);
       zoo::Batch batch = scene(2);

@@ -252,7 +252,8 @@ TEST(VLstm, ShippedConfigBuildsTheModel) {
     zoo::Config c = zoo::Config::load(ZOO_TEST_SOURCE_DIR "/configs/models/vlstm.toml");
     if (*profile) c.apply_profile(profile);
     auto model = p.registries.create_model(c, zoo::WindowSpec{});
-    c.mark_used("train"), c.mark_used("eval");  // the harness's table: zoo config check covers it (tests/eval)
+    c.mark_used("train"),
+        c.mark_used("eval");  // the harness's table: zoo config check covers it (tests/eval)
     c.check_unused();
     EXPECT_EQ(model->name(), "vlstm");
     EXPECT_EQ(c.get_int("model.decoder_hidden"), *profile ? 48 : 128);

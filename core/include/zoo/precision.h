@@ -5,6 +5,7 @@
 // /README.md gives each model's speed and accuracy in both. Torch-free.
 #include <string>
 
+#include <zoo/config.h>
 #include <zoo/prediction.h>
 
 namespace zoo {
@@ -15,6 +16,9 @@ enum class Precision { kFloat32, kBFloat16 };
 // else fp32); anything else throws zoo::Error naming `where` (a key or a
 // flag) and the choices.
 Precision precision_from_name(const std::string& name, const std::string& where);
+// `key` of a config table (absent: fp32); a bad value fails with the file
+// and key (Config::fail).
+Precision precision_from_config(const Config& table, const std::string& key);
 std::string precision_name(Precision precision);
 
 // Whether this CPU multiplies bf16 in hardware (AVX-512 BF16); without it

@@ -17,6 +17,7 @@
 #include "zoo/batch.h"
 #include "zoo/config.h"
 #include "zoo/model.h"
+#include "zoo/precision.h"
 #include "zoo/window_spec.h"
 
 namespace zoo {
@@ -45,9 +46,14 @@ struct TrainOptions {
   // the maximum. best.pt is the best epoch's model.
   int64_t patience = 0;
   double min_delta = 0.0;
+  // Of the matrix products in the loss's forward pass (the backward pass
+  // follows it): "bf16" about halves a RHINO step on CPUs with AVX-512 BF16
+  // (docs/results/README.md, "Precision"); fp32 by default.
+  Precision precision = Precision::kFloat32;
 
   // Reads the [train] table: epochs, lr, lr_decay, lr_step, grad_clip,
-  // weight_decay, patience, min_delta; each bad value is a one-line error.
+  // weight_decay, patience, min_delta, precision; each bad value is a
+  // one-line error.
   static TrainOptions from_config(const Config& train);
 };
 

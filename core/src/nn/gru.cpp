@@ -4,8 +4,8 @@
 #include <vector>
 
 #include <ATen/Parallel.h>
-#include <omp.h>
 #include <ATen/record_function.h>
+#include <omp.h>
 #include <torch/torch.h>
 
 #include "gru_cell_kernel.h"
@@ -90,8 +90,8 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   const auto& o = gru.options;
   const auto weights = gru.all_weights();  // w_ih, w_hh, b_ih, b_hh
   if ((torch::GradMode::is_enabled() && (x.requires_grad() || weights[0].requires_grad())) ||
-      o.num_layers() != 1 || o.bidirectional() || !o.batch_first() || !o.bias() ||
-      x.dim() != 3 || !x.device().is_cpu())
+      o.num_layers() != 1 || o.bidirectional() || !o.batch_first() || !o.bias() || x.dim() != 3 ||
+      !x.device().is_cpu())
     return std::get<1>(gru.forward(x))[-1];
   const int64_t R = x.size(0), T = x.size(1), I = x.size(2), H = o.hidden_size();
   auto w_ih = weights[0].t(), w_hh = weights[1].t();
@@ -101,8 +101,7 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   // 192 would be 265 MB, written and read back from memory).
   const bool all_steps = R * T * 3 * H * 4 <= (int64_t{16} << 20);
   torch::Tensor gi_all;
-  if (all_steps)
-    gi_all = torch::addmm(weights[2], x.reshape({R * T, I}), w_ih).view({R, T, 3 * H});
+  if (all_steps) gi_all = torch::addmm(weights[2], x.reshape({R * T, I}), w_ih).view({R, T, 3 * H});
   auto h = torch::zeros({R, H}, x.options().dtype(torch::kFloat));
   SerialWhenSmall serial(R * 3 * H);
   for (int64_t t = 0; t < T; ++t) {
@@ -136,7 +135,7 @@ ProjectedGruImpl::Output ProjectedGruImpl::run(int64_t rows, int64_t steps, cons
   auto w_hh = weight_hh.t();
   SerialWhenSmall serial(rows * 3 * H);
   for (int64_t t = 0; t < steps; ++t) {
-    const torch::Tensor& gi = input_at(t);                   // [R, 3H]
+    const torch::Tensor& gi = input_at(t);                 // [R, 3H]
     h = gru_cell(gi, torch::mm(h, w_hh), h, {}, bias_hh);  // [R, H]
     outputs.push_back(h);
   }

@@ -1,6 +1,7 @@
 // Vectorised by the compiler: one clone of each loop per instruction set
 // (x86-64-v4 = AVX-512 F/BW/DQ/VL, AVX2, baseline), picked at load time by
-// the CPU (target_clones; plain "avx512f" converted bf16 at half the speed). exp is a range reduction and a degree-6 polynomial
+// the CPU (target_clones; a plain "avx512f" clone read bf16 gates at a
+// third of the speed). exp is a range reduction and a degree-6 polynomial
 // (relative error about 2e-7), so that the loops need no library call.
 #include "gru_cell_kernel.h"
 
@@ -24,7 +25,8 @@ inline float exp_approx(float x) {
   p = p * f + 0.5f;
   p = p * f + 1.0f;
   p = p * f + 1.0f;  // e^f
-  const int32_t bits = (static_cast<int32_t>(n) + 127) << 23;  // 2^n
+  // 2^n
+  const int32_t bits = (static_cast<int32_t>(n) + 127) << 23;
   float scale;
   std::memcpy(&scale, &bits, sizeof scale);
   return p * scale;
@@ -46,9 +48,11 @@ inline float load(const uint16_t* p, int64_t i) {  // bf16: the high half of a f
 }
 
 template <class T>
-__attribute__((always_inline)) inline void row(const T* __restrict gi, const T* __restrict gh, const float* __restrict bi,
-                const float* __restrict bh, const float* __restrict h, float* __restrict out,
-                int64_t H) {
+__attribute__((always_inline)) inline void row(const T* __restrict gi, const T* __restrict gh,
+                                               const float* __restrict bi,
+                                               const float* __restrict bh,
+                                               const float* __restrict h, float* __restrict out,
+                                               int64_t H) {
   for (int64_t j = 0; j < H; ++j) {
     const float r = sigmoid((load(gi, j) + bi[j]) + (load(gh, j) + bh[j]));
     const float z = sigmoid((load(gi, H + j) + bi[H + j]) + (load(gh, H + j) + bh[H + j]));
@@ -71,13 +75,13 @@ __attribute__((always_inline)) inline void rows(const GruRows& g, int64_t begin,
 
 // One clone per instruction set (target_clones does not take templates).
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void rows_f32(const GruRows& g,
-                                                                           int64_t begin,
-                                                                           int64_t end) {
+                                                                                  int64_t begin,
+                                                                                  int64_t end) {
   rows<float>(g, begin, end);
 }
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void rows_bf16(const GruRows& g,
-                                                                            int64_t begin,
-                                                                            int64_t end) {
+                                                                                   int64_t begin,
+                                                                                   int64_t end) {
   rows<uint16_t>(g, begin, end);
 }
 

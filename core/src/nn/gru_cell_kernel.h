@@ -18,7 +18,7 @@ struct GruRows {
   const void* gi = nullptr;
   const void* gh = nullptr;
   int64_t gi_stride = 0, gh_stride = 0;
-  bool bf16 = false;  // gi and gh hold bf16 bit patterns (uint16), else float
+  bool bf16 = false;            // gi and gh hold bf16 bit patterns (uint16), else float
   const float* b_ih = nullptr;  // [3H] or null
   const float* b_hh = nullptr;  // [3H] or null
   const float* h = nullptr;

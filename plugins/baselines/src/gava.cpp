@@ -69,8 +69,8 @@ struct GavaImpl : torch::nn::Module {
     in.value = split_heads(value(e), K);
     in.mask = w > 0;
     in.bias = torch::log(w.clamp_min(1e-12));
-    auto seen = masked_attention(in).output.flatten(1);  // [B, K d]
-    return zoo::nn::layer_norm_fp32(norm, h + gate(seen));                         // [B, H]
+    auto seen = masked_attention(in).output.flatten(1);     // [B, K d]
+    return zoo::nn::layer_norm_fp32(norm, h + gate(seen));  // [B, H]
   }
 
   GavaOptions options;

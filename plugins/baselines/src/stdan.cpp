@@ -141,11 +141,12 @@ at::Tensor StdanModel::encode(const Batch& batch) {
                  .view({B, 3 * L, T, H})
                  .transpose(1, 2);  // [B, T', 3 L, H]
   }
-  auto h = all.select(1, 0);                                                       // [B, T', H]
+  auto h = all.select(1, 0);  // [B, T', H]
   auto x = zoo::nn::layer_norm_fp32(
       net_->norm, h + net_->spatial_gate(net_->spatial(h, memory, allowed)));  // [B, T', H]
-  auto y = zoo::nn::layer_norm_fp32(net_->norm, x + net_->temporal_gate(net_->temporal(x)));                 // [B, T', H]
-  return y.select(1, T - 1);                                                       // [B, H]
+  auto y = zoo::nn::layer_norm_fp32(net_->norm,
+                                    x + net_->temporal_gate(net_->temporal(x)));  // [B, T', H]
+  return y.select(1, T - 1);                                                      // [B, H]
 }
 
 }  // namespace zoo::baselines

@@ -53,14 +53,13 @@ torch::Tensor MultiModalDecoderImpl::decode(const torch::Tensor& h, const torch:
 }
 
 MultiModalDecoderImpl::Output MultiModalDecoderImpl::forward(const torch::Tensor& h,
-                                                             const Batch& batch,
-                                                             bool target_only) {
+                                                             const Batch& batch, bool target_only) {
   const int64_t B = h.size(0), N = h.size(1), D = h.size(2), F = batch.future_frames();
   auto mode_prob = intention(h, batch);                                          // [B, N, 3]
   auto seen = last_positions(batch).second;                                      // [B, N]
   auto anchor = zoo::nn::future_anchor(batch, o.anchor).reshape({B, N, F * 2});  // [B, N, F 2]
   // Decode the three modes of the present agents only; absent slots stay 0.
-  auto decoded = batch.agent_mask & seen;                           // [B, N]
+  auto decoded = batch.agent_mask & seen;  // [B, N]
   if (target_only) decoded = decoded & (torch::arange(N, batch.maneuver.options()) == 0);
   auto agents = decoded.reshape({B * N}).nonzero().squeeze(-1);  // [A]
   const int64_t A = agents.size(0);

@@ -34,19 +34,7 @@ std::shared_ptr<torch::nn::Module> GiraffeModel::module() {
 }
 
 Prediction GiraffeModel::predict(const Batch& batch, const PredictOptions& options) {
-  std::optional<torch::NoGradGuard> no_grad;
-  std::optional<c10::InferenceMode> inference;
-  std::optional<EvalScope> eval;
-  if (!options.keep_grad) {
-    // Called without autograd (evaluation): no autograd bookkeeping at all.
-    // Called with it (RHINO's training reads its stage's prediction): its
-    // results must stay ordinary tensors, so only no_grad.
-    if (torch::GradMode::is_enabled())
-      no_grad.emplace();
-    else
-      inference.emplace();
-    eval.emplace(*net_);
-  }
+  zoo::nn::PredictScope scope(*net_, options.keep_grad);
   auto h = net_->encoder->forward(batch, agent_adjacency(batch, *options_)).h;  // [B, N, 2H]
   auto out = net_->decoder->forward(h, batch, options.target_only);
   PredictionTensors t = to_prediction(out, batch);

@@ -272,19 +272,7 @@ static Forward run(RhinoNetImpl& net, RhinoModel::Parts& parts, const RhinoOptio
 
 Prediction RhinoModel::predict(const Batch& batch, const PredictOptions& options) {
   const RhinoOptions& o = *options_;
-  std::optional<torch::NoGradGuard> no_grad;
-  std::optional<c10::InferenceMode> inference;
-  std::optional<zoo::nn::EvalScope> eval;
-  if (!options.keep_grad) {
-    // Called without autograd (evaluation): no autograd bookkeeping at all.
-    // Called with it (RHINO's training reads its stage's prediction): its
-    // results must stay ordinary tensors, so only no_grad.
-    if (torch::GradMode::is_enabled())
-      no_grad.emplace();
-    else
-      inference.emplace();
-    eval.emplace(*net_);
-  }
+  zoo::nn::PredictScope scope(*net_, options.keep_grad);
   const int64_t K = options.samples > 0 ? options.samples : o.samples;
   Forward f = run(*net_, *parts_, o, batch, K, false, options.target_only);
   const int64_t B = batch.batch_size(), N = batch.history.size(1), F = batch.future_frames();

@@ -4,8 +4,8 @@
 // temporal attention), GaVa (the visual-sector attention), GameFormer and
 // MultiPath++. This header includes torch; the SDK's other headers do not.
 #include <torch/nn/module.h>
-#include <torch/nn/modules/normalization.h>
 #include <torch/nn/modules/linear.h>
+#include <torch/nn/modules/normalization.h>
 #include <torch/nn/pimpl.h>
 
 namespace zoo::nn {
