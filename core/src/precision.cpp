@@ -1,6 +1,6 @@
 #include "zoo/precision.h"
 
-#include <ATen/ATen.h>
+#include <ATen/core/Tensor.h>
 #include <ATen/autocast_mode.h>
 #include <fmt/format.h>
 

@@ -1,7 +1,6 @@
 // BatchPrefetcher: the source's batches in order, built on another thread,
 // at most `depth` ahead; errors reach the caller; stopping never hangs.
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <atomic>
 #include <chrono>
