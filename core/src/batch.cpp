@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "zoo/error.h"
+#include "zoo/precision.h"
 #include "zoo/prediction.h"
 #include "zoo/select.h"
 #include "zoo/text.h"
@@ -119,14 +120,30 @@ Batch Batch::to(const at::Device& device) const {
   return out;
 }
 
-Prediction Prediction::to(const at::Device& device) const {
-  Prediction out = *this;
+namespace {
+
+// `p` with f applied to every defined tensor, the extras included.
+template <class F>
+Prediction map_tensors(const Prediction& p, F&& f) {
+  Prediction out = p;
   for (at::Tensor* t : {&out.modes, &out.mode_prob, &out.samples, &out.point, &out.gaussian}) {
-    if (t->defined()) *t = t->to(device);
+    if (t->defined()) *t = f(*t);
   }
   for (auto& [name, t] : out.extras)
-    if (t.defined()) t = t.to(device);
+    if (t.defined()) t = f(t);
   return out;
+}
+
+}  // namespace
+
+Prediction Prediction::to(const at::Device& device) const {
+  return map_tensors(*this, [&](const at::Tensor& t) { return t.to(device); });
+}
+
+// Declared in precision.h; here beside Prediction::to, which walks the same fields.
+Prediction to_float(const Prediction& p) {
+  return map_tensors(
+      p, [](const at::Tensor& t) { return t.is_floating_point() ? t.to(at::kFloat) : t; });
 }
 
 Batch select_windows(const Batch& batch, const at::Tensor& rows) {

@@ -1,7 +1,7 @@
 #include "zoo/precision.h"
 
-#include <ATen/core/Tensor.h>
 #include <ATen/autocast_mode.h>
+#include <ATen/core/Tensor.h>
 #include <fmt/format.h>
 
 #include <optional>
@@ -66,16 +66,6 @@ PrecisionScope::~PrecisionScope() {
   at::autocast::set_autocast_cpu_dtype(static_cast<at::ScalarType>(previous_type_));
 }
 
-Prediction to_float(const Prediction& p) {
-  auto f = [](const at::Tensor& t) {
-    return t.defined() && t.is_floating_point() ? t.to(at::kFloat) : t;
-  };
-  Prediction out;
-  out.modes = f(p.modes), out.mode_prob = f(p.mode_prob), out.samples = f(p.samples);
-  out.point = f(p.point), out.gaussian = f(p.gaussian);
-  for (const auto& [name, t] : p.extras)
-    out.extras[name] = f(t);
-  return out;
-}
+// to_float is in batch.cpp, beside Prediction::to.
 
 }  // namespace zoo
