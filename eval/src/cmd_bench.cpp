@@ -127,7 +127,7 @@ void write_profile(JsonWriter& w, const StepProfile& p, int64_t B, int top) {
 
 int run(const Command& self, const std::vector<std::string>& args) {
   CommonOptions common;
-  std::string file, batches = "1,64", by_shape, precision_text = "fp32", train_precision_text;
+  std::string file, batches = "1,64", by_shape, precision_text, train_precision_text;
   bool json = false, profile_ops = false;
   int warmup = 3, repeats = 10, top = 15;
   int64_t history = 30, future = 50;
@@ -143,10 +143,10 @@ int run(const Command& self, const std::vector<std::string>& args) {
       "profile-ops", po::bool_switch(&profile_ops),
       "then profile --repeats more runs: self time and FLOPs per op kind")(
       "top", po::value<int>(&top)->default_value(top), "ops listed per profile")(
-      "precision", po::value<std::string>(&precision_text)->default_value(precision_text),
-      "fp32, bf16 or auto: the matrix products at inference")(
-      "train-precision", po::value<std::string>(&train_precision_text),
-      "the same for the training step (default: [train] precision, else fp32)")(
+      "precision", po::value<std::string>(&precision_text),
+      "fp32, bf16 or auto: the matrix products at inference (default: [eval] precision, else "
+      "fp32)")("train-precision", po::value<std::string>(&train_precision_text),
+               "the same for the training step (default: [train] precision, else fp32)")(
       "by-shape", po::value<std::string>(&by_shape),
       "with --profile-ops: list this op once per input shapes (aten::mm)");
   add_common_options(desc, common);
@@ -173,7 +173,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
   }
   Precision precision = Precision::kFloat32, train_precision = Precision::kFloat32;
   try {
-    precision = precision_from_name(precision_text, "--precision");
+    if (!precision_text.empty()) precision = precision_from_name(precision_text, "--precision");
     if (!train_precision_text.empty())
       train_precision = precision_from_name(train_precision_text, "--train-precision");
   } catch (const Error& e) {
@@ -188,8 +188,11 @@ int run(const Command& self, const std::vector<std::string>& args) {
   WindowSpec window;  // the benchmark's hand-made windows, 10 Hz
   window.history = history, window.future = future;
   auto model = build_model(session, config, window, common.seed, common.device);
+  // The config's own precisions unless a flag says otherwise.
+  if (precision_text.empty()) precision = precision_from_config(config.table("eval"), "precision");
   if (train_precision_text.empty())
     train_precision = TrainOptions::from_config(config.table("train")).precision;
+  if (common.device != "cpu") precision = train_precision = Precision::kFloat32;  // CPU only
   config.mark_used("train"), config.mark_used("eval"), config.mark_used("dataset");
   config.check_unused();
   auto module = model->module();

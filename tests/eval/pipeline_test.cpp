@@ -440,6 +440,14 @@ TEST(Pipeline, BenchJsonHasTheFiguresPerBatchSize) {
     }
     EXPECT_TRUE(product) << phase;
   }
+  // Without the flags, the config's [eval] and [train] precision.
+  Result configured = run_zoo("bench " + kSource +
+                              "/configs/models/vlstm.toml --profile quick --batch 2 --warmup 0 "
+                              "--repeats 1 --json --threads 1 --set 'eval.precision=\"bf16\"'");
+  ASSERT_EQ(configured.code, 0) << configured.err;
+  zoo::JsonValue fromconfig = zoo::parse_json(configured.out, "stdout");
+  EXPECT_EQ(fromconfig.at("precision", "stdout").string, "bf16");
+  EXPECT_EQ(fromconfig.at("train_precision", "stdout").string, "fp32");
   EXPECT_EQ(run_zoo("bench " + kSource + "/configs/models/cv.toml --top 0").code, 2);
   EXPECT_EQ(run_zoo("bench " + kSource + "/configs/models/cv.toml --precision half").code, 2);
   EXPECT_EQ(run_zoo("bench " + kSource + "/configs/models/cv.toml --batch 1,x").code, 2);
