@@ -421,12 +421,17 @@ TEST(Pipeline, BenchJsonHasTheFiguresPerBatchSize) {
   ASSERT_EQ(cv.code, 0) << cv.err;
   EXPECT_NE(cv.out.find("\"train_step\":null"), std::string::npos) << cv.out;
   EXPECT_EQ(run_zoo("bench " + kSource + "/configs/models/cv.toml --batch 0").code, 2);
+  // One batch of 2 windows of the quick V-LSTM, with `flags`.
+  auto vlstm_bench = [&](const std::string& flags) {
+    Result r = run_zoo("bench " + kSource +
+                       "/configs/models/vlstm.toml --profile quick --batch 2 --warmup 0 "
+                       "--repeats 1 --json --threads 1 " +
+                       flags);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return zoo::parse_json(r.out, "stdout");
+  };
   // --profile-ops: the ops by self time with their FLOPs; bf16 products.
-  Result profiled = run_zoo("bench " + kSource +
-                            "/configs/models/vlstm.toml --profile quick --batch 2 --warmup 0 "
-                            "--repeats 1 --json --threads 1 --profile-ops --precision bf16");
-  ASSERT_EQ(profiled.code, 0) << profiled.err;
-  zoo::JsonValue pv = zoo::parse_json(profiled.out, "stdout");
+  zoo::JsonValue pv = vlstm_bench("--profile-ops --precision bf16");
   EXPECT_EQ(pv.at("precision", "stdout").string, "bf16");
   const zoo::JsonValue& prof = pv.at("batches", "stdout").array.at(0).at("profile", "stdout");
   for (const char* phase : {"inference", "train_step"}) {
@@ -441,11 +446,7 @@ TEST(Pipeline, BenchJsonHasTheFiguresPerBatchSize) {
     EXPECT_TRUE(product) << phase;
   }
   // Without the flags, the config's [eval] and [train] precision.
-  Result configured = run_zoo("bench " + kSource +
-                              "/configs/models/vlstm.toml --profile quick --batch 2 --warmup 0 "
-                              "--repeats 1 --json --threads 1 --set 'eval.precision=\"bf16\"'");
-  ASSERT_EQ(configured.code, 0) << configured.err;
-  zoo::JsonValue fromconfig = zoo::parse_json(configured.out, "stdout");
+  zoo::JsonValue fromconfig = vlstm_bench("--set 'eval.precision=\"bf16\"'");
   EXPECT_EQ(fromconfig.at("precision", "stdout").string, "bf16");
   EXPECT_EQ(fromconfig.at("train_precision", "stdout").string, "fp32");
   EXPECT_EQ(run_zoo("bench " + kSource + "/configs/models/cv.toml --top 0").code, 2);
