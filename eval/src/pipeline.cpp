@@ -281,8 +281,12 @@ ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::Opened
   const bool cuda =
       module && !module->parameters().empty() && module->parameters().front().is_cuda();
   torch::NoGradGuard no_grad;
+  // bf16 is the CPU's autocast: on cuda the products stay fp32, so that a
+  // shipped config's precision = "auto" (bf16 on a CPU that has it) still
+  // evaluates there; as zoo bench does.
+  const Precision precision = cuda ? Precision::kFloat32 : plan.precision;
   if (cuda && plan.precision != Precision::kFloat32)
-    throw Error("[eval] precision = \"bf16\" is for the CPU; on cuda use \"fp32\"");
+    info(common, "[eval] precision: bf16 is for the CPU; evaluating in fp32 on cuda");
   Progress bar(common.quiet ? nullptr : &std::cerr, "eval " + model.name(), source.num_windows(),
                "windows");
   int64_t done = 0;
@@ -291,11 +295,11 @@ ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::Opened
     Batch batch = batches.next();  // source.batch(b, 0)
     Prediction p;
     {
-      PrecisionScope precision(plan.precision);
+      PrecisionScope scope(precision);
       p = model.predict(cuda ? batch.to(torch::kCUDA) : batch, plan.predict);
     }
     if (cuda) p = p.to(torch::kCPU);
-    if (plan.precision != Precision::kFloat32) p = to_float(p);
+    if (precision != Precision::kFloat32) p = to_float(p);
     evaluation.add(p, batch);
     for (auto& [name, metric] : plan.metrics)
       metric->add(p, batch);
