@@ -3,6 +3,9 @@ project(zoo VERSION 0.1.0 DESCRIPTION "Interaction-aware vehicle trajectory pred
 
 option(ZOO_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ZOO_BUILD_BENCH "Build the Google Benchmark binaries" OFF)
+option(ZOO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
+option(ZOO_SANITIZE
+  "Build with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test.sh --sanitize)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -38,6 +41,29 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_compile_definitions(BOOST_DLL_USE_STD_FS)
 add_compile_options(-Wall -Wextra)
+
+# Libraries and plugins are linked with -Wl,--no-undefined (a missing symbol
+# fails the build, not a user's dlopen). The fuzz build (clang) instruments
+# them for coverage and AddressSanitizer, whose runtime only executables
+# link: there, and only there, the check is off.
+set(ZOO_NO_UNDEFINED -Wl,--no-undefined)
+if(ZOO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ZOO_FUZZ needs clang (libFuzzer): CXX=clang++ (scripts/fuzz.sh)")
+  endif()
+  set(ZOO_NO_UNDEFINED)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ZOO_SANITIZE)
+  # LibTorch itself is not instrumented (Debian's build): ASan sees zoo's
+  # own code and what it hands LibTorch; scripts/sanitize.supp lists what
+  # is suppressed and why.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 set(ZOO_IN_TREE ON)
 include(cmake/ZooPlugin.cmake)

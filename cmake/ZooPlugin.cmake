@@ -20,7 +20,9 @@ function(zoo_add_plugin name)
   # -fno-gnu-unique: inline statics would otherwise be STB_GNU_UNIQUE, which
   # makes dlclose a no-op and hides lifetime bugs.
   target_compile_options(${name} PRIVATE -fno-gnu-unique)
-  target_link_options(${name} PRIVATE -Wl,--no-undefined)
+  if(NOT ZOO_FUZZ)  # (CMakeLists.txt: the fuzz build leaves the sanitizers' runtime to executables)
+    target_link_options(${name} PRIVATE -Wl,--no-undefined)
+  endif()
   set_target_properties(${name} PROPERTIES
     PREFIX "lib"
     OUTPUT_NAME "zoo_${name}"

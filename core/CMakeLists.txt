@@ -1,8 +1,10 @@
 configure_file(include/zoo/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/zoo/version.h @ONLY)
 
+find_package(ZLIB REQUIRED)  # CRC-32 of checksummed files (zoo/checksum.h)
 add_library(zoo_core SHARED
   src/atomic_file.cpp
   src/batch.cpp
+  src/checksum.cpp
   src/components.cpp
   src/config.cpp
   src/config_checked.cpp
@@ -36,8 +38,8 @@ target_compile_definitions(zoo_core PUBLIC BOOST_DLL_USE_STD_FS)
 # Boost.DLL is header-only; its headers come with the SDK's plugin.h.
 target_link_libraries(zoo_core
   PUBLIC ${TORCH_LIBRARIES} fmt::fmt ${CMAKE_DL_LIBS}
-  PRIVATE tomlplusplus::tomlplusplus)
-target_link_options(zoo_core PRIVATE -Wl,--no-undefined)
+  PRIVATE tomlplusplus::tomlplusplus ZLIB::ZLIB)
+target_link_options(zoo_core PRIVATE ${ZOO_NO_UNDEFINED})
 # omp_set_num_threads (src/nn/gru.cpp): the OpenMP runtime LibTorch and
 # OpenBLAS already use.
 find_package(OpenMP REQUIRED)

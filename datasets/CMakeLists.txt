@@ -23,7 +23,7 @@ add_library(zoo_datasets SHARED
 target_include_directories(zoo_datasets PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 find_package(ZLIB REQUIRED)
 target_link_libraries(zoo_datasets PUBLIC zoo::core fmt::fmt PRIVATE zoo_synthetic ZLIB::ZLIB)
-target_link_options(zoo_datasets PRIVATE -Wl,--no-undefined)
+target_link_options(zoo_datasets PRIVATE ${ZOO_NO_UNDEFINED})
 set_target_properties(zoo_datasets PROPERTIES BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
 # Exported (not its headers) because zoo::testing links it.
 install(TARGETS zoo_datasets EXPORT zooTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -3,8 +3,10 @@
 add_subdirectory(metrics)
 add_subdirectory(testing)
 
-add_executable(zoo
-  src/main.cpp
+# Everything of the command but main(): a static library, so that the fuzz
+# target of the published-figures reader (tests/fuzz) links the reader and
+# what it uses without the rest.
+add_library(zoo_cli STATIC
   src/cli.cpp
   src/bootstrap.cpp
   src/cmd_bench.cpp
@@ -34,8 +36,11 @@ add_executable(zoo
   src/scene_figures.cpp
   src/svg.cpp
   src/sweep.cpp)
-target_link_libraries(zoo PRIVATE zoo::core zoo_datasets zoo_synthetic zoo_metrics zoo_testing
+target_include_directories(zoo_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(zoo_cli PUBLIC zoo::core zoo_datasets zoo_synthetic zoo_metrics zoo_testing
   Boost::program_options fmt::fmt)
+add_executable(zoo src/main.cpp)
+target_link_libraries(zoo PRIVATE zoo_cli)
 set_target_properties(zoo PROPERTIES
   BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -1,5 +1,7 @@
 #include "zoo/json.h"
 
+#include "zoo/checksum.h"
+
 #include <fmt/format.h>
 
 #include <cctype>
@@ -275,6 +277,11 @@ double JsonValue::as_number(const std::string& source) const {
 
 JsonValue parse_json(std::string_view text, const std::string& source) {
   return JsonParser(text, source).document();
+}
+
+JsonValue parse_checksummed_json(std::string_view text, const std::string& source) {
+  check_json_crc(text, source);
+  return parse_json(text, source);
 }
 
 }  // namespace zoo

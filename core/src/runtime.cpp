@@ -3,6 +3,9 @@
 #include <ATen/Parallel.h>
 #include <fmt/format.h>
 
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
 #include <thread>
 
 #if defined(__GLIBC__)
@@ -27,6 +30,26 @@ void keep_freed_memory() {
   mallopt(M_MMAP_MAX, 0);              // big blocks come from the heap too ...
   mallopt(M_TRIM_THRESHOLD, 1 << 30);  // ... and stay there when freed
 #endif
+}
+
+void crash_point(std::string_view name) {
+  // Read once: the variable is the test's, set before the process starts.
+  static const std::string target = [] {
+    const char* v = std::getenv("ZOO_CRASH_AT");
+    return std::string(v ? v : "");
+  }();
+  if (target.empty()) return;
+  std::string_view want = target;
+  long nth = 1;
+  if (auto colon = want.rfind(':');
+      colon != std::string_view::npos && colon + 1 < want.size() &&
+      want.find_first_not_of("0123456789", colon + 1) == std::string_view::npos) {
+    nth = std::strtol(target.c_str() + colon + 1, nullptr, 10);
+    want = want.substr(0, colon);
+  }
+  if (name != want) return;
+  static std::atomic<long> hits{0};
+  if (++hits == nth) ::raise(SIGKILL);
 }
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& content) {

@@ -161,6 +161,41 @@ void Schema::check(const Config& table, const std::string& component) const {
                fmt::format("{} has no key '{}' ({}its keys: {})", component, key,
                            hint.empty() ? "" : "did you mean '" + hint + "'? ", join(names, ", ")));
   }
+  // Every declared key the table sets is checked against its type and range
+  // here, whether or not the component goes on to read it: a key read only
+  // in some settings (a Gaussian head's width under output = "mse") would
+  // otherwise take any value unseen.
+  const Options options(table, *this);
+  for (const KeySpec& k : keys_) {
+    if (!table.has(k.name)) continue;
+    switch (k.type) {
+      case KeyType::kInt:
+        options.integer(k.name);
+        break;
+      case KeyType::kNumber:
+        options.number(k.name);
+        break;
+      case KeyType::kBool:
+        options.flag(k.name);
+        break;
+      case KeyType::kString:
+        options.text(k.name);
+        break;
+      case KeyType::kChoice:
+        options.choice(k.name);
+        break;
+      case KeyType::kIntList:
+        options.integers(k.name);
+        break;
+      case KeyType::kPath:
+        options.path(k.name);
+        break;
+      case KeyType::kNumberList:
+      case KeyType::kTable:
+      case KeyType::kStage:
+        break;  // checked by their own readers
+    }
+  }
 }
 
 std::string Schema::to_json() const {

@@ -7,11 +7,15 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <fstream>
 #include <limits>
+#include <sstream>
 
+#include "zoo/checksum.h"
 #include "zoo/error.h"
 #include "zoo/prefetch.h"
 #include "zoo/progress.h"
+#include "zoo/runtime.h"
 #include "zoo/text.h"
 
 namespace zoo {
@@ -154,21 +158,25 @@ void read_progress(torch::serialize::InputArchive& archive, int64_t& best_epoch,
     curve = curve_points(c.to(torch::kDouble));
 }
 
-// Writes `archive` to a temporary file beside `file`, then renames it.
+// Writes `archive` with its checksum trailer (zoo/checksum.h) to a
+// temporary file beside `file`, then renames it: a reader never sees half a
+// checkpoint, and a damaged one is named instead of loaded.
 void write_atomically(torch::serialize::OutputArchive& archive, const fs::path& file) {
-  std::error_code ec;
-  fs::create_directories(file.parent_path(), ec);
-  fs::path tmp =
-      file.parent_path() / fmt::format(".{}.tmp.{}", file.filename().string(), ::getpid());
+  std::ostringstream bytes;
   try {
-    archive.save_to(tmp.string());
+    archive.save_to(bytes);
   } catch (const std::exception& e) {
-    fs::remove(tmp, ec);
     throw Error(fmt::format("{}: cannot write checkpoint: {}", file.string(),
                             std::string(e.what()).substr(0, std::string(e.what()).find('\n'))));
   }
-  fs::rename(tmp, file, ec);
-  if (ec) throw Error(fmt::format("{}: cannot write checkpoint: {}", file.string(), ec.message()));
+  try {
+    write_file_atomic(file, with_crc_trailer(std::move(bytes).str()));
+  } catch (const Error& e) {  // "cannot write FILE: why" or "cannot create folder ...: why"
+    const std::string what = e.what();
+    const std::size_t why = what.rfind(": ");
+    throw Error(fmt::format("{}: cannot write checkpoint: {}", file.string(),
+                            why == std::string::npos ? what : what.substr(why + 2)));
+  }
 }
 
 void save_checkpoint(const fs::path& file, Model& model, torch::optim::Optimizer& optimizer,
@@ -199,15 +207,39 @@ void save_checkpoint(const fs::path& file, Model& model, torch::optim::Optimizer
 }
 
 torch::serialize::InputArchive open_checkpoint(const fs::path& file) {
-  if (!fs::exists(file)) throw Error(file.string() + ": checkpoint not found");
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw Error(file.string() + ": checkpoint not found");
+  if (fs::is_directory(file, ec)) throw Error(file.string() + ": is a folder, not a checkpoint");
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream read;
+  read << in.rdbuf();
+  if (!in && !in.eof()) throw Error(file.string() + ": cannot read the checkpoint");
+  const std::string bytes = std::move(read).str();
+  // A checkpoint from before checksums has no trailer and is read as it is.
+  const std::string_view payload = without_crc_trailer(bytes, file.string());
   torch::serialize::InputArchive archive;
   try {
-    archive.load_from(file.string());
+    archive.load_from(payload.data(), payload.size());
   } catch (const std::exception& e) {
     throw Error(fmt::format("{}: not a zoo checkpoint ({})", file.string(),
                             std::string(e.what()).substr(0, std::string(e.what()).find('\n'))));
   }
   return archive;
+}
+
+// Runs `read` over an opened checkpoint; LibTorch's errors (a key missing,
+// a value of another type: a file that is a zip archive but not one zoo
+// wrote) become one line naming the file.
+template <class Read>
+auto reading(const fs::path& file, Read&& read) {
+  try {
+    return read();
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(fmt::format("{}: not a zoo checkpoint ({})", file.string(),
+                            std::string(e.what()).substr(0, std::string(e.what()).find('\n'))));
+  }
 }
 
 std::string read_hash(torch::serialize::InputArchive& archive) {
@@ -235,6 +267,47 @@ void load_model_archive(Model& model, torch::serialize::InputArchive& archive,
     throw Error(fmt::format("{}: does not fit model '{}' ({})", file.string(), model.name(),
                             std::string(e.what()).substr(0, std::string(e.what()).find('\n'))));
   }
+}
+
+// The training state of `last` (resume): the model's and optimizer's
+// parameters loaded, the bookkeeping and the random generator restored.
+TrainingState resume_from(const fs::path& last, Model& model, torch::optim::Optimizer& optimizer,
+                          const std::string& config_hash) {
+  TrainingState state;
+  auto archive = open_checkpoint(last);
+  reading(last, [&] {
+    check_hash(last, read_hash(archive), config_hash);
+    state.window = read_window(archive);
+    load_model_archive(model, archive, last);
+    torch::serialize::InputArchive optimizer_archive;
+    archive.read("optimizer", optimizer_archive);
+    optimizer.load(optimizer_archive);
+    // read() into a defined tensor would set_() it in place: read fresh ones.
+    auto tensor = [&archive](const char* key) {
+      torch::Tensor t;
+      archive.read(key, t);
+      return t;
+    };
+    state.epoch = tensor("epoch").item<int64_t>();
+    state.batch = tensor("batch").item<int64_t>();
+    state.best = tensor("best").item<double>();
+    read_progress(archive, state.best_epoch, state.stopped, state.curve);
+    state.partial.batches = tensor("partial_batches").item<int64_t>();
+    torch::Tensor sums = tensor("partial_sums");
+    c10::IValue names;
+    archive.read("partial_names", names);
+    std::vector<std::string> keys;
+    std::stringstream in(names.toStringRef());
+    for (std::string k; std::getline(in, k, ',');)
+      keys.push_back(k);
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      state.partial.sum[keys[i]] = sums[static_cast<int64_t>(i)].item<double>();
+    }
+    torch::Tensor t = tensor("rng");
+    at::Generator generator = at::detail::getDefaultCPUGenerator();
+    generator.set_state(t.clone());
+  });
+  return state;
 }
 
 std::map<std::string, double> to_doubles(const LossTerms& terms, int64_t epoch, int64_t batch) {
@@ -270,6 +343,7 @@ std::map<std::string, double> validation_terms(Model& model, BatchSource& val,
     Batch batch = batches.next();  // val.batch(b, 0)
     if (device != torch::kCPU) batch = batch.to(device);
     sums.add(to_doubles(model.loss(batch), epoch, b));
+    crash_point("validation-batch");
   }
   return sums.mean();
 }
@@ -289,9 +363,11 @@ void Trainer::load_model(Model& model, const fs::path& checkpoint, const std::st
   if (!model.module())
     throw Error(fmt::format("model '{}' has no parameters to load", model.name()));
   auto archive = open_checkpoint(checkpoint);
-  check_hash(checkpoint, read_hash(archive), hash);
-  check_window(checkpoint, read_window(archive), window);
-  load_model_archive(model, archive, checkpoint);
+  reading(checkpoint, [&] {
+    check_hash(checkpoint, read_hash(archive), hash);
+    check_window(checkpoint, read_window(archive), window);
+    load_model_archive(model, archive, checkpoint);
+  });
 }
 
 void Trainer::save_model(Model& model, const fs::path& checkpoint, const std::string& hash) {
@@ -308,15 +384,17 @@ void Trainer::save_model(Model& model, const fs::path& checkpoint, const std::st
 
 Trainer::CheckpointInfo Trainer::inspect(const fs::path& checkpoint) {
   auto archive = open_checkpoint(checkpoint);
-  CheckpointInfo info;
-  info.config_hash = read_hash(archive);
-  torch::Tensor epoch, batch;
-  archive.read("epoch", epoch);
-  archive.read("batch", batch);
-  info.epochs = epoch.item<int64_t>();
-  info.batch = batch.item<int64_t>();
-  read_progress(archive, info.best_epoch, info.stopped_early, info.curve);
-  return info;
+  return reading(checkpoint, [&] {
+    CheckpointInfo info;
+    info.config_hash = read_hash(archive);
+    torch::Tensor epoch, batch;
+    archive.read("epoch", epoch);
+    archive.read("batch", batch);
+    info.epochs = epoch.item<int64_t>();
+    info.batch = batch.item<int64_t>();
+    read_progress(archive, info.best_epoch, info.stopped_early, info.curve);
+    return info;
+  });
 }
 
 TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, bool resume) {
@@ -330,39 +408,7 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
       torch::optim::AdamOptions(options_.lr).weight_decay(options_.weight_decay));
   const fs::path last = dir_ / "last.pt", best_file = dir_ / "best.pt";
   TrainingState state;
-  if (resume) {
-    auto archive = open_checkpoint(last);
-    check_hash(last, read_hash(archive), config_hash_);
-    state.window = read_window(archive);
-    load_model_archive(model, archive, last);
-    torch::serialize::InputArchive optimizer_archive;
-    archive.read("optimizer", optimizer_archive);
-    optimizer.load(optimizer_archive);
-    // read() into a defined tensor would set_() it in place: read fresh ones.
-    auto tensor = [&archive](const char* key) {
-      torch::Tensor t;
-      archive.read(key, t);
-      return t;
-    };
-    state.epoch = tensor("epoch").item<int64_t>();
-    state.batch = tensor("batch").item<int64_t>();
-    state.best = tensor("best").item<double>();
-    read_progress(archive, state.best_epoch, state.stopped, state.curve);
-    state.partial.batches = tensor("partial_batches").item<int64_t>();
-    torch::Tensor sums = tensor("partial_sums");
-    c10::IValue names;
-    archive.read("partial_names", names);
-    std::vector<std::string> keys;
-    std::stringstream in(names.toStringRef());
-    for (std::string k; std::getline(in, k, ',');)
-      keys.push_back(k);
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      state.partial.sum[keys[i]] = sums[static_cast<int64_t>(i)].item<double>();
-    }
-    torch::Tensor t = tensor("rng");
-    at::Generator generator = at::detail::getDefaultCPUGenerator();
-    generator.set_state(t.clone());
-  }
+  if (resume) state = resume_from(last, model, optimizer, config_hash_);
 
   const torch::Device device = module->parameters().front().device();
   TrainResult result;
@@ -416,6 +462,7 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
       if (options_.grad_clip > 0)
         torch::nn::utils::clip_grad_norm_(module->parameters(), options_.grad_clip);
       optimizer.step();
+      crash_point("train-batch");
       state.partial.add(to_doubles(terms, epoch, b));
       windows_done += batch.batch_size();
       bar.update(windows_done, fmt::format("loss {:.4f}", state.partial.mean()["total"]));

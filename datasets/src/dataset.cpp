@@ -152,7 +152,14 @@ OpenedDataset open_dataset(const Config& dataset, const fs::path& cache_dir, std
                              static_cast<int32_t>(i));
       out.set.windows.insert(out.set.windows.end(), w.begin(), w.end());
     }
-    save_window_set(file, out.set, out.spec.key);
+    // The cache only saves time: a full disk or a read-only cache folder
+    // costs the next run a rebuild, not this one its windows.
+    try {
+      save_window_set(file, out.set, out.spec.key);
+    } catch (const Error& e) {
+      if (log)
+        *log << fmt::format("dataset {}: windows not cached ({})\n", out.spec.name, e.what());
+    }
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (log) {

@@ -5,13 +5,15 @@
 #include <sstream>
 #include <type_traits>
 
+#include <zoo/checksum.h>
 #include <zoo/error.h>
 #include <zoo/runtime.h>
 
 namespace zoo::data {
 namespace {
 
-constexpr char kMagic[8] = {'Z', 'O', 'O', 'W', 'S', 'E', 'T', '1'};
+// 2: the checksum trailer (zoo/checksum.h), which a cache must have.
+constexpr char kMagic[8] = {'Z', 'O', 'O', 'W', 'S', 'E', 'T', '2'};
 
 static_assert(std::is_trivially_copyable_v<Window>);
 static_assert(std::is_trivially_copyable_v<NeighbourIds>);
@@ -82,6 +84,41 @@ class Reader {
   std::size_t pos_;
 };
 
+// Why the windows do not fit the recordings they index ("" when they do): a
+// file whose checksum matches yet is inconsistent was written by another
+// program, and indexing it would read out of bounds.
+std::string inconsistency(const WindowSet& set) {
+  for (const Recording& r : set.recordings) {
+    if (!(r.frame_rate > 0.0)) return "a recording with a frame rate <= 0";
+    for (const Track& t : r.tracks) {
+      const std::size_t n = t.frame.size();
+      if (t.x.size() != n || t.y.size() != n || t.vx.size() != n || t.vy.size() != n ||
+          t.lane.size() != n || (!t.neighbours.empty() && t.neighbours.size() != n))
+        return "a track whose columns differ in length";
+      for (std::size_t i = 1; i < n; ++i)
+        if (t.frame[i] <= t.frame[i - 1]) return "a track whose frames do not increase";
+    }
+  }
+  for (const Window& w : set.windows) {
+    if (w.recording < 0 || static_cast<std::size_t>(w.recording) >= set.recordings.size())
+      return "a window of a recording that is not there";
+    const std::vector<Track>& tracks = set.recordings[static_cast<std::size_t>(w.recording)].tracks;
+    auto is_track = [&](int32_t i) {
+      return i >= 0 && static_cast<std::size_t>(i) < tracks.size();
+    };
+    if (!is_track(w.target)) return "a window of a track that is not there";
+    const Track& target = tracks[static_cast<std::size_t>(w.target)];
+    if (w.sample < 0 || static_cast<std::size_t>(w.sample) >= target.frame.size())
+      return "a window of a sample that is not there";
+    for (int32_t n : w.neighbours)
+      if (n != -1 && !is_track(n)) return "a window with a neighbour that is not there";
+    if (static_cast<int64_t>(w.maneuver) < 0 || static_cast<int64_t>(w.maneuver) >= kNumManeuvers ||
+        static_cast<uint8_t>(w.split) > static_cast<uint8_t>(Split::kTest))
+      return "a window with an unknown maneuver or split";
+  }
+  return "";
+}
+
 }  // namespace
 
 void save_window_set(const std::filesystem::path& file, const WindowSet& set,
@@ -103,7 +140,7 @@ void save_window_set(const std::filesystem::path& file, const WindowSet& set,
     }
   }
   w.vec(set.windows);
-  write_file_atomic(file, w.bytes());
+  write_file_atomic(file, with_crc_trailer(std::move(w.bytes())));
 }
 
 std::optional<WindowSet> load_window_set(const std::filesystem::path& file, const std::string& key,
@@ -118,9 +155,27 @@ std::optional<WindowSet> load_window_set(const std::filesystem::path& file, cons
   in.seekg(0);
   in.read(data.data(), static_cast<std::streamsize>(data.size()));
   if (!in) return fail("unreadable");
-  if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
-    return fail("not a zoo window cache");
+  return parse_window_set(data, key, why);
+}
+
+std::optional<WindowSet> parse_window_set(const std::string& file_bytes, const std::string& key,
+                                          std::string* why) {
+  auto fail = [why](const std::string& reason) -> std::optional<WindowSet> {
+    if (why) *why = reason;
+    return std::nullopt;
+  };
+  if (file_bytes.size() < sizeof(kMagic) ||
+      std::memcmp(file_bytes.data(), kMagic, sizeof(kMagic)) != 0) {
+    return fail("not a zoo window cache of this version");
   }
+  bool checked = false;
+  std::string data;
+  try {
+    data = std::string(without_crc_trailer(file_bytes, "cache", &checked));
+  } catch (const Error&) {
+    return fail("damaged (its checksum does not match)");
+  }
+  if (!checked) return fail("truncated (damaged: no checksum)");
   try {
     Reader r(data, sizeof(kMagic));
     if (r.str() != key) return fail("made from another dataset config or builder version");
@@ -142,6 +197,7 @@ std::optional<WindowSet> load_window_set(const std::filesystem::path& file, cons
     }
     set.windows = r.vec<Window>();
     if (!r.done()) return fail("trailing bytes (damaged)");
+    if (std::string bad = inconsistency(set); !bad.empty()) return fail("inconsistent: " + bad);
     return set;
   } catch (const Truncated&) {
     return fail("truncated (damaged)");

@@ -17,7 +17,7 @@ target_include_directories(zoo_metrics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(zoo_metrics PUBLIC zoo::core PRIVATE fmt::fmt)
-target_link_options(zoo_metrics PRIVATE -Wl,--no-undefined)
+target_link_options(zoo_metrics PRIVATE ${ZOO_NO_UNDEFINED})
 set_target_properties(zoo_metrics PROPERTIES
   BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
 

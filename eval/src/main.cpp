@@ -10,6 +10,7 @@
 #include <zoo/version.h>
 
 #include "commands.h"
+#include "parallel_runs.h"
 
 namespace {
 
@@ -37,6 +38,7 @@ void print_usage(std::ostream& out, const std::vector<Command>& commands) {
 
 int main(int argc, char** argv) {
   zoo::keep_freed_memory();  // before anything allocates (runtime.h says why)
+  zoo::cli::stop_with_parent();
   std::vector<std::string> args(argv + 1, argv + argc);
   const std::vector<Command> commands = all_commands();
   if (args.empty()) {

@@ -3,12 +3,14 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -44,8 +46,16 @@ pid_t spawn(const ChildRun& run) {
   posix_spawnattr_init(&attributes);
   posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
   posix_spawnattr_setpgroup(&attributes, 0);
+  // The parent's pid, so that the child stops when it dies (stop_with_parent).
+  std::vector<std::string> env_text{fmt::format("ZOO_PARENT_PID={}", ::getpid())};
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "ZOO_PARENT_PID=", 15) != 0) env_text.emplace_back(*e);
+  std::vector<char*> env;
+  for (std::string& e : env_text)
+    env.push_back(e.data());
+  env.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, &attributes, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, &attributes, argv.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attributes);
   if (rc != 0)
@@ -137,6 +147,14 @@ void run_in_parallel(const std::vector<ChildRun>& runs, int jobs, bool quiet) {
         "interrupted: the runs saved their checkpoints; run the same command again to "
         "continue");
   if (!first_failure.empty()) throw Error(first_failure);
+}
+
+void stop_with_parent() {
+  const char* parent = std::getenv("ZOO_PARENT_PID");
+  if (!parent) return;
+  ::prctl(PR_SET_PDEATHSIG, SIGINT);
+  // The parent may have died before the line above: then it is not ours.
+  if (std::to_string(::getppid()) != parent) ::raise(SIGINT);
 }
 
 int run_child(const std::vector<std::string>& argv_text) {

@@ -23,6 +23,11 @@ struct ChildRun {
 // new run starts after a failure or a Ctrl-C.
 void run_in_parallel(const std::vector<ChildRun>& runs, int jobs, bool quiet);
 
+// In a child of run_in_parallel (ZOO_PARENT_PID set): a Ctrl-C of its own
+// when the parent dies, so a killed `zoo run --jobs` leaves no run training
+// on behind it (each saves its checkpoint and stops). main() calls it.
+void stop_with_parent();
+
 // Runs one child with this process's stderr (stdout discarded) and waits;
 // a Ctrl-C meanwhile reaches the child (same process group) and this
 // process waits for it. Returns its exit status (128 + signal if killed).

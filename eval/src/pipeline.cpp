@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include <zoo/checksum.h>
 #include <zoo/datasets/loader.h>
 #include <zoo/error.h>
 #include <zoo/prefetch.h>
@@ -318,7 +319,8 @@ void write_run_results(const fs::path& dir, const ScoredSplit& scored,
                     scored.evaluation.window_errors().to_csv(scored.windows));
   eval::EvaluationInfo with_metrics = info;
   with_metrics.metrics = scored.metrics;
-  write_file_atomic(dir / "metrics.json", scored.evaluation.to_json(with_metrics) + "\n");
+  write_file_atomic(dir / "metrics.json",
+                    with_json_crc(scored.evaluation.to_json(with_metrics)) + "\n");
 }
 
 std::string split_name(data::Split split) {

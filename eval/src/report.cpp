@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 
+#include <zoo/checksum.h>
 #include <zoo/error.h>
 #include <zoo/runtime.h>
 
@@ -209,14 +210,14 @@ void write_manifest(const fs::path& dir, const Manifest& m) {
     w.begin_array().value(a).value(b).end_array();
   w.end_array().end_object();
   w.end_object();
-  write_file_atomic(dir / "manifest.json", w.str() + "\n");
+  write_file_atomic(dir / "manifest.json", with_json_crc(w.str()) + "\n");
 }
 
 Manifest read_manifest(const fs::path& dir) {
   const fs::path file = dir / "manifest.json";
   if (!fs::exists(file)) throw Error(file.string() + ": not found (is this a zoo run folder?)");
   const std::string source = file.string();
-  JsonValue v = parse_json(slurp(file), source);
+  JsonValue v = parse_checksummed_json(slurp(file), source);
   Manifest m;
   m.experiment = v.at("experiment", source).string;
   m.profile = v.at("profile", source).string;

@@ -109,7 +109,7 @@ std::vector<Column> read_columns(const fs::path& dir, const Manifest& m) {
     Column c{name, {}};
     for (const std::string& run : members) {
       fs::path file = dir / run / "metrics.json";
-      c.runs.push_back({run, parse_json(slurp(file), file.string()), file.string()});
+      c.runs.push_back({run, parse_checksummed_json(slurp(file), file.string()), file.string()});
     }
     columns.push_back(std::move(c));
   }

@@ -11,7 +11,7 @@ target_include_directories(zoo_testing PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(zoo_testing PUBLIC zoo::core PRIVATE zoo_datasets fmt::fmt)
-target_link_options(zoo_testing PRIVATE -Wl,--no-undefined)
+target_link_options(zoo_testing PRIVATE ${ZOO_NO_UNDEFINED})
 set_target_properties(zoo_testing PROPERTIES
   EXPORT_NAME testing
   BUILD_RPATH "$ORIGIN"

@@ -23,6 +23,7 @@ set(ZOO_IN_TREE ${ZOO_IN_TREE_SAVED})
 
 add_executable(zoo_core_tests
   batch_test.cpp
+  checksum_test.cpp
   config_test.cpp
   gru_test.cpp
   loader_test.cpp

@@ -293,6 +293,42 @@ TEST(Trainer, SaveModelWritesACheckpointThatLoadModelReads) {
             0u);
 }
 
+// A checkpoint carries its checksum: one flipped bit anywhere, or a cut,
+// is named in one line and never loaded; one written before checksums (no
+// trailer) still loads.
+TEST(Trainer, DamagedCheckpointIsNamedNotLoaded) {
+  zoo::test::TempDir dir;
+  TinyModel model;
+  const std::filesystem::path file = dir.path / "model.pt";
+  zoo::Trainer::save_model(model, file, "h1");
+  const std::string bytes = zoo::test::read_file(file);
+  auto load = [&](const std::string& content) {
+    dir.write("model.pt", content);
+    return error_of([&] { zoo::Trainer::load_model(model, file, "h1"); });
+  };
+  for (std::size_t at : {std::size_t{0}, bytes.size() / 3, bytes.size() / 2, bytes.size() - 25}) {
+    std::string flipped = bytes;
+    flipped[at] = static_cast<char>(flipped[at] ^ 0x01);
+    const std::string e = load(flipped);
+    EXPECT_EQ(e.rfind(file.string() + ": damaged: its checksum does not match", 0), 0u) << at << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos);
+  }
+  const std::string cut = load(bytes.substr(0, bytes.size() * 2 / 3));
+  EXPECT_EQ(cut.rfind(file.string() + ": not a zoo checkpoint", 0), 0u) << cut;
+  EXPECT_EQ(load(bytes), "(no error)");
+  ASSERT_EQ(bytes.rfind("\nzoo-crc32 "), bytes.size() - 20);
+  EXPECT_EQ(load(bytes.substr(0, bytes.size() - 20)), "(no error)");  // from before checksums
+  // A zip archive that is not a zoo checkpoint: one line, no LibTorch trace.
+  torch::serialize::OutputArchive other;
+  other.write("something", torch::ones({2}));
+  other.save_to(file.string());
+  const std::string foreign = error_of([&] { zoo::Trainer::inspect(file); });
+  EXPECT_EQ(foreign.rfind(file.string() + ": not a zoo checkpoint (", 0), 0u) << foreign;
+  EXPECT_EQ(foreign.find('\n'), std::string::npos);
+  EXPECT_NE(error_of([&] { zoo::Trainer::inspect(dir.path); }).find("is a folder"),
+            std::string::npos);
+}
+
 TEST(Trainer, NonFiniteLossIsAnErrorNamingTheBatch) {
   zoo::test::TempDir dir;
   TinyModel model;

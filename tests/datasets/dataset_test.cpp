@@ -75,7 +75,7 @@ TEST(Dataset, DamagedOrForeignCacheIsRebuilt) {
   // Truncate the file: the next open rebuilds it (and leaves no temporary file).
   std::filesystem::resize_file(file, std::filesystem::file_size(file) / 2);
   EXPECT_FALSE(load_window_set(file, first.spec.key, &why));
-  EXPECT_EQ(why, "truncated (damaged)");
+  EXPECT_EQ(why, "truncated (damaged: no checksum)");
   OpenedDataset again = open_dataset(small().table("dataset"), cache.path, nullptr);
   EXPECT_FALSE(again.from_cache);
   EXPECT_EQ(again.set.windows.size(), first.set.windows.size());
@@ -83,9 +83,25 @@ TEST(Dataset, DamagedOrForeignCacheIsRebuilt) {
   for (const auto& e : std::filesystem::directory_iterator(cache.path))
     files += e.is_regular_file();
   EXPECT_EQ(files, 1);
+  // One flipped bit anywhere: the checksum names it, the set is not used.
+  std::string bytes = zoo::test::read_file(file);
+  for (std::size_t at : {std::size_t{9}, bytes.size() / 2, bytes.size() - 30}) {
+    std::string flipped = bytes;
+    flipped[at] = static_cast<char>(flipped[at] ^ 0x10);
+    EXPECT_FALSE(parse_window_set(flipped, first.spec.key, &why)) << at;
+    EXPECT_EQ(why, "damaged (its checksum does not match)") << at;
+  }
+  ASSERT_TRUE(parse_window_set(bytes, first.spec.key, &why)) << why;
+  // A well-formed file whose windows index a track that is not there.
+  zoo::data::WindowSet broken = *parse_window_set(bytes, first.spec.key);
+  ASSERT_FALSE(broken.windows.empty());
+  broken.windows.front().target = 1 << 30;
+  save_window_set(file, broken, first.spec.key);
+  EXPECT_FALSE(load_window_set(file, first.spec.key, &why));
+  EXPECT_EQ(why, "inconsistent: a window of a track that is not there");
   std::ofstream(file) << "garbage";
   EXPECT_FALSE(load_window_set(file, first.spec.key, &why));
-  EXPECT_EQ(why, "not a zoo window cache");
+  EXPECT_EQ(why, "not a zoo window cache of this version");
 }
 
 TEST(Dataset, EveryKeyHasItsCheck) {

@@ -1,15 +1,11 @@
 # The eval suite: every *_test.cpp here (the CLI end to end, metrics, ...).
 file(GLOB ZOO_EVAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-# sweep.cpp, bootstrap.cpp, svg.cpp and scene_figures.cpp are torch-free and tested directly;
-# op_profile.cpp too (it needs only LibTorch's RecordFunction).
-add_executable(zoo_eval_tests ${ZOO_EVAL_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/eval/src/sweep.cpp
-  ${PROJECT_SOURCE_DIR}/eval/src/op_profile.cpp
-  ${PROJECT_SOURCE_DIR}/eval/src/bootstrap.cpp
-  ${PROJECT_SOURCE_DIR}/eval/src/svg.cpp ${PROJECT_SOURCE_DIR}/eval/src/scene_figures.cpp)
-target_include_directories(zoo_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common
-  ${PROJECT_SOURCE_DIR}/eval/src)
+# The command's own code (sweep, bootstrap, svg, scene figures, the op
+# profile, ...) comes with zoo_cli, which the zoo executable is main() of.
+add_executable(zoo_eval_tests ${ZOO_EVAL_TEST_SOURCES})
+target_include_directories(zoo_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 find_package(ZLIB REQUIRED)  # cv_reference_test reads the shipped sample itself
-target_link_libraries(zoo_eval_tests PRIVATE zoo::core zoo_metrics zoo_testing fmt::fmt GTest::gtest_main
+target_link_libraries(zoo_eval_tests PRIVATE zoo_cli zoo::core zoo_metrics zoo_testing fmt::fmt GTest::gtest_main
   ZLIB::ZLIB)
 target_compile_definitions(zoo_eval_tests PRIVATE
   ZOO_BINARY="$<TARGET_FILE:zoo>"

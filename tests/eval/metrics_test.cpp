@@ -318,7 +318,7 @@ TEST(Metrics, EvaluationJsonHasTheDesignFields) {
   zoo::Batch batch = make_batch(1);
   zoo::eval::Evaluation point_only(kHorizons);
   point_only.add(point_prediction(batch, {kTwoWindows[0]}), batch);
-  std::string j = point_only.to_json({"rhino", "ngsim", "test", {}, {}, {}});
+  std::string j = point_only.to_json({"rhino", "ngsim", "test", {}, {}, {}, {}});
   EXPECT_EQ(j.rfind("{\"model\":\"rhino\",\"dataset\":\"ngsim\",\"split\":\"test\",\"windows\":1,"
                     "\"protocol\":\"point\",",
                     0),
@@ -335,13 +335,13 @@ TEST(Metrics, EvaluationJsonHasTheDesignFields) {
   zoo::Prediction p = two_samples(batch);
   p.gaussian = gaussian(batch, 1, {{0, 0, 1, 1, 0}});
   full.add(p, batch);
-  j = full.to_json({"rhino", "ngsim", "test", {}, {}, {}});
+  j = full.to_json({"rhino", "ngsim", "test", {}, {}, {}, {}});
   EXPECT_NE(j.find("\"best_of_k\":{\"k\":2,\"rmse\":{\"2\":1,\"4\":1},"), std::string::npos) << j;
   EXPECT_NE(j.find("\"mean_of_k\":{\"k\":2,"), std::string::npos) << j;
   EXPECT_NE(j.find("\"nll\":{\"2\":"), std::string::npos) << j;
   EXPECT_NE(j.find(",\"mean\":"), std::string::npos) << j;
   EXPECT_EQ(j.back(), '}');
-  j = full.to_json({"rhino", "ngsim", "test", {{"latent", "posterior"}}, {}, {}});
+  j = full.to_json({"rhino", "ngsim", "test", {{"latent", "posterior"}}, {}, {}, {}});
   EXPECT_NE(j.find("\"split\":\"test\",\"model_notes\":{\"latent\":\"posterior\"},\"windows\""),
             std::string::npos)
       << j;
@@ -371,7 +371,7 @@ TEST(Metrics, BreakdownByTheTargetsManeuver) {
   EXPECT_NEAR(s.by_maneuver[2]->point.rmse.at(4), 0.0, 1e-9);
   EXPECT_NEAR(s.point.rmse.at(4), std::sqrt((100.0 + 25.0) / 4), 1e-9);  // all four
   EXPECT_FALSE(s.by_maneuver[1]->best_of_k);
-  const std::string j = e.to_json({"m", "d", "test", {}, {}, {}});
+  const std::string j = e.to_json({"m", "d", "test", {}, {}, {}, {}});
   EXPECT_NE(j.find("\"by_maneuver\":{\"L\":{\"windows\":1,\"rmse\":{\"2\":5,\"4\":10},"),
             std::string::npos)
       << j;
@@ -385,7 +385,7 @@ TEST(Metrics, BreakdownByTheTargetsManeuver) {
   EXPECT_FALSE(ks.by_maneuver[0]);
   ASSERT_TRUE(ks.by_maneuver[2] && ks.by_maneuver[2]->best_of_k);
   EXPECT_NEAR(ks.by_maneuver[2]->best_of_k->rmse.at(4), 1.0, 1e-9);
-  EXPECT_EQ(k.to_json({"m", "d", "test", {}, {}, {}}).find("\"L\":{"), std::string::npos);
+  EXPECT_EQ(k.to_json({"m", "d", "test", {}, {}, {}, {}}).find("\"L\":{"), std::string::npos);
 }
 
 // Six windows: labels L, K, K, K, R, R; guesses L, K, K, L, K, R; a seventh
@@ -418,7 +418,7 @@ TEST(Metrics, IntentionAccuracyWithClassSharesAndRecall) {
 
   zoo::eval::Evaluation e(kHorizons);
   e.add(p, batch);
-  std::string j = e.to_json({"giraffe", "ngsim", "test", {}, {}, {}});
+  std::string j = e.to_json({"giraffe", "ngsim", "test", {}, {}, {}, {}});
   EXPECT_NE(j.find("\"intention\":{\"windows\":6,\"accuracy\":0.666666"), std::string::npos) << j;
   EXPECT_NE(j.find("\"share\":{\"L\":0.166666"), std::string::npos) << j;
   EXPECT_NE(j.find("\"recall\":{\"L\":1,\"K\":0.666666"), std::string::npos) << j;
@@ -428,7 +428,7 @@ TEST(Metrics, IntentionAccuracyWithClassSharesAndRecall) {
             "intention accuracy: needs prediction.mode_prob [B, N, 3] (L, K, R)");
   zoo::eval::Evaluation point_only(kHorizons);
   point_only.add(no_modes, batch);
-  EXPECT_EQ(point_only.to_json({"cv", "ngsim", "test", {}, {}, {}}).find("intention"),
+  EXPECT_EQ(point_only.to_json({"cv", "ngsim", "test", {}, {}, {}, {}}).find("intention"),
             std::string::npos);
 }
 

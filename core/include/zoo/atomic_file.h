@@ -23,6 +23,7 @@ class AtomicFile {
 
  private:
   void flush();
+  void write(const char* data, std::size_t size);
   [[noreturn]] void fail(const std::string& what) const;
 
   std::filesystem::path target_, temp_;

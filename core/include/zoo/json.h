@@ -57,4 +57,8 @@ struct JsonValue {
 // Parses `text`; throws zoo::Error "SOURCE: offset N: what was expected".
 JsonValue parse_json(std::string_view text, const std::string& source);
 
+// parse_json of a file zoo wrote with its checksum (metrics.json,
+// manifest.json: zoo/checksum.h); a damaged one throws "SOURCE: damaged: ...".
+JsonValue parse_checksummed_json(std::string_view text, const std::string& source);
+
 }  // namespace zoo

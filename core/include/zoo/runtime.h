@@ -2,6 +2,7 @@
 // Process-wide settings a command applies once at start-up.
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 namespace zoo {
 
@@ -20,5 +21,14 @@ void keep_freed_memory();
 // Writes `content` to `path` through a temporary file in the same folder and
 // a rename, so a reader never sees half a file. Throws zoo::Error.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+
+// Fault injection for the crash tests (tests/eval/crash_test.cpp), as
+// SQLite's crash tests simulate a power cut: when the environment variable
+// ZOO_CRASH_AT is "NAME" or "NAME:N", the process kills itself with SIGKILL
+// the Nth time (default: the first) it reaches crash_point(NAME). Points:
+// "write:FILENAME" (an atomic write of a file of that name, half its bytes
+// in the temporary file), "train-batch" (after an optimizer step),
+// "validation-batch". A no-op, one getenv, when the variable is unset.
+void crash_point(std::string_view name);
 
 }  // namespace zoo

@@ -17,7 +17,9 @@ struct WindowSet {
   std::vector<Window> windows;
 };
 
-// Bump when the window rules or the file layout change: old caches rebuild.
+// Bump when the window rules change: old caches rebuild. (A new file layout
+// changes kMagic in window_cache.cpp instead, which leaves the key, and so
+// the training hashes of trained checkpoints, as they are.)
 inline constexpr int kWindowBuilderVersion = 4;  // 4: causal HighD resampling (issue 14)
 
 // Writes atomically (temporary file + rename); throws zoo::Error.
@@ -28,5 +30,11 @@ void save_window_set(const std::filesystem::path& file, const WindowSet& set,
 // is damaged (`why` then says which, for a log line).
 std::optional<WindowSet> load_window_set(const std::filesystem::path& file, const std::string& key,
                                          std::string* why = nullptr);
+
+// The same from the file's bytes (what load_window_set reads; the fuzz
+// target's entry): checksum, layout and that every window indexes a track
+// and sample of its recording are checked.
+std::optional<WindowSet> parse_window_set(const std::string& file_bytes, const std::string& key,
+                                          std::string* why = nullptr);
 
 }  // namespace zoo::data

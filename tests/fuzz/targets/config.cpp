@@ -1,0 +1,41 @@
+// The TOML config loader (zoo/config.h): an input is an override line and
+// a config file ("KEY=VALUE\n#####\nTOML"); the file may extend base.toml
+// (written here) and name profiles. Loaded, overridden, every profile
+// applied, and the resolved config must read back as itself:
+// parse(to_toml()) gives the same to_toml().
+#include <zoo/config.h>
+
+#include "../fuzz_target.h"
+
+namespace {
+
+void round_trip(const zoo::Config& config) {
+  const std::string text = config.to_toml();
+  const std::string again = zoo::Config::parse(text, "resolved").to_toml();
+  if (again != text) zoo::fuzz::finding("to_toml() does not read back as itself:\n" + text);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  const auto parts = zoo::fuzz::split_files(bytes, 2);
+  zoo::fuzz::put("base.toml",
+                 "[model]\nname = \"vlstm\"\nhidden = 64\n[train]\nepochs = 2\n"
+                 "[profile.quick.train]\nepochs = 1\n");
+  const auto file = zoo::fuzz::put("input.toml", parts[1]);
+  zoo::Config config;
+  if (!zoo::fuzz::expect_clean(file.string(), [&] { config = zoo::Config::load(file); })) return 0;
+  const std::string assignment(parts[0]);
+  // A bad override names "--set".
+  if (!assignment.empty() &&
+      !zoo::fuzz::expect_clean("--set", [&] { config.set_assignment(assignment); }))
+    return 0;
+  zoo::fuzz::expect_clean("resolved", [&] { round_trip(config); });
+  for (const std::string& profile : config.table("profile").keys()) {
+    zoo::Config profiled = config;
+    if (zoo::fuzz::expect_clean(file.string(), [&] { profiled.apply_profile(profile); }))
+      zoo::fuzz::expect_clean("resolved", [&] { round_trip(profiled); });
+  }
+  return 0;
+}
