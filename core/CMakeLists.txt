@@ -25,7 +25,8 @@ add_library(zoo_core SHARED
   src/schema.cpp
   src/window_spec.cpp
   src/text.cpp
-  src/trainer.cpp)
+  src/trainer.cpp
+  src/zip_check.cpp)
 add_library(zoo::core ALIAS zoo_core)
 # The fused GRU cell's loops vectorise only when float comparisons may not
 # trap (the clamps in its exp become vector min / max); this file only.

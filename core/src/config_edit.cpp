@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <toml++/toml.h>
 #include <fstream>
 #include <functional>
@@ -24,10 +26,14 @@ void Config::set(const std::string& key, const std::string& toml_value) {
   try {
     parsed = toml::parse("value = " + toml_value, std::string_view("--set"));
   } catch (const toml::parse_error& e) {
-    // A bare word (hypergraph, runs/x) is taken as a string.
-    if (toml_value.empty() || std::string("\"'[{").find(toml_value[0]) != std::string::npos) {
-      throw Error(fmt::format("{}: expected a TOML value ({})", where, e.description()));
-    }
+    // A bare word (hypergraph, runs/x) is taken as a string: UTF-8 text on
+    // one line that does not open a TOML string, array or table.
+    const bool bare =
+        !toml_value.empty() && std::string("\"'[{").find(toml_value[0]) == std::string::npos &&
+        is_valid_utf8(toml_value) && std::none_of(toml_value.begin(), toml_value.end(), [](char c) {
+          return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+        });
+    if (!bare) throw Error(fmt::format("{}: expected a TOML value ({})", where, e.description()));
     parsed.insert_or_assign("value", toml_value);
   }
   std::vector<std::string> parts = split_key(dotted);

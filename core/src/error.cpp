@@ -1,8 +1,12 @@
 #include "zoo/error.h"
 
+#include "zoo/text.h"
+
 namespace zoo {
 
-Error::Error(const std::string& message) : std::runtime_error(message) {}
+// Always one line: a value quoted from a damaged file may hold a newline,
+// a control character or bytes that are not UTF-8 (found by fuzzing).
+Error::Error(const std::string& message) : std::runtime_error(printable(message)) {}
 Error::~Error() = default;
 
 }  // namespace zoo

@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "zip_check.h"
 #include "zoo/checksum.h"
 #include "zoo/error.h"
 #include "zoo/prefetch.h"
@@ -215,8 +216,10 @@ torch::serialize::InputArchive open_checkpoint(const fs::path& file) {
   read << in.rdbuf();
   if (!in && !in.eof()) throw Error(file.string() + ": cannot read the checkpoint");
   const std::string bytes = std::move(read).str();
-  // A checkpoint from before checksums has no trailer and is read as it is.
+  // A checkpoint from before checksums has no trailer; either way the zip
+  // archive is checked entry by entry before LibTorch reads it.
   const std::string_view payload = without_crc_trailer(bytes, file.string());
+  detail::check_zip_archive(payload, file.string());
   torch::serialize::InputArchive archive;
   try {
     archive.load_from(payload.data(), payload.size());

@@ -1,5 +1,7 @@
 #include "zoo/datasets/csv.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 #include <zlib.h>
 
@@ -56,13 +58,16 @@ CsvReader::CsvReader(const std::filesystem::path& file, char delimiter)
     if (source_->gz) gzbuffer(source_->gz, kBlock);
   } else {
     source_->plain = std::fopen(file.c_str(), "rb");
+    // A small file is read in one block of its size, not a megabyte (each
+    // block is zeroed first: the fuzz targets open thousands a second).
+    const auto size = std::filesystem::file_size(file, ec);
+    if (!ec) block_ = std::clamp<std::size_t>(static_cast<std::size_t>(size) + 1, 4096, kBlock);
   }
   if (!source_->plain && !source_->gz) throw Error(name_ + ": cannot open");
   std::string_view first;
   if (!read_line(first)) throw Error(name_ + ": empty file (expected a header line)");
   if (!first.empty() && first.back() == '\r') first.remove_suffix(1);
-  if (first.size() >= 3 && static_cast<unsigned char>(first[0]) == 0xef)
-    first.remove_prefix(3);  // BOM
+  if (first.substr(0, 3) == "\xef\xbb\xbf") first.remove_prefix(3);  // UTF-8 byte order mark
   split(first);
   for (std::string_view f : fields_)
     header_.emplace_back(f);
@@ -86,8 +91,8 @@ bool CsvReader::fill() {
   buffer_.erase(0, pos_);
   pos_ = 0;
   std::size_t old = buffer_.size();
-  buffer_.resize(old + kBlock);
-  long got = source_->read(buffer_.data() + old, kBlock);
+  buffer_.resize(old + block_);
+  long got = source_->read(buffer_.data() + old, block_);
   if (got < 0) throw Error(name_ + ": read error (damaged or truncated file?)");
   buffer_.resize(old + static_cast<std::size_t>(got));
   if (got == 0) eof_ = true;

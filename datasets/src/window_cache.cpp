@@ -77,6 +77,7 @@ class Reader {
  private:
   void take(void* dst, std::size_t n) {
     if (n > data_.size() - pos_) throw Truncated{};
+    if (n == 0) return;  // an empty vector's data() may be null: no memcpy (found by fuzzing)
     std::memcpy(dst, data_.data() + pos_, n);
     pos_ += n;
   }

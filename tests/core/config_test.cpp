@@ -289,3 +289,19 @@ TEST(Config, PathListsResolveAgainstTheirFileAndRoundTripAbsolute) {
   EXPECT_EQ(zoo::test::error_of([&] { bad.table("dataset").get_path_list("files"); }),
             "b.toml: dataset.files: expected an array of strings, got an integer at index 0");
 }
+
+// A bare word is one line of UTF-8: anything else was meant as TOML and is
+// refused, so that the resolved config reads back as itself (found by
+// fuzzing: a value with a newline and a stray byte became another string).
+TEST(Config, BareWordsAreOneLineOfUtf8) {
+  Config c = Config::parse("[model]\nname = 'x'\n", "m.toml");
+  c.set_assignment("model.note=two words, café");
+  EXPECT_EQ(c.table("model").get_string("note"), "two words, café");
+  for (const std::string bad : {"model.note=a\nb", "model.note=tab\there", "model.note=\xd5o"}) {
+    const std::string e = error_of([&] { c.set_assignment(bad); });
+    EXPECT_EQ(e.rfind("--set model.note=", 0), 0u) << e;
+    EXPECT_NE(e.find("expected a TOML value"), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+  EXPECT_EQ(Config::parse(c.to_toml(), "resolved").to_toml(), c.to_toml());
+}

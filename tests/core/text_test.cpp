@@ -55,3 +55,21 @@ TEST(Json, BadDocumentsNameTheSourceAndOffset) {
   zoo::JsonValue v = zoo::parse_json("{\"a\": 1}", "m.json");
   EXPECT_EQ(zoo::test::error_of([&] { v.at("b", "m.json"); }), "m.json: missing key 'b'");
 }
+
+// printable(): what every zoo::Error message goes through, so that a value
+// quoted from a damaged file keeps the message on one line.
+TEST(Text, PrintableEscapesControlsAndBrokenUtf8AndKeepsTheRest) {
+  EXPECT_EQ(zoo::printable("lane 3: 'x'"), "lane 3: 'x'");
+  EXPECT_EQ(zoo::printable("a\nb\tc\rd"), "a\\nb\\tc\\rd");
+  EXPECT_EQ(zoo::printable(std::string("nul\0bell\a", 9)), "nul\\x00bell\\x07");
+  EXPECT_EQ(zoo::printable("caf\xc3\xa9 \xe2\x80\x93 \xf0\x9f\x9a\x97"),
+            "caf\xc3\xa9 \xe2\x80\x93 \xf0\x9f\x9a\x97");
+  EXPECT_EQ(zoo::printable("bad \xd5o and \xff"), "bad \\xD5o and \\xFF");
+  EXPECT_EQ(zoo::printable("overlong \xc0\xaf, surrogate \xed\xa0\x80"),
+            "overlong \\xC0\\xAF, surrogate \\xED\\xA0\\x80");
+  EXPECT_EQ(zoo::printable("cut \xe2\x80"), "cut \\xE2\\x80");
+  EXPECT_TRUE(zoo::is_valid_utf8("caf\xc3\xa9"));
+  EXPECT_FALSE(zoo::is_valid_utf8("\xd5o"));
+  EXPECT_FALSE(zoo::is_valid_utf8("\xf4\x90\x80\x80"));  // beyond U+10FFFF
+  EXPECT_EQ(std::string(zoo::Error("x.csv:3: got 'a\nb'").what()), "x.csv:3: got 'a\\nb'");
+}

@@ -317,7 +317,24 @@ TEST(Trainer, DamagedCheckpointIsNamedNotLoaded) {
   EXPECT_EQ(cut.rfind(file.string() + ": not a zoo checkpoint", 0), 0u) << cut;
   EXPECT_EQ(load(bytes), "(no error)");
   ASSERT_EQ(bytes.rfind("\nzoo-crc32 "), bytes.size() - 20);
-  EXPECT_EQ(load(bytes.substr(0, bytes.size() - 20)), "(no error)");  // from before checksums
+  const std::string legacy = bytes.substr(0, bytes.size() - 20);  // from before checksums
+  EXPECT_EQ(load(legacy), "(no error)");
+  // Without the trailer, the zip archive's own CRCs catch a flipped byte of
+  // data, and its directory is checked before LibTorch reads it.
+  std::string flipped = legacy;
+  auto u16 = [&](std::size_t at) {
+    return static_cast<std::size_t>(static_cast<unsigned char>(legacy[at])) |
+           static_cast<std::size_t>(static_cast<unsigned char>(legacy[at + 1])) << 8;
+  };
+  const std::size_t first_data = 30 + u16(26) + u16(28);  // after the first local header
+  flipped[first_data] = static_cast<char>(flipped[first_data] ^ 0x01);
+  const std::string e = load(flipped);
+  EXPECT_EQ(e.rfind(file.string() + ": damaged: the checksum of its entry '", 0), 0u) << e;
+  std::string no_directory = legacy;
+  no_directory.replace(no_directory.rfind("PK\x05\x06"), 4, "XXXX");
+  EXPECT_EQ(
+      load(no_directory),
+      file.string() + ": not a zoo checkpoint (damaged zip archive: no end of central directory)");
   // A zip archive that is not a zoo checkpoint: one line, no LibTorch trace.
   torch::serialize::OutputArchive other;
   other.write("something", torch::ones({2}));

@@ -56,6 +56,18 @@ model = "crash-vlstm.toml"
   Result zoo(const std::string& args, const std::string& env = "") const {
     return zoo::test::run_zoo(args + " --threads 1 --quiet", t.env + " " + env);
   }
+  // Starts `zoo ARGS` in the background, output discarded; its pid (the
+  // zoo process itself: sh execs it), or -1.
+  pid_t start(const std::string& args) const {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      const std::string cmd = "exec env " + t.env + " " + ZOO_BINARY + " " + args +
+                              " --threads 1 --quiet > /dev/null 2>&1 < /dev/null";
+      ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    return pid;
+  }
 };
 
 // Every checkpoint in `dir` loads, no temporary file is left beside the
@@ -119,14 +131,8 @@ TEST(Crash, KilledAtRandomTimesStillEndsTheSame) {
   std::mt19937 random(20);
   int interrupted = 0;
   for (int kill = 0; kill < 3; ++kill) {
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      const std::string cmd = "exec env " + x.t.env + " " + ZOO_BINARY + " " + x.train(out) +
-                              " --threads 1 --quiet > /dev/null 2>&1 < /dev/null";
-      ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
+    const pid_t pid = x.start(x.train(out));
+    ASSERT_GT(pid, 0);
     // Past start-up (about a second of LibTorch), then anywhere in training.
     std::this_thread::sleep_for(std::chrono::milliseconds(900 + random() % 2500));
     ::kill(pid, SIGKILL);
@@ -269,14 +275,8 @@ embedding = 6
   expect_nothing_half_written(out, true);
 
   // The parent killed while both children train: they stop too.
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string cmd = "exec env " + x.t.env + " " + ZOO_BINARY + " " + run(out) +
-                            " --threads 1 --quiet > /dev/null 2>&1 < /dev/null";
-    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = x.start(run(out));
+  ASSERT_GT(pid, 0);
   // Both children a few epochs in (they resumed from the first attempt's
   // checkpoints, at epoch 1).
   bool started = false;

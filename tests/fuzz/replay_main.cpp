@@ -39,9 +39,8 @@ int main(int argc, char** argv) {
         replay(f, count);
     } else if (std::filesystem::is_regular_file(p)) {
       replay(p, count);
-    } else {
-      std::fprintf(stderr, "%s: no such file or folder\n", argv[i]);
-      return 2;
+    } else {  // a target without regressions yet: nothing to replay there
+      std::fprintf(stderr, "%s: no such file or folder, skipped\n", argv[i]);
     }
   }
   std::fprintf(stderr, "%d inputs replayed, no finding\n", count);

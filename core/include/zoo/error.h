@@ -1,6 +1,7 @@
 #pragma once
 // zoo::Error: the one exception type of the framework. Its message is a
-// single line that names the file, key or tensor at fault and what was
+// single line (control characters and non-UTF-8 bytes escaped, zoo/text.h
+// printable) that names the file, key or tensor at fault and what was
 // expected; the `zoo` command prints it as is and exits 1.
 #include <stdexcept>
 #include <string>

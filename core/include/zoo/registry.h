@@ -92,7 +92,17 @@ class Registry {
                             const BuildContext& context) const {
     const Entry& e = entry(name);
     if (e.schema.declared()) e.schema.check(config, kind_ + " '" + name + "'");
-    std::unique_ptr<T> object = e.factory(config, context);
+    std::unique_ptr<T> object;
+    try {
+      object = e.factory(config, context);
+    } catch (const Error&) {
+      throw;
+    } catch (const std::exception& what) {  // LibTorch's (a width too large to allocate, ...)
+      const std::string first =
+          std::string(what.what()).substr(0, std::string(what.what()).find('\n'));
+      throw Error(config.source_of("name") + ": " + kind_ + " '" + name +
+                  "' cannot be built from [" + config.prefix() + "]: " + first);
+    }
     if (!object) throw Error(kind_ + " '" + name + "': its factory returned nothing");
     std::shared_ptr<Component> held = detail::adopt(std::move(object), e.library);
     return std::shared_ptr<T>(held, static_cast<T*>(held.get()));

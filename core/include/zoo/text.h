@@ -23,4 +23,11 @@ std::string join(const std::vector<std::string>& parts, std::string_view separat
 // "one of 'a', 'b', 'c'".
 std::string either_of(const std::vector<std::string>& choices);
 
+// Whether `text` is well-formed UTF-8.
+bool is_valid_utf8(std::string_view text);
+
+// `text` safe inside a one-line message: control characters and bytes that
+// are not UTF-8 written as \n, \t, \xNN; everything else as it is.
+std::string printable(std::string_view text);
+
 }  // namespace zoo

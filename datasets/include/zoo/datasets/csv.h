@@ -59,6 +59,7 @@ class CsvReader {
   struct Source;
   std::unique_ptr<Source> source_;
   std::string buffer_;
+  std::size_t block_ = 1 << 20;  // bytes read at a time (less for a small plain file)
   std::size_t pos_ = 0;
   bool eof_ = false;
   bool last_had_newline_ = true;
