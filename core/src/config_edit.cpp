@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 
 #include <toml++/toml.h>
 #include <fstream>
@@ -38,6 +39,15 @@ void Config::set(const std::string& key, const std::string& toml_value) {
   }
   std::vector<std::string> parts = split_key(dotted);
   if (parts.empty() || dotted.empty()) throw Error(where + ": expected a key");
+  // Every part a TOML bare key (found by fuzzing: a key holding a newline
+  // and stray bytes was written back quoted, as another key).
+  for (const std::string& part : parts) {
+    const bool bare = !part.empty() && std::all_of(part.begin(), part.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    });
+    if (!bare)
+      throw Error(fmt::format("{}: expected a dotted key of letters, digits, '_' and '-'", where));
+  }
   toml::table* table = &state_->root;
   std::string walked;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {

@@ -144,14 +144,25 @@ struct Config::State {
     }
   }
 
+  // The path as a key of the extends stack; never throws (a name too long
+  // for the file system is one, found by fuzzing).
+  static fs::path canonical_or_same(const fs::path& file) {
+    std::error_code ec;
+    fs::path c = fs::weakly_canonical(file, ec);
+    return ec ? file : c;
+  }
+
   void load_file(const fs::path& file, std::vector<fs::path>& stack) {
+    std::error_code ec;
+    if (fs::is_directory(file, ec))
+      throw Error(fmt::format("{}: is a folder, not a config file", file.string()));
     std::ifstream in(file, std::ios::binary);
     if (!in) throw Error(fmt::format("{}: cannot open config file", file.string()));
     std::stringstream text;
     text << in.rdbuf();
     toml::table table = parse_text(text.str(), file.string());
     Origin o{file.string(), fs::absolute(file).parent_path()};
-    stack.push_back(fs::weakly_canonical(file));
+    stack.push_back(canonical_or_same(file));
 
     if (const toml::node* ext = table.get("extends")) {
       std::vector<std::string> bases;
@@ -167,11 +178,12 @@ struct Config::State {
       }
       for (const std::string& b : bases) {
         fs::path base = fs::path(b).is_absolute() ? fs::path(b) : o.dir / b;
-        if (!fs::exists(base)) {
-          throw Error(fmt::format("{}: extends: cannot open '{}'", o.source, base.string()));
+        if (!fs::exists(base, ec) || ec) {
+          throw Error(fmt::format("{}: extends: cannot open '{}'{}", o.source, base.string(),
+                                  ec ? " (" + ec.message() + ")" : ""));
         }
         for (const fs::path& seen : stack) {
-          if (seen == fs::weakly_canonical(base)) {
+          if (seen == canonical_or_same(base)) {
             throw Error(
                 fmt::format("{}: extends: '{}' is already being loaded (a cycle)", o.source, b));
           }

@@ -85,14 +85,16 @@ void draw_scenes(const fs::path& dir, const std::vector<int64_t>& ids, CommonOpt
   for (const auto& [column, runs] : manifest.columns) {
     const fs::path run_dir = dir / runs.front();
     const fs::path config = run_dir / "config.toml";
-    if (!fs::exists(config)) throw Error(config.string() + ": missing (is the run finished?)");
+    if (std::error_code ec; !fs::exists(config, ec))
+      throw Error(config.string() + ": missing (is the run finished?)");
     RunConfigs configs = load_run_configs(session, config.string(), config.string(), common);
     if (!dataset) dataset = open_dataset(configs.dataset, common, session.registries);
     const WindowSpec window = dataset->spec.window();
     auto model = build_model(session, configs.model, window, common.seed, "cpu");
     if (model->trainable()) {
       const fs::path best = run_dir / "checkpoint" / "best.pt";
-      if (!fs::exists(best)) throw Error(best.string() + ": missing (is the run trained?)");
+      if (std::error_code ec; !fs::exists(best, ec))
+        throw Error(best.string() + ": missing (is the run trained?)");
       Trainer::load_model(*model, best, {}, &window);
     }
     RunPlan plan =

@@ -91,7 +91,7 @@ void ExperimentRunner::execute(std::size_t i) {
   RunSpec& r = x_.runs[i];
   if (stage_of_[i] >= 0) {  // rebuilt now that its stage is trained
     const fs::path stage = dir_ / r.stage_run / "checkpoint" / "best.pt";
-    if (!fs::exists(stage))
+    if (std::error_code ec; !fs::exists(stage, ec))
       throw Error(
           fmt::format("run {}: its stage_run '{}' is not trained yet ({} is missing); "
                       "run the experiment without --only first",

@@ -215,7 +215,8 @@ void write_manifest(const fs::path& dir, const Manifest& m) {
 
 Manifest read_manifest(const fs::path& dir) {
   const fs::path file = dir / "manifest.json";
-  if (!fs::exists(file)) throw Error(file.string() + ": not found (is this a zoo run folder?)");
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw Error(file.string() + ": not found (is this a zoo run folder?)");
   const std::string source = file.string();
   JsonValue v = parse_checksummed_json(slurp(file), source);
   Manifest m;

@@ -59,7 +59,8 @@ class Pairs {
       : columns_(columns), options_{c.resamples, c.seed, 0.95} {
     for (const Column& col : columns) {
       const fs::path file = dir / col.first().name / "window_errors.csv";
-      if (fs::exists(file)) tables_.emplace(col.name, read_window_errors(file));
+      if (std::error_code ec; fs::exists(file, ec))
+        tables_.emplace(col.name, read_window_errors(file));
     }
   }
   bool has(const std::string& column) const { return tables_.count(column) > 0; }

@@ -303,5 +303,10 @@ TEST(Config, BareWordsAreOneLineOfUtf8) {
     EXPECT_NE(e.find("expected a TOML value"), std::string::npos) << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   }
+  for (const std::string bad : {"model.a b=1", "model..x=1", "\n##\xd5.x=1", "model.x\n=1"}) {
+    const std::string e = error_of([&] { c.set_assignment(bad); });
+    EXPECT_NE(e.find("expected a dotted key of letters, digits, '_' and '-'"), std::string::npos)
+        << e;
+  }
   EXPECT_EQ(Config::parse(c.to_toml(), "resolved").to_toml(), c.to_toml());
 }

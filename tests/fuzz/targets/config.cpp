@@ -32,7 +32,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       !zoo::fuzz::expect_clean("--set", [&] { config.set_assignment(assignment); }))
     return 0;
   zoo::fuzz::expect_clean("resolved", [&] { round_trip(config); });
-  for (const std::string& profile : config.table("profile").keys()) {
+  std::vector<std::string> profiles;  // "profile" may be a value that is no table
+  if (!zoo::fuzz::expect_clean(file.string(), [&] { profiles = config.table("profile").keys(); }))
+    return 0;
+  for (const std::string& profile : profiles) {
     zoo::Config profiled = config;
     if (zoo::fuzz::expect_clean(file.string(), [&] { profiled.apply_profile(profile); }))
       zoo::fuzz::expect_clean("resolved", [&] { round_trip(profiled); });
