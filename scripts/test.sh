@@ -15,14 +15,17 @@ if [ "${1:-}" = "--sanitize" ]; then
       || { cat build-sanitize.configure.log >&2; exit 1; }
     mv build-sanitize.configure.log build-sanitize/configure.log
   fi
-  fuzz=(csv ngsim highd config json window_cache checkpoint published)
+  # The published-figures replay links the whole command (zoo_cli): left to
+  # the fuzz build, which runs that reader under the same sanitizers.
+  fuzz=(csv ngsim highd config json window_cache checkpoint)
   cmake --build build-sanitize -j"$jobs" --target zoo_core_tests zoo_datasets_tests \
     "${fuzz[@]/#/zoo_fuzz_replay_}"
   # scripts/leaks.supp says what is suppressed and why.
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export LSAN_OPTIONS=suppressions=$PWD/scripts/leaks.supp:print_suppressions=0
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-  ctest --test-dir build-sanitize -j"$jobs" --output-on-failure -R '^(core|datasets|fuzz)\.'
+  ctest --test-dir build-sanitize -j"$jobs" --output-on-failure -R '^(core|datasets|fuzz)\.' \
+    -E '^fuzz\.published$'
   exit 0
 fi
 bash scripts/setup.sh

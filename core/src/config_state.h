@@ -101,7 +101,10 @@ struct Config::State {
     return top;
   }
 
-  void record(const std::string& key, const toml::node& node, const Origin& o) {
+  // `o` by value: it may be an entry of `origin` that the erase below
+  // removes (apply_profile's origin of [profile.NAME] when the profile sets
+  // `profile` itself: found by fuzzing under AddressSanitizer).
+  void record(const std::string& key, const toml::node& node, Origin o) {
     for (auto it = origin.lower_bound(key); it != origin.end() && is_within(it->first, key);) {
       it = origin.erase(it);
     }
@@ -117,7 +120,7 @@ struct Config::State {
   // (the marker itself is dropped), so an extending file can swap a
   // component together with all of its keys.
   void overlay(toml::table& dst, const toml::table& src, const std::string& prefix,
-               const Origin& o) {
+               Origin o) {  // by value, as record's
     for (auto&& [k, v] : src) {
       std::string key = child_key(prefix, k.str());
       toml::table* existing = dst.get_as<toml::table>(k);

@@ -310,3 +310,16 @@ TEST(Config, BareWordsAreOneLineOfUtf8) {
   }
   EXPECT_EQ(Config::parse(c.to_toml(), "resolved").to_toml(), c.to_toml());
 }
+
+// A profile may set `profile` itself: applying it replaces the table it came
+// from (found by fuzzing: the origin of [profile.NAME] was read after it had
+// been erased, under AddressSanitizer a use after free).
+TEST(Config, AProfileThatReplacesTheProfilesTable) {
+  Config c = Config::parse(
+      "[model]\nhidden = 8\n[profile.p]\nprofile = 93\n[profile.p.model]\nhidden = 4\n", "p.toml");
+  c.apply_profile("p");
+  EXPECT_EQ(c.get_int("profile"), 93);
+  EXPECT_EQ(c.table("model").get_int("hidden"), 4);
+  EXPECT_EQ(c.source_of("model.hidden"), "p.toml");
+  EXPECT_EQ(Config::parse(c.to_toml(), "resolved").to_toml(), c.to_toml());
+}
