@@ -52,10 +52,11 @@ inline std::filesystem::path put(const std::string& name, std::string_view bytes
   std::abort();
 }
 
-// Runs `read`; a zoo::Error must be one line that names `source`.
+// Runs `read`; a zoo::Error must be one line that names `source` (or
+// `other`, when given: a config key set by --set is named as "--set").
 // Returns whether `read` returned normally.
 template <class Read>
-bool expect_clean(std::string_view source, Read&& read) {
+bool expect_clean(std::string_view source, Read&& read, std::string_view other = {}) {
   try {
     read();
     return true;
@@ -63,7 +64,8 @@ bool expect_clean(std::string_view source, Read&& read) {
     const std::string_view what = e.what();
     if (what.find('\n') != std::string_view::npos)
       finding("a message of several lines: " + std::string(what));
-    if (what.find(source) == std::string_view::npos)
+    if (what.find(source) == std::string_view::npos &&
+        (other.empty() || what.find(other) == std::string_view::npos))
       finding("a message that does not name " + std::string(source) + ": " + std::string(what));
     return false;
   }

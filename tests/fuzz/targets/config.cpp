@@ -33,11 +33,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   zoo::fuzz::expect_clean("resolved", [&] { round_trip(config); });
   std::vector<std::string> profiles;  // "profile" may be a value that is no table
-  if (!zoo::fuzz::expect_clean(file.string(), [&] { profiles = config.table("profile").keys(); }))
+  // After an override, what --set gave is named as "--set".
+  if (!zoo::fuzz::expect_clean(
+          file.string(), [&] { profiles = config.table("profile").keys(); }, "--set"))
     return 0;
   for (const std::string& profile : profiles) {
     zoo::Config profiled = config;
-    if (zoo::fuzz::expect_clean(file.string(), [&] { profiled.apply_profile(profile); }))
+    if (zoo::fuzz::expect_clean(
+            file.string(), [&] { profiled.apply_profile(profile); }, "--set"))
       zoo::fuzz::expect_clean("resolved", [&] { round_trip(profiled); });
   }
   return 0;
