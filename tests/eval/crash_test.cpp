@@ -73,6 +73,7 @@ model = "crash-vlstm.toml"
 // Every checkpoint in `dir` loads, no temporary file is left beside the
 // outputs, and metrics.json, when there, is whole.
 void expect_nothing_half_written(const fs::path& dir, bool temporaries_allowed = false) {
+  if (!fs::exists(dir)) return;  // killed before it wrote anything
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     if (!temporaries_allowed) {
