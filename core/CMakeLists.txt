@@ -15,6 +15,8 @@ add_library(zoo_core SHARED
   src/nn/gaussian.cpp
   src/nn/gru.cpp
   src/nn/gru_cell_kernel.cpp
+  src/nn/gru_grad_kernel.cpp
+  src/nn/gru_sequence.cpp
   src/nn/lstm.cpp
   src/nn/rollout.cpp
   src/plugin_loader.cpp
@@ -30,7 +32,7 @@ add_library(zoo_core SHARED
 add_library(zoo::core ALIAS zoo_core)
 # The fused GRU cell's loops vectorise only when float comparisons may not
 # trap (the clamps in its exp become vector min / max); this file only.
-set_source_files_properties(src/nn/gru_cell_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+set_source_files_properties(src/nn/gru_cell_kernel.cpp src/nn/gru_grad_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(zoo_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>

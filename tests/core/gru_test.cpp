@@ -136,7 +136,7 @@ TEST(GruLastHidden, MatchesTorchGruBothWaysOfProjecting) {
     EXPECT_EQ(ours.sizes(), expected.sizes());
     EXPECT_LT(max_diff(ours, expected), 1e-5) << rows << " rows";
   }
-  // With autograd it is torch's GRU itself: gradients reach the weights.
+  // With autograd (gru_sequence_test.cpp compares the gradients): they reach the weights.
   torch::nn::GRU gru(torch::nn::GRUOptions(4, 8).batch_first(true));
   zoo::nn::gru_last_hidden(*gru, torch::randn({3, 5, 4})).sum().backward();
   EXPECT_GT(gru->all_weights()[1].grad().abs().sum().item<double>(), 0.0);

@@ -5,12 +5,14 @@
 
 #include <ATen/Parallel.h>
 #include <ATen/record_function.h>
-#include <omp.h>
 #include <torch/torch.h>
 
 #include "gru_cell_kernel.h"
+#include "gru_internal.h"
 
 namespace zoo::nn {
+
+using internal::SerialWhenSmall;
 
 namespace {
 
@@ -30,25 +32,12 @@ bool fusable(const torch::Tensor& gi, const torch::Tensor& gh, const torch::Tens
          !records_grad(gi) && !records_grad(gh) && !records_grad(h);
 }
 
-// One thread for the products and gate passes of a recurrent loop whose
-// steps are small (batch 1): waking the other threads for a [27, 128] x
-// [128, 384] product costs more than it saves (GIRAFFE at batch 1: 6.3 ms
-// with two threads, 4.7 ms with one). OpenBLAS and ATen's OpenMP loops read
-// the calling thread's OpenMP thread count.
-class SerialWhenSmall {
- public:
-  explicit SerialWhenSmall(int64_t values_per_step)
-      : previous_(omp_get_max_threads()), active_(values_per_step < 32768 && previous_ > 1) {
-    if (active_) omp_set_num_threads(1);
-  }
-  ~SerialWhenSmall() {
-    if (active_) omp_set_num_threads(previous_);
-  }
-
- private:
-  int previous_;
-  bool active_;
-};
+// Whether the forward records a gradient for any of these.
+bool any_records_grad(std::initializer_list<torch::Tensor> tensors) {
+  for (const auto& t : tensors)
+    if (records_grad(t)) return true;
+  return false;
+}
 
 }  // namespace
 
@@ -89,24 +78,33 @@ torch::Tensor gru_cell(const torch::Tensor& gi_in, const torch::Tensor& gh_in,
 torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   const auto& o = gru.options;
   const auto weights = gru.all_weights();  // w_ih, w_hh, b_ih, b_hh
-  if ((torch::GradMode::is_enabled() && (x.requires_grad() || weights[0].requires_grad())) ||
-      o.num_layers() != 1 || o.bidirectional() || !o.batch_first() || !o.bias() || x.dim() != 3 ||
+  if (o.num_layers() != 1 || o.bidirectional() || !o.batch_first() || !o.bias() || x.dim() != 3 ||
       !x.device().is_cpu())
     return std::get<1>(gru.forward(x))[-1];
   const int64_t R = x.size(0), T = x.size(1), I = x.size(2), H = o.hidden_size();
   auto w_ih = weights[0].t(), w_hh = weights[1].t();
+  if (any_records_grad({x, weights[0], weights[1], weights[2], weights[3]})) {  // training
+    auto x_steps = x.transpose(0, 1).reshape({T * R, I});                       // time-major
+    auto gi = torch::addmm(weights[2], x_steps, w_ih).view({T, R, 3 * H});
+    auto h0 = torch::zeros({R, H}, x.options().dtype(torch::kFloat));
+    if (!internal::sequence_fits(gi, h0, weights[1], weights[3]))
+      return std::get<1>(gru.forward(x))[-1];
+    return internal::gru_sequence(gi, h0, weights[1], weights[3]).last;  // [R, H]
+  }
   // The inputs of all steps projected in one product, unless that is more
   // than 16 MB: then step by step, so the projection is still in cache when
   // the step reads it (RHINO's second stage: 11520 rows x 30 steps of 3H =
   // 192 would be 265 MB, written and read back from memory).
   const bool all_steps = R * T * 3 * H * 4 <= (int64_t{16} << 20);
   torch::Tensor gi_all;
-  if (all_steps) gi_all = torch::addmm(weights[2], x.reshape({R * T, I}), w_ih).view({R, T, 3 * H});
+  if (all_steps)  // time-major: a step's rows are one block
+    gi_all =
+        torch::addmm(weights[2], x.transpose(0, 1).reshape({T * R, I}), w_ih).view({T, R, 3 * H});
   auto h = torch::zeros({R, H}, x.options().dtype(torch::kFloat));
   SerialWhenSmall serial(R * 3 * H);
   for (int64_t t = 0; t < T; ++t) {
     if (all_steps) {
-      h = gru_cell(gi_all.select(1, t), torch::mm(h, w_hh), h, {}, weights[3]);  // [R, H]
+      h = gru_cell(gi_all[t], torch::mm(h, w_hh), h, {}, weights[3]);  // [R, H]
     } else {
       h = gru_cell(torch::mm(x.select(1, t), w_ih), torch::mm(h, w_hh), h, weights[2], weights[3]);
     }
@@ -125,18 +123,22 @@ ProjectedGruImpl::ProjectedGruImpl(int64_t input_size, int64_t hidden) : hidden_
   bias_hh = register_parameter("bias_hh", uniform({3 * hidden}));
 }
 
-template <class InputAt>
-ProjectedGruImpl::Output ProjectedGruImpl::run(int64_t rows, int64_t steps, const torch::Tensor& h0,
-                                               InputAt input_at) {
-  const int64_t H = hidden_size;
-  torch::Tensor h = h0.defined() ? h0 : torch::zeros({rows, H}, weight_hh.options());
+ProjectedGruImpl::Output ProjectedGruImpl::run(const torch::Tensor& gi, const torch::Tensor& h0) {
+  const int64_t T = gi.size(0), R = gi.size(1), H = hidden_size;
+  torch::Tensor h = h0.defined() ? h0 : torch::zeros({R, H}, weight_hh.options());
+  if (any_records_grad({gi, h, weight_hh, bias_hh})) {  // training: one autograd node
+    auto h_float = h.to(torch::kFloat);
+    if (internal::sequence_fits(gi, h_float, weight_hh, bias_hh)) {
+      auto hs = internal::gru_sequence(gi, h_float, weight_hh, bias_hh);  // [T, R, H], [R, H]
+      return {hs.all.transpose(0, 1).contiguous(), hs.last};
+    }
+  }
   std::vector<torch::Tensor> outputs;
-  outputs.reserve(static_cast<std::size_t>(steps));
+  outputs.reserve(static_cast<std::size_t>(T));
   auto w_hh = weight_hh.t();
-  SerialWhenSmall serial(rows * 3 * H);
-  for (int64_t t = 0; t < steps; ++t) {
-    const torch::Tensor& gi = input_at(t);                 // [R, 3H]
-    h = gru_cell(gi, torch::mm(h, w_hh), h, {}, bias_hh);  // [R, H]
+  SerialWhenSmall serial(R * 3 * H);
+  for (int64_t t = 0; t < T; ++t) {
+    h = gru_cell(gi[t], torch::mm(h, w_hh), h, {}, bias_hh);  // [R, H]
     outputs.push_back(h);
   }
   return {torch::stack(outputs, 1), h};  // [R, T, H], [R, H]
@@ -145,16 +147,16 @@ ProjectedGruImpl::Output ProjectedGruImpl::run(int64_t rows, int64_t steps, cons
 ProjectedGruImpl::Output ProjectedGruImpl::forward(const torch::Tensor& x,
                                                    const torch::Tensor& h0) {
   const int64_t R = x.size(0), T = x.size(1);
-  auto gi = torch::addmm(bias_ih, x.reshape({R * T, x.size(2)}), weight_ih.t())
-                .view({R, T, 3 * hidden_size});  // [R, T, 3H], one product for all steps
-  std::vector<torch::Tensor> per_step = gi.unbind(1);
-  return run(R, T, h0, [&](int64_t t) -> const torch::Tensor& { return per_step[t]; });
+  auto x_steps = x.transpose(0, 1).reshape({T * R, x.size(2)});  // time-major
+  auto gi = torch::addmm(bias_ih, x_steps, weight_ih.t())
+                .view({T, R, 3 * hidden_size});  // [T, R, 3H], one product for all steps
+  return run(gi, h0);
 }
 
 ProjectedGruImpl::Output ProjectedGruImpl::unroll(const torch::Tensor& x, int64_t steps,
                                                   const torch::Tensor& h0) {
   auto gi = torch::addmm(bias_ih, x, weight_ih.t());  // [R, 3H], once
-  return run(x.size(0), steps, h0, [&](int64_t) -> const torch::Tensor& { return gi; });
+  return run(gi.unsqueeze(0).expand({steps, x.size(0), 3 * hidden_size}), h0);
 }
 
 }  // namespace zoo::nn

@@ -47,18 +47,29 @@ inline float load(const uint16_t* p, int64_t i) {  // bf16: the high half of a f
   return v;
 }
 
-template <class T>
+// Save: keep r, z, n and gh_n + b_hh_n for the backward (four restrict
+// pointers, so that the vectoriser needs no check that they do not overlap).
+template <bool Save, class T>
 __attribute__((always_inline)) inline void row(const T* __restrict gi, const T* __restrict gh,
                                                const float* __restrict bi,
                                                const float* __restrict bh,
                                                const float* __restrict h, float* __restrict out,
+                                               float* __restrict s_r, float* __restrict s_z,
+                                               float* __restrict s_n, float* __restrict s_ghn,
                                                int64_t H) {
+  // The streams never overlap (the caller's buffers are distinct): without
+  // this, the float loads and stores need more run-time alias checks than
+  // GCC versions a loop for, and the loop stays scalar.
+#pragma GCC ivdep
   for (int64_t j = 0; j < H; ++j) {
     const float r = sigmoid((load(gi, j) + bi[j]) + (load(gh, j) + bh[j]));
     const float z = sigmoid((load(gi, H + j) + bi[H + j]) + (load(gh, H + j) + bh[H + j]));
-    const float n = tanh_approx((load(gi, 2 * H + j) + bi[2 * H + j]) +
-                                r * (load(gh, 2 * H + j) + bh[2 * H + j]));
+    const float ghn = load(gh, 2 * H + j) + bh[2 * H + j];
+    const float n = tanh_approx((load(gi, 2 * H + j) + bi[2 * H + j]) + r * ghn);
     out[j] = n + z * (h[j] - n);
+    if constexpr (Save) {
+      s_r[j] = r, s_z[j] = z, s_n[j] = n, s_ghn[j] = ghn;
+    }
   }
 }
 
@@ -68,9 +79,18 @@ template <class T>
 __attribute__((always_inline)) inline void rows(const GruRows& g, int64_t begin, int64_t end) {
   const T* gi = static_cast<const T*>(g.gi);
   const T* gh = static_cast<const T*>(g.gh);
-  for (int64_t r = begin; r < end; ++r)
-    row(gi + r * g.gi_stride, gh + r * g.gh_stride, g.b_ih, g.b_hh, g.h + r * g.h_stride,
-        g.out + r * g.hidden, g.hidden);
+  const int64_t H = g.hidden;
+  if (g.saved) {
+    for (int64_t r = begin; r < end; ++r) {
+      float* s = g.saved + r * g.saved_stride;
+      row<true>(gi + r * g.gi_stride, gh + r * g.gh_stride, g.b_ih, g.b_hh, g.h + r * g.h_stride,
+                g.out + r * g.out_stride, s, s + H, s + 2 * H, s + 3 * H, H);
+    }
+  } else {
+    for (int64_t r = begin; r < end; ++r)
+      row<false>(gi + r * g.gi_stride, gh + r * g.gh_stride, g.b_ih, g.b_hh, g.h + r * g.h_stride,
+                 g.out + r * g.out_stride, nullptr, nullptr, nullptr, nullptr, H);
+  }
 }
 
 // One clone per instruction set (target_clones does not take templates).
@@ -91,6 +111,7 @@ void gru_rows(const GruRows& in, int64_t begin, int64_t end) {
   // Absent biases are zeros (adding 0 changes no value).
   std::vector<float> zeros(in.b_ih && in.b_hh ? 0 : static_cast<std::size_t>(3 * in.hidden), 0.0f);
   GruRows g = in;
+  if (g.out_stride == 0) g.out_stride = g.hidden;
   if (!g.b_ih) g.b_ih = zeros.data();
   if (!g.b_hh) g.b_hh = zeros.data();
   if (g.bf16)

@@ -23,9 +23,41 @@ struct GruRows {
   const float* b_hh = nullptr;  // [3H] or null
   const float* h = nullptr;
   int64_t h_stride = 0;
-  float* out = nullptr;  // [rows, hidden], contiguous
+  float* out = nullptr;  // [rows, hidden], a row every out_stride values
+  int64_t out_stride = 0;
+  // For training (gru_sequence): when set, r, z, n and gh_n + b_hh_n of each
+  // row are kept here, 4H values a row, a row every saved_stride values.
+  float* saved = nullptr;
+  int64_t saved_stride = 0;
 };
 // Rows [begin, end) of `g`.
 void gru_rows(const GruRows& g, int64_t begin, int64_t end);
+
+// The GRU step's backward for rows [begin, end), from the values gru_rows
+// saved (s = r, z, n, gh_n + b_hh_n) and the state h the step read:
+//   dh = g_out + g_carry (either may be null: zeros)
+//   da_n = dh (1 - z) (1 - n^2), da_z = dh (h - n) z (1 - z),
+//   da_r = da_n (gh_n + b_hh_n) r (1 - r)
+//   dgi = [da_r, da_z, da_n], dgh = [da_r, da_z, r da_n], dh_direct = dh z,
+// and dgh's n part once more in dgh_n (the r and z parts equal dgi's: the
+// caller keeps dgi and dgh_n for the weight gradient, dgh for one step).
+// The gradient reaching h is dh_direct + dgh W_hh (a product, left to the
+// caller). All float; strides per row in elements.
+struct GruRowsGrad {
+  int64_t rows = 0, hidden = 0;
+  const float* g_out = nullptr;  // [rows, H] or null
+  int64_t g_out_stride = 0;
+  const float* g_carry = nullptr;  // [rows, H] contiguous, or null
+  const float* saved = nullptr;    // [rows, 4H]
+  int64_t saved_stride = 0;
+  const float* h = nullptr;  // [rows, H]
+  int64_t h_stride = 0;
+  float* dgi = nullptr;  // [rows, 3H], a row every dgi_stride values
+  int64_t dgi_stride = 0;
+  float* dgh = nullptr;        // [rows, 3H] contiguous
+  float* dgh_n = nullptr;      // [rows, H] contiguous
+  float* dh_direct = nullptr;  // [rows, H] contiguous
+};
+void gru_rows_backward(const GruRowsGrad& g, int64_t begin, int64_t end);
 
 }  // namespace zoo::nn::kernel

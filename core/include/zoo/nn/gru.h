@@ -47,9 +47,9 @@ struct ProjectedGruImpl : torch::nn::Module {
   torch::Tensor bias_ih, bias_hh;      // [3H]
 
  private:
-  // gi(t) [R, 3H] for step t; the loop over the hidden-state product.
-  template <class InputAt>
-  Output run(int64_t rows, int64_t steps, const torch::Tensor& h0, InputAt input_at);
+  // The loop over the hidden-state product from the input products
+  // gi [T, R, 3H] (time-major, b_ih included; expanded for unroll).
+  Output run(const torch::Tensor& gi, const torch::Tensor& h0);
 };
 TORCH_MODULE(ProjectedGru);
 
