@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libboost-dev libboost-program-options-dev
   libtomlplusplus-dev libfmt-dev libgtest-dev libbenchmark-dev
   zlib1g-dev                         # reads the shipped .csv.gz samples
+  libgloo-dev                        # the headers of c10d's Gloo process group (data-parallel training)
   "$@"
 )
 missing=()
