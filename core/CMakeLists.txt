@@ -9,6 +9,8 @@ add_library(zoo_core SHARED
   src/config.cpp
   src/config_checked.cpp
   src/config_edit.cpp
+  src/data_parallel.cpp
+  src/distributed.cpp
   src/error.cpp
   src/json.cpp
   src/nn/attention.cpp

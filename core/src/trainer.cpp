@@ -9,20 +9,28 @@
 #include <csignal>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
+#include "data_parallel.h"
 #include "zip_check.h"
 #include "zoo/checksum.h"
 #include "zoo/error.h"
 #include "zoo/prefetch.h"
 #include "zoo/progress.h"
 #include "zoo/runtime.h"
+#include "zoo/select.h"
 #include "zoo/text.h"
 
 namespace zoo {
 namespace fs = std::filesystem;
 
 BatchSource::~BatchSource() = default;
+
+Batch BatchSource::batch_part(int64_t index, int64_t epoch, int64_t begin, int64_t end) {
+  Batch whole = batch(index, epoch);
+  return select_windows(whole, torch::arange(begin, end, torch::kLong));
+}
 
 // ---- Ctrl-C ---------------------------------------------------------------
 
@@ -335,18 +343,32 @@ std::string terms_string(const std::map<std::string, double>& terms) {
   return join(parts, " ");
 }
 
-// The mean loss terms over the validation split, without gradients.
+// The mean loss terms over the validation split, without gradients. With
+// a process group, batch b is computed on rank b % size (every rank computes
+// all of them when there are fewer batches than ranks) and gathered.
 std::map<std::string, double> validation_terms(Model& model, BatchSource& val,
-                                               const torch::Device& device, int64_t epoch) {
+                                               const torch::Device& device, int64_t epoch,
+                                               ProcessGroup* group) {
   model.module()->eval();
   torch::NoGradGuard no_grad;
-  TermSums sums;
+  const int64_t B = val.num_batches();
+  const bool split = group && B >= group->size();
+  std::map<int64_t, std::map<std::string, double>> mine;  // by batch
   BatchPrefetcher batches(val, 0, 0);
-  for (int64_t b = 0; b < val.num_batches(); ++b) {
-    Batch batch = batches.next();  // val.batch(b, 0)
+  for (int64_t b = 0; b < B; ++b) {
+    Batch batch = batches.next();  // val.batch(b, 0); built on every rank (cheap), kept on one
+    if (split && b % group->size() != group->rank()) continue;
     if (device != torch::kCPU) batch = batch.to(device);
-    sums.add(to_doubles(model.loss(batch), epoch, b));
+    mine[b] = to_doubles(model.loss(batch), epoch, b);
     crash_point("validation-batch");
+  }
+  TermSums sums;
+  if (split) {
+    for (const auto& terms : internal::gather_batches(*group, B, mine))
+      sums.add(terms);
+  } else {
+    for (const auto& [b, terms] : mine)
+      sums.add(terms);
   }
   return sums.mean();
 }
@@ -414,6 +436,15 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
   if (resume) state = resume_from(last, model, optimizer, config_hash_);
 
   const torch::Device device = module->parameters().front().device();
+  const bool leader = !group_ || group_->rank() == 0;  // writes the checkpoints
+  auto save = [&](const fs::path& file) {
+    if (leader) save_checkpoint(file, model, optimizer, state, config_hash_);
+  };
+  std::optional<internal::RankBatches> rank_batches;  // this rank's part of each batch
+  if (group_) rank_batches.emplace(train, group_->rank(), group_->size());
+  BatchSource& source = group_ ? static_cast<BatchSource&>(*rank_batches) : train;
+  const std::vector<torch::Tensor> parameters = module->parameters();
+  bool stop_all = false;  // a rank was asked to stop: all stop at the next batch
   TrainResult result;
   InterruptGuard guard;
   auto finish = [&](TrainResult r) {
@@ -440,12 +471,12 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     Progress bar(progress_, fmt::format("epoch {}/{}", epoch + 1, options_.epochs),
                  train.num_windows(), "windows");
     int64_t windows_done = 0;
-    BatchPrefetcher batches(train, state.batch, epoch);  // built while the model runs
+    BatchPrefetcher batches(source, state.batch, epoch);  // built while the model runs
     for (int64_t b = state.batch; b < train.num_batches(); ++b) {
-      if (InterruptGuard::requested()) {
+      if (group_ ? stop_all : InterruptGuard::requested()) {
         state.epoch = epoch, state.batch = b;
-        save_checkpoint(last, model, optimizer, state, config_hash_);
-        bar.finish("interrupted: saved " + last.string());
+        save(last);
+        bar.finish(leader ? "interrupted: saved " + last.string() : "interrupted");
         result.interrupted = true;
         return finish(result);
       }
@@ -462,12 +493,20 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
       if (total == terms.end())
         throw Error(fmt::format("model '{}': loss has no 'total' term", model.name()));
       total->second.backward();
+      std::map<std::string, double> step_terms = to_doubles(terms, epoch, b);
+      if (group_) {  // the whole batch's gradient and terms on every rank
+        internal::StepSums sums = internal::all_reduce_step(
+            *group_, parameters, rank_batches->weight(b), train.batch_windows(b), step_terms,
+            InterruptGuard::requested());
+        step_terms = std::move(sums.terms);
+        stop_all = sums.stop;
+      }
       if (options_.grad_clip > 0)
         torch::nn::utils::clip_grad_norm_(module->parameters(), options_.grad_clip);
       optimizer.step();
       crash_point("train-batch");
-      state.partial.add(to_doubles(terms, epoch, b));
-      windows_done += batch.batch_size();
+      state.partial.add(step_terms);
+      windows_done += group_ ? train.batch_windows(b) : batch.batch_size();
       bar.update(windows_done, fmt::format("loss {:.4f}", state.partial.mean()["total"]));
     }
     EpochLog entry;
@@ -478,7 +517,8 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     entry.seconds = bar.elapsed_seconds();
     entry.windows_per_second =
         static_cast<double>(train.num_windows()) / std::max(1e-9, entry.seconds);
-    if (val && val->num_batches() > 0) entry.val = validation_terms(model, *val, device, epoch);
+    if (val && val->num_batches() > 0)
+      entry.val = validation_terms(model, *val, device, epoch, group_);
 
     const double score = entry.val.empty() ? entry.train["total"] : entry.val["total"];
     state.epoch = epoch + 1, state.batch = 0, state.partial = TermSums{};
@@ -488,13 +528,13 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     if (improved) {
       state.best = score;
       state.best_epoch = entry.epoch;
-      save_checkpoint(best_file, model, optimizer, state, config_hash_);
+      save(best_file);
     }
     // Patience counts the epochs of the model's last objective only.
     const int64_t without = entry.epoch - state.best_epoch;
     state.stopped = options_.patience > 0 && epoch >= model.final_objective_epoch() &&
                     without >= options_.patience && state.epoch < options_.epochs;
-    save_checkpoint(last, model, optimizer, state, config_hash_);
+    save(last);
     if (log_) {
       *log_ << fmt::format("epoch {} lr={:.3g} train {} | val {} | {:.1f}s {:.0f} windows/s{}\n",
                            entry.epoch, lr, terms_string(entry.train),

@@ -4,6 +4,7 @@
 #include <numeric>
 #include <random>
 
+#include <fmt/format.h>
 #include <zoo/error.h>
 
 #include "zoo/datasets/collate.h"
@@ -35,20 +36,32 @@ int64_t WindowLoader::num_batches() const {
   return (num_windows() + options_.batch_size - 1) / options_.batch_size;
 }
 
-Batch WindowLoader::batch(int64_t index, int64_t epoch) {
-  if (index < 0 || index >= num_batches()) throw Error("loader: batch index out of range");
-  if (order_epoch_ != epoch) {
-    order_ = indices_;
-    if (options_.shuffle) {
-      std::mt19937_64 rng(options_.seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(epoch));
-      std::shuffle(order_.begin(), order_.end(), rng);
-    }
-    order_epoch_ = epoch;
+void WindowLoader::order_for(int64_t epoch) {
+  if (order_epoch_ == epoch) return;
+  order_ = indices_;
+  if (options_.shuffle) {
+    std::mt19937_64 rng(options_.seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(epoch));
+    std::shuffle(order_.begin(), order_.end(), rng);
   }
-  const auto begin = static_cast<std::size_t>(index * options_.batch_size);
-  const auto end = std::min(order_.size(), begin + static_cast<std::size_t>(options_.batch_size));
-  std::vector<std::size_t> chosen(order_.begin() + static_cast<std::ptrdiff_t>(begin),
-                                  order_.begin() + static_cast<std::ptrdiff_t>(end));
+  order_epoch_ = epoch;
+}
+
+int64_t WindowLoader::batch_windows(int64_t index) const {
+  if (index < 0 || index >= num_batches()) throw Error("loader: batch index out of range");
+  return std::min(options_.batch_size, num_windows() - index * options_.batch_size);
+}
+
+Batch WindowLoader::batch(int64_t index, int64_t epoch) {
+  return batch_part(index, epoch, 0, batch_windows(index));
+}
+
+Batch WindowLoader::batch_part(int64_t index, int64_t epoch, int64_t begin, int64_t end) {
+  const int64_t windows = batch_windows(index);
+  if (begin < 0 || begin >= end || end > windows)
+    throw Error(fmt::format("loader: part [{}, {}) of a batch of {} windows", begin, end, windows));
+  order_for(epoch);
+  const auto first = order_.begin() + static_cast<std::ptrdiff_t>(index * options_.batch_size);
+  std::vector<std::size_t> chosen(first + begin, first + end);
   return collate(set_.recordings, set_.windows, chosen, windows_);
 }
 

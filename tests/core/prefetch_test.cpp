@@ -19,6 +19,7 @@ struct CountingSource : zoo::BatchSource {
   std::thread::id thread;
   int64_t num_batches() const override { return batches; }
   int64_t num_windows() const override { return batches; }
+  int64_t batch_windows(int64_t index) const override { return 1 + index; }  // in epoch 0
   zoo::Batch batch(int64_t index, int64_t epoch) override {
     thread = std::this_thread::get_id();
     if (index == fail_at) throw zoo::Error("batch " + std::to_string(index) + ": unreadable");

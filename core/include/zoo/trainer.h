@@ -22,6 +22,8 @@
 
 namespace zoo {
 
+class ProcessGroup;  // zoo/distributed.h
+
 // Where training batches come from (datasets/ implements it over windows).
 class BatchSource {
  public:
@@ -30,6 +32,13 @@ class BatchSource {
   virtual int64_t num_windows() const = 0;
   // The index-th batch of `epoch` (the order may change with the epoch).
   virtual Batch batch(int64_t index, int64_t epoch) = 0;
+  // How many windows the index-th batch holds (the same in every epoch).
+  virtual int64_t batch_windows(int64_t index) const = 0;
+  // Its windows [begin, end) only, 0 <= begin < end <= batch_windows(index):
+  // a data-parallel rank's part (zoo/distributed.h). By default the whole
+  // batch is built and the part taken; sources that can build only the
+  // part (datasets' WindowLoader) do.
+  virtual Batch batch_part(int64_t index, int64_t epoch, int64_t begin, int64_t end);
 };
 
 struct TrainOptions {
@@ -91,6 +100,14 @@ class Trainer {
   Trainer(TrainOptions options, std::filesystem::path dir, std::string config_hash,
           std::ostream* progress, std::ostream* log);
 
+  // Data-parallel training (null: one process): each rank trains on its
+  // part of every batch (shard_of), gradients are summed over the ranks
+  // weighted by the parts' windows, so that every rank takes the step one
+  // process takes on the whole batch; validation is split by batches and
+  // gathered; rank 0 alone writes checkpoints; a Ctrl-C on any rank stops
+  // all of them at the same batch. The group must outlive fit().
+  void set_process_group(ProcessGroup* group) { group_ = group; }
+
   // Trains `model` (its module() must have parameters). With resume, loads
   // dir/last.pt first (model, optimizer, epoch, position in the epoch).
   TrainResult fit(Model& model, BatchSource& train, BatchSource* val, bool resume);
@@ -129,6 +146,7 @@ class Trainer {
   std::string config_hash_;
   std::ostream* progress_;
   std::ostream* log_;
+  ProcessGroup* group_ = nullptr;
 };
 
 // Ctrl-C handling for long work: while a guard is alive, SIGINT sets a flag

@@ -30,6 +30,9 @@ class WindowLoader : public BatchSource {
   int64_t num_windows() const override { return static_cast<int64_t>(indices_.size()); }
   // Validated; the last batch may be smaller.
   Batch batch(int64_t index, int64_t epoch) override;
+  int64_t batch_windows(int64_t index) const override;
+  // Collates the part's windows only.
+  Batch batch_part(int64_t index, int64_t epoch, int64_t begin, int64_t end) override;
 
  private:
   const WindowSet& set_;
@@ -38,6 +41,7 @@ class WindowLoader : public BatchSource {
   LoaderOptions options_;
   int64_t order_epoch_ = -1;
   std::vector<std::size_t> order_;
+  void order_for(int64_t epoch);
 };
 
 }  // namespace zoo::data
