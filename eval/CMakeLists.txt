@@ -24,6 +24,7 @@ add_library(zoo_cli STATIC
   src/experiment.cpp
   src/experiment_runner.cpp
   src/parallel_runs.cpp
+  src/ranks.cpp
   src/pipeline.cpp
   src/published.cpp
   src/report.cpp

@@ -24,22 +24,26 @@ Batch RankBatches::batch(int64_t index, int64_t epoch) {
 }
 
 StepSums all_reduce_step(ProcessGroup& group, const std::vector<torch::Tensor>& parameters,
-                         int64_t weight, int64_t batch_windows,
-                         const std::map<std::string, double>& terms, bool stop) {
-  const double share = static_cast<double>(weight) / static_cast<double>(batch_windows);
+                         double weight, const std::map<std::string, double>& terms, bool stop) {
   const auto P = static_cast<int64_t>(parameters.size());
-  // The scalars first, in double: the stop flag, which parameters have a
-  // gradient on this rank, the loss terms (as logged).
+  // The scalars first, in double: the stop flag, the weight, which
+  // parameters have a gradient on this rank, the weighted loss terms.
   torch::Tensor scalars =
-      torch::zeros({1 + P + static_cast<int64_t>(terms.size())}, torch::kDouble);
+      torch::zeros({2 + P + static_cast<int64_t>(terms.size())}, torch::kDouble);
   double* v = scalars.data_ptr<double>();
   v[0] = stop ? 1.0 : 0.0;
+  v[1] = weight;
   for (int64_t i = 0; i < P; ++i)
-    v[1 + i] = parameters[static_cast<std::size_t>(i)].grad().defined() ? 1.0 : 0.0;
-  int64_t k = 1 + P;
+    v[2 + i] = parameters[static_cast<std::size_t>(i)].grad().defined() ? 1.0 : 0.0;
+  int64_t k = 2 + P;
   for (const auto& [name, value] : terms)
-    v[k++] = value * share;
+    v[k++] = value * weight;
   group.all_reduce_sum(scalars);
+  const double total = v[1];
+  if (!(total > 0))
+    throw Error(fmt::format("rank {}: the ranks' loss weights sum to {} (expected > 0)",
+                            group.rank(), total));
+  const double share = weight / total;
   // Every gradient in one flat buffer: one all-reduce a step. A parameter
   // without a gradient here (not reached by this rank's windows) adds zeros;
   // one without a gradient on any rank keeps none (Adam then skips it, as
@@ -60,14 +64,14 @@ StepSums all_reduce_step(ProcessGroup& group, const std::vector<torch::Tensor>& 
     offset += p.numel();
     if (p.grad().defined())
       p.mutable_grad().copy_(part);
-    else if (v[1 + i] > 0)
+    else if (v[2 + i] > 0)
       p.mutable_grad() = part.clone();
   }
   StepSums out;
   out.stop = v[0] > 0;
-  k = 1 + P;
+  k = 2 + P;
   for (const auto& [name, value] : terms)
-    out.terms[name] = v[k++];
+    out.terms[name] = v[k++] / total;
   return out;
 }
 

@@ -37,11 +37,11 @@ struct StepSums {
   bool stop = false;                    // some rank was asked to stop
 };
 // After the backward pass of one step: every gradient and loss term
-// becomes the sum over the ranks of (weight / batch_windows) x its own, so
-// that each rank holds the whole batch's mean; `stop` is or-ed.
+// becomes sum_r w_r x rank r's / sum_r w_r, with w_r a rank's `weight` (its
+// windows, or its loss's kLossWeightTerm), so that each rank holds the
+// whole batch's mean; `stop` is or-ed.
 StepSums all_reduce_step(ProcessGroup& group, const std::vector<torch::Tensor>& parameters,
-                         int64_t weight, int64_t batch_windows,
-                         const std::map<std::string, double>& terms, bool stop);
+                         double weight, const std::map<std::string, double>& terms, bool stop);
 
 // Validation split by batches (batch b on rank b % world): every rank gets
 // every batch's terms, in batch order, from the ones it computed (`mine`,

@@ -1,6 +1,7 @@
 #include "zoo/distributed.h"
 
 #include <fmt/format.h>
+#include <glog/logging.h>
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
 
@@ -37,6 +38,14 @@ std::string first_line(const std::exception& e) {
   return printable(text);
 }
 
+// c10d and Gloo log their own failures through glog (several lines, to
+// stderr) before throwing the exception that zoo turns into one line: keep
+// glog to fatal messages from the first process group on.
+void quiet_glog() {
+  if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging("zoo");
+  FLAGS_minloglevel = google::GLOG_FATAL;
+}
+
 }  // namespace
 
 DistributedEnv DistributedEnv::from_environment() {
@@ -63,6 +72,7 @@ struct ProcessGroup::Impl {
 ProcessGroup::ProcessGroup(const DistributedEnv& env, std::chrono::milliseconds timeout)
     : env_(env), impl_(std::make_unique<Impl>()) {
   const std::string where = fmt::format("rank {} of {}", env.rank, env.world_size);
+  quiet_glog();
   try {
     c10d::TCPStoreOptions store;
     store.port = static_cast<std::uint16_t>(env.master_port);

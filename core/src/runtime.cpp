@@ -34,8 +34,12 @@ void keep_freed_memory() {
 
 void crash_point(std::string_view name) {
   // Read once: the variable is the test's, set before the process starts.
+  // ZOO_CRASH_RANK=R: only the data-parallel rank R (RANK) crashes.
   static const std::string target = [] {
     const char* v = std::getenv("ZOO_CRASH_AT");
+    const char* only = std::getenv("ZOO_CRASH_RANK");
+    const char* rank = std::getenv("RANK");
+    if (only && std::string(only) != (rank ? rank : "0")) return std::string();
     return std::string(v ? v : "");
   }();
   if (target.empty()) return;

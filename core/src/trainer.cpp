@@ -16,6 +16,7 @@
 #include "zip_check.h"
 #include "zoo/checksum.h"
 #include "zoo/error.h"
+#include "zoo/loss_weight.h"
 #include "zoo/prefetch.h"
 #include "zoo/progress.h"
 #include "zoo/runtime.h"
@@ -343,6 +344,18 @@ std::string terms_string(const std::map<std::string, double>& terms) {
   return join(parts, " ");
 }
 
+// Removes kLossWeightTerm from `terms` (it is not logged) and returns it;
+// `windows` where the model gives none. A stand-in part (windows 0) weighs 0.
+double take_weight(std::map<std::string, double>& terms, int64_t windows) {
+  auto it = terms.find(kLossWeightTerm);
+  if (it == terms.end()) return static_cast<double>(windows);
+  const double w = windows > 0 ? it->second : 0.0;
+  terms.erase(it);
+  if (!(w >= 0))
+    throw Error(fmt::format("loss term '{}' is {} (expected >= 0)", kLossWeightTerm, w));
+  return w;
+}
+
 // The mean loss terms over the validation split, without gradients. With
 // a process group, batch b is computed on rank b % size (every rank computes
 // all of them when there are fewer batches than ranks) and gathered.
@@ -360,6 +373,7 @@ std::map<std::string, double> validation_terms(Model& model, BatchSource& val,
     if (split && b % group->size() != group->rank()) continue;
     if (device != torch::kCPU) batch = batch.to(device);
     mine[b] = to_doubles(model.loss(batch), epoch, b);
+    take_weight(mine[b], 1);  // whole batches here: not needed
     crash_point("validation-batch");
   }
   TermSums sums;
@@ -494,10 +508,10 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
         throw Error(fmt::format("model '{}': loss has no 'total' term", model.name()));
       total->second.backward();
       std::map<std::string, double> step_terms = to_doubles(terms, epoch, b);
+      const double weight = take_weight(step_terms, group_ ? rank_batches->weight(b) : 1);
       if (group_) {  // the whole batch's gradient and terms on every rank
-        internal::StepSums sums = internal::all_reduce_step(
-            *group_, parameters, rank_batches->weight(b), train.batch_windows(b), step_terms,
-            InterruptGuard::requested());
+        internal::StepSums sums = internal::all_reduce_step(*group_, parameters, weight, step_terms,
+                                                            InterruptGuard::requested());
         step_terms = std::move(sums.terms);
         stop_all = sums.stop;
       }

@@ -40,6 +40,7 @@
 #include "experiment.h"
 #include "experiment_runner.h"
 #include "parallel_runs.h"
+#include "ranks.h"
 #include "report.h"
 
 namespace zoo::cli {
@@ -80,12 +81,14 @@ int run_per_dataset(const std::vector<std::string>& args, const std::vector<fs::
 int run(const Command& self, const std::vector<std::string>& args) {
   CommonOptions common;
   std::string file, out, only;
-  int jobs = 1, dataset_index = -1;
+  int jobs = 1, dataset_index = -1, nproc = 1;
   po::options_description desc("options");
   desc.add_options()("experiment", po::value<std::string>(&file)->required(), "experiment config")(
       "out", po::value<std::string>(&out), "output folder (default runs/EXPERIMENT)")(
       "jobs", po::value<int>(&jobs)->default_value(1),
       "runs at once, as child processes with --threads / N threads each")(
+      "nproc", po::value<int>(&nproc)->default_value(1),
+      "data-parallel ranks on this machine for each training, --threads each (0: the cores / N)")(
       "only", po::value<std::string>(&only),
       "train and evaluate only this run (its stage_run trained already); no report")(
       "dataset-index", po::value<int>(&dataset_index),
@@ -96,32 +99,45 @@ int run(const Command& self, const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!parse(self, args, desc, positional, vm, common)) return kExitOk;
   if (jobs < 1) throw UsageError(fmt::format("--jobs: expected 1 or more, got {}", jobs));
+  check_nproc(nproc);
+  if (nproc > 1 && jobs > 1) throw UsageError("--jobs and --nproc: one or the other");
+  if (nproc > 1) {
+    launch_ranks("run", args, nproc, common);
+    return kExitOk;
+  }
   apply_runtime(common);
+  const std::unique_ptr<ProcessGroup> group = join_ranks_from_environment();
   Session session(common);
   const std::optional<uint64_t> seed =
       vm["seed"].defaulted() ? std::nullopt : std::optional<uint64_t>(common.seed);
   Experiment experiment = Experiment::read(session.load_config(file, common), seed, dataset_index);
   const fs::path dir = out.empty() ? fs::path("runs") / experiment.name : fs::path(out);
   if (experiment.per_dataset && dataset_index < 0) {
+    if (group)
+      throw Error(
+          fmt::format("{}: --nproc with experiment.datasets is not supported yet; run one "
+                      "dataset's experiment at a time",
+                      file));
     return run_per_dataset(
         args, experiment.dataset_files, dir,
         Manifest{experiment.name, common.profile, experiment.seeds, "", 0, {}, {}, {}, {}, {}},
         common);
   }
   ExperimentRunner runner(session, std::move(experiment), dir, common);
+  runner.set_process_group(group.get());
   if (!only.empty()) {
     runner.run_one(only);
     return kExitOk;
   }
   runner.run_all(jobs, args);
-  std::cout << runner.write_report();
+  if (leads(group.get())) std::cout << runner.write_report();
   return kExitOk;
 }
 
 }  // namespace
 
 Command run_command() {
-  return make_command("run", "EXPERIMENT.toml [--profile P] [--out DIR] [--jobs N]",
+  return make_command("run", "EXPERIMENT.toml [--profile P] [--out DIR] [--jobs N | --nproc N]",
                       "train and evaluate every run of an experiment, write the report", run);
 }
 

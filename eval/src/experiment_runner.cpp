@@ -11,6 +11,7 @@
 #include <zoo/trainer.h>
 
 #include "parallel_runs.h"
+#include "ranks.h"
 #include "report.h"
 
 namespace zoo::cli {
@@ -102,7 +103,9 @@ void ExperimentRunner::execute(std::size_t i) {
   const fs::path run_dir = dir_ / r.name;
   info(common_,
        fmt::format("run {} ({}/{}): model {}", r.name, i + 1, x_.runs.size(), model.name()));
-  write_file_atomic(run_dir / "config.toml", resolved_run_config({r.model, x_.dataset}));
+  const bool leader = leads(group_);
+  if (leader)
+    write_file_atomic(run_dir / "config.toml", resolved_run_config({r.model, x_.dataset}));
   eval::EvaluationInfo about{model.name(),
                              dataset_.spec.name,
                              "test",
@@ -111,12 +114,16 @@ void ExperimentRunner::execute(std::size_t i) {
                              {},
                              precision_name(plans_[i].precision)};
   if (model.trainable()) {
-    adopt_trained_checkpoint(run_dir, hashes_[i], plans_[i].train.epochs, runs_root_, common_);
+    if (leader)
+      adopt_trained_checkpoint(run_dir, hashes_[i], plans_[i].train.epochs, runs_root_, common_);
+    if (group_) group_->barrier();  // every rank then sees the same checkpoints
     TrainOutcome outcome =
-        train_model(model, plans_[i], hashes_[i], dataset_, run_dir, false, common_);
+        train_model(model, plans_[i], hashes_[i], dataset_, run_dir, false, common_, group_);
+    if (!leader) return;  // rank 0 evaluates and writes
     Trainer::load_model(model, outcome.best, hashes_[i]);
     about.training = training_summary(run_dir / "checkpoint" / "last.pt", plans_[i].train);
   }
+  if (!leader) return;
   write_run_results(run_dir,
                     evaluate_model(model, plans_[i], dataset_, data::Split::kTest, common_), about);
 }
@@ -129,6 +136,7 @@ void ExperimentRunner::run_one(const std::string& name) {
 }
 
 void ExperimentRunner::run_all(int jobs, const std::vector<std::string>& args) {
+  if (group_ && jobs > 1) throw UsageError("--jobs and --nproc: one or the other");
   if (jobs <= 1) {
     for (std::size_t i = 0; i < x_.runs.size(); ++i)
       execute(i);

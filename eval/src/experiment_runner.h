@@ -35,6 +35,10 @@ class ExperimentRunner {
   // dir/manifest and dir/report.md (and the tables and figures); returns
   // the report's Markdown.
   std::string write_report() const;
+  // Data-parallel ranks (zoo run --nproc): every rank walks the runs and
+  // trains each on its part of the batches; rank 0 alone adopts
+  // checkpoints, evaluates and writes. The group must outlive the runner.
+  void set_process_group(ProcessGroup* group) { group_ = group; }
 
  private:
   void attach_stages();
@@ -49,6 +53,7 @@ class ExperimentRunner {
   std::vector<RunPlan> plans_;
   std::vector<std::string> hashes_;  // training hash per run ("" for untrained models)
   std::vector<int> stage_of_;        // index of each run's stage_run, -1 for none
+  ProcessGroup* group_ = nullptr;
 };
 
 }  // namespace zoo::cli

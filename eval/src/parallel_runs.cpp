@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <string_view>
 
 #include <zoo/error.h>
 #include <zoo/progress.h>
@@ -46,10 +48,7 @@ pid_t spawn(const ChildRun& run) {
   posix_spawnattr_init(&attributes);
   posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
   posix_spawnattr_setpgroup(&attributes, 0);
-  // The parent's pid, so that the child stops when it dies (stop_with_parent).
-  std::vector<std::string> env_text{fmt::format("ZOO_PARENT_PID={}", ::getpid())};
-  for (char** e = environ; *e; ++e)
-    if (std::strncmp(*e, "ZOO_PARENT_PID=", 15) != 0) env_text.emplace_back(*e);
+  std::vector<std::string> env_text = child_environment({});
   std::vector<char*> env;
   for (std::string& e : env_text)
     env.push_back(e.data());
@@ -147,6 +146,23 @@ void run_in_parallel(const std::vector<ChildRun>& runs, int jobs, bool quiet) {
         "interrupted: the runs saved their checkpoints; run the same command again to "
         "continue");
   if (!first_failure.empty()) throw Error(first_failure);
+}
+
+std::vector<std::string> child_environment(
+    const std::vector<std::pair<std::string, std::string>>& set) {
+  std::vector<std::pair<std::string, std::string>> all = set;
+  all.emplace_back("ZOO_PARENT_PID", std::to_string(::getpid()));
+  std::vector<std::string> out;
+  for (const auto& [name, value] : all)
+    out.push_back(name + "=" + value);
+  for (char** e = environ; *e; ++e) {
+    const std::string_view entry(*e);
+    const bool replaced = std::any_of(all.begin(), all.end(), [&](const auto& kv) {
+      return entry.substr(0, kv.first.size() + 1) == kv.first + "=";
+    });
+    if (!replaced) out.emplace_back(*e);
+  }
+  return out;
 }
 
 void stop_with_parent() {

@@ -6,6 +6,7 @@
 // their checkpoints, so the same command resumes.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace zoo::cli {
@@ -37,6 +38,12 @@ int run_child(const std::vector<std::string>& argv);
 // "--name=V"), so that the caller can pass its own.
 std::vector<std::string> without_option(const std::vector<std::string>& args,
                                         const std::string& name);
+
+// This process's environment for a child: `set` (name, value) replacing
+// any of those names, and ZOO_PARENT_PID (stop_with_parent), as
+// "NAME=VALUE" entries.
+std::vector<std::string> child_environment(
+    const std::vector<std::pair<std::string, std::string>>& set);
 
 // The path of the running executable (/proc/self/exe).
 std::string self_executable();

@@ -1,13 +1,17 @@
 #include "pipeline.h"
 
+#include "ranks.h"
+
 #include <fmt/format.h>
 #include <torch/torch.h>
 
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include <zoo/checksum.h>
 #include <zoo/datasets/loader.h>
+#include <zoo/distributed.h>
 #include <zoo/error.h>
 #include <zoo/prefetch.h>
 #include <zoo/progress.h>
@@ -147,7 +151,7 @@ RunPlan read_plan(const Config& c, const WindowSpec& window, uint64_t seed,
 
 TrainOutcome train_model(Model& model, const RunPlan& plan, const std::string& hash,
                          const data::OpenedDataset& dataset, const fs::path& dir, bool resume,
-                         const CommonOptions& common) {
+                         const CommonOptions& common, ProcessGroup* group) {
   const fs::path checkpoints = dir / "checkpoint";
   TrainOutcome out;
   out.best = checkpoints / "best.pt";
@@ -175,13 +179,20 @@ TrainOutcome train_model(Model& model, const RunPlan& plan, const std::string& h
   data::WindowLoader val_source(
       set, data::split_indices(set, data::Split::kVal, plan.val_max_windows, seed),
       dataset.spec.windows, val_loader);
-  fs::create_directories(dir, ec);
-  std::ofstream log(dir / "train.log", std::ios::app);
-  log << fmt::format("# {} on {}: {} train / {} val windows, seed {}, config hash {}\n",
+  const bool leader = leads(group);
+  if (leader) fs::create_directories(dir, ec);
+  std::ostringstream elsewhere;  // the ranks after 0 keep no log
+  std::ofstream file;
+  if (leader) file.open(dir / "train.log", std::ios::app);
+  std::ostream& log = leader ? static_cast<std::ostream&>(file) : elsewhere;
+  log << fmt::format("# {} on {}: {} train / {} val windows, seed {}, config hash {}{}\n",
                      model.name(), dataset.spec.name, train_source.num_windows(),
-                     val_source.num_windows(), seed, hash);
+                     val_source.num_windows(), seed, hash,
+                     group ? fmt::format(", {} data-parallel ranks", group->size()) : "");
   Trainer trainer(plan.train, checkpoints, hash, common.quiet ? nullptr : &std::cerr, &log);
+  trainer.set_process_group(group);
   out.result = trainer.fit(model, train_source, &val_source, resume);
+  if (group) group->barrier();  // rank 0 has written the checkpoints the others may read next
   out.trained = true;
   if (out.result.interrupted) {
     throw Error(fmt::format("interrupted: saved {}; run the same command again to continue",

@@ -16,6 +16,10 @@
 
 #include "cli.h"
 
+namespace zoo {
+class ProcessGroup;
+}
+
 namespace zoo::cli {
 
 // A model config and a dataset config, resolved (--profile, --set) and read.
@@ -75,10 +79,12 @@ struct TrainOutcome {
 
 // Trains into dir/checkpoint (best.pt, last.pt), appending to dir/train.log.
 // An existing complete checkpoint with the same hash is reused; an
-// incomplete one (interrupted) is resumed; `resume` demands one.
+// incomplete one (interrupted) is resumed; `resume` demands one. With a
+// process group (data-parallel ranks), rank 0 alone writes train.log and
+// the checkpoints; every rank trains on its part of each batch.
 TrainOutcome train_model(Model& model, const RunPlan& plan, const std::string& hash,
                          const data::OpenedDataset& dataset, const std::filesystem::path& dir,
-                         bool resume, const CommonOptions& common);
+                         bool resume, const CommonOptions& common, ProcessGroup* group = nullptr);
 
 // Before training into `dir`: when dir has no checkpoint of `hash` (none,
 // or another config's), a run folder of the same name in a sibling experiment under

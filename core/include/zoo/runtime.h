@@ -28,7 +28,8 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 // the Nth time (default: the first) it reaches crash_point(NAME). Points:
 // "write:FILENAME" (an atomic write of a file of that name, half its bytes
 // in the temporary file), "train-batch" (after an optimizer step),
-// "validation-batch". A no-op, one getenv, when the variable is unset.
+// "validation-batch". With ZOO_CRASH_RANK=R only the data-parallel rank R
+// (RANK) does. A no-op, one getenv, when the variable is unset.
 void crash_point(std::string_view name);
 
 }  // namespace zoo

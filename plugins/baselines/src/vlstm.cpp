@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 
+#include <zoo/loss_weight.h>
 #include <zoo/nn/eval_scope.h>
 #include <zoo/nn/gaussian.h>
 #include <zoo/select.h>
@@ -177,7 +178,7 @@ LossTerms VanillaLstmModel::loss(const Batch& batch) {
   Rollout r = forward(batch, rows);
   if (r.index.numel() == 0) {
     auto zero = net_->head->bias.sum() * 0.0;  // keeps the graph: backward() still works
-    LossTerms none{{"total", zero}, {"mse", zero}};
+    LossTerms none{{"total", zero}, {"mse", zero}, {kLossWeightTerm, zero.detach()}};
     if (gaussian_) none["nll"] = zero;
     return none;
   }
@@ -187,12 +188,13 @@ LossTerms VanillaLstmModel::loss(const Batch& batch) {
   auto zeros = torch::zeros({}, future.options());
   auto error = future - r.mean;  // [S, F, 2]
   auto mse = torch::where(mask, error.pow(2).sum(-1), zeros).sum() / count;
-  if (!gaussian_) return {{"total", mse}, {"mse", mse}};
+  const auto weight = count.detach();  // a mean over frames, not windows (loss_weight.h)
+  if (!gaussian_) return {{"total", mse}, {"mse", mse}, {kLossWeightTerm, weight}};
 
   auto nll = zoo::nn::bivariate_nll(error / position_scale_, r.sigma / position_scale_,
                                     r.rho);  // [S, F]
   auto mean_nll = torch::where(mask, nll, zeros).sum() / count;
-  return {{"total", mean_nll}, {"nll", mean_nll}, {"mse", mse.detach()}};
+  return {{"total", mean_nll}, {"nll", mean_nll}, {"mse", mse.detach()}, {kLossWeightTerm, weight}};
 }
 
 }  // namespace zoo::baselines
