@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <fstream>
@@ -457,7 +458,9 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
   std::optional<internal::RankBatches> rank_batches;  // this rank's part of each batch
   if (group_) rank_batches.emplace(train, group_->rank(), group_->size());
   BatchSource& source = group_ ? static_cast<BatchSource&>(*rank_batches) : train;
-  const std::vector<torch::Tensor> parameters = module->parameters();
+  std::vector<torch::Tensor> parameters;  // the trained ones: what the ranks all-reduce
+  for (const auto& p : module->parameters())
+    if (p.requires_grad()) parameters.push_back(p);
   bool stop_all = false;  // a rank was asked to stop: all stop at the next batch
   TrainResult result;
   InterruptGuard guard;
@@ -485,6 +488,8 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     Progress bar(progress_, fmt::format("epoch {}/{}", epoch + 1, options_.epochs),
                  train.num_windows(), "windows");
     int64_t windows_done = 0;
+    double reduce_seconds = 0.0;  // in all_reduce_step this epoch
+    int64_t reduce_steps = 0;
     BatchPrefetcher batches(source, state.batch, epoch);  // built while the model runs
     for (int64_t b = state.batch; b < train.num_batches(); ++b) {
       if (group_ ? stop_all : InterruptGuard::requested()) {
@@ -510,8 +515,12 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
       std::map<std::string, double> step_terms = to_doubles(terms, epoch, b);
       const double weight = take_weight(step_terms, group_ ? rank_batches->weight(b) : 1);
       if (group_) {  // the whole batch's gradient and terms on every rank
+        const auto start = std::chrono::steady_clock::now();
         internal::StepSums sums = internal::all_reduce_step(*group_, parameters, weight, step_terms,
                                                             InterruptGuard::requested());
+        reduce_seconds +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        ++reduce_steps;
         step_terms = std::move(sums.terms);
         stop_all = sums.stop;
       }
@@ -531,6 +540,8 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     entry.seconds = bar.elapsed_seconds();
     entry.windows_per_second =
         static_cast<double>(train.num_windows()) / std::max(1e-9, entry.seconds);
+    if (reduce_steps > 0)
+      entry.all_reduce_ms = 1000.0 * reduce_seconds / static_cast<double>(reduce_steps);
     if (val && val->num_batches() > 0)
       entry.val = validation_terms(model, *val, device, epoch, group_);
 
@@ -550,10 +561,12 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
                     without >= options_.patience && state.epoch < options_.epochs;
     save(last);
     if (log_) {
-      *log_ << fmt::format("epoch {} lr={:.3g} train {} | val {} | {:.1f}s {:.0f} windows/s{}\n",
-                           entry.epoch, lr, terms_string(entry.train),
-                           entry.val.empty() ? "-" : terms_string(entry.val), entry.seconds,
-                           entry.windows_per_second, improved ? " | best" : "");
+      *log_ << fmt::format(
+          "epoch {} lr={:.3g} train {} | val {} | {:.1f}s {:.0f} windows/s{}{}\n", entry.epoch, lr,
+          terms_string(entry.train), entry.val.empty() ? "-" : terms_string(entry.val),
+          entry.seconds, entry.windows_per_second,
+          group_ ? fmt::format(" | all-reduce {:.2f} ms a step", entry.all_reduce_ms) : "",
+          improved ? " | best" : "");
       if (state.stopped)
         *log_ << fmt::format(
             "# early stop after epoch {}: {} epochs without an improvement of more than {:g}; "

@@ -180,15 +180,23 @@ TrainOutcome train_model(Model& model, const RunPlan& plan, const std::string& h
       set, data::split_indices(set, data::Split::kVal, plan.val_max_windows, seed),
       dataset.spec.windows, val_loader);
   const bool leader = leads(group);
+  // The same weights on every rank (built with the seed), then each rank's
+  // own random draws (RHINO's samples, Gumbel noise) for its own windows.
+  if (group && group->rank() > 0)
+    torch::manual_seed(seed + 0x9e3779b97f4a7c15ull * static_cast<uint64_t>(group->rank()));
   if (leader) fs::create_directories(dir, ec);
   std::ostringstream elsewhere;  // the ranks after 0 keep no log
   std::ofstream file;
   if (leader) file.open(dir / "train.log", std::ios::app);
   std::ostream& log = leader ? static_cast<std::ostream&>(file) : elsewhere;
-  log << fmt::format("# {} on {}: {} train / {} val windows, seed {}, config hash {}{}\n",
-                     model.name(), dataset.spec.name, train_source.num_windows(),
-                     val_source.num_windows(), seed, hash,
-                     group ? fmt::format(", {} data-parallel ranks", group->size()) : "");
+  int64_t parameters = 0;
+  if (auto m = model.module())
+    for (const auto& p : m->parameters())
+      parameters += p.numel();
+  log << fmt::format(
+      "# {} on {}: {} train / {} val windows, {} parameters, seed {}, config hash {}{}\n",
+      model.name(), dataset.spec.name, train_source.num_windows(), val_source.num_windows(),
+      parameters, seed, hash, group ? fmt::format(", {} data-parallel ranks", group->size()) : "");
   Trainer trainer(plan.train, checkpoints, hash, common.quiet ? nullptr : &std::cerr, &log);
   trainer.set_process_group(group);
   out.result = trainer.fit(model, train_source, &val_source, resume);

@@ -73,6 +73,9 @@ struct EpochLog {
   double lr = 0.0;
   double seconds = 0.0;
   double windows_per_second = 0.0;
+  // Data-parallel only: the mean wall time of a step's all-reduce (the
+  // wait for the slowest rank included), milliseconds.
+  double all_reduce_ms = 0.0;
 };
 
 // One point of a learning curve: the total loss of an epoch.
