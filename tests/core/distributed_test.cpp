@@ -3,12 +3,8 @@
 // the steps one process takes on the whole batch; the launcher's variables
 // are read strictly; a rank that cannot reach the master, or whose peers
 // are gone, fails in one line within its timeout.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <torch/torch.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -18,26 +14,13 @@
 #include <zoo/error.h>
 #include <zoo/trainer.h>
 
+#include "free_port.h"
 #include "test_util.h"
 #include "tiny_training.h"
 
 using zoo::test::error_of;
 
 namespace {
-
-// A port nothing listens on now (the kernel's pick).
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
 
 zoo::DistributedEnv rank_env(int rank, int world, int port) {
   zoo::DistributedEnv env;
@@ -70,7 +53,7 @@ std::vector<Trained> train(int world, const std::filesystem::path& dir) {
   }
   std::vector<Trained> out(static_cast<std::size_t>(world));
   std::vector<std::string> errors(static_cast<std::size_t>(world));
-  const int port = free_port();
+  const int port = zoo::test::free_port();
   auto run = [&](int r) {
     try {
       zoo::test::TinyModel model;
@@ -153,7 +136,7 @@ TEST(DataParallel, AResumedRunGoesOnUnderAnotherWorldSize) {
     auto o = options();
     at::set_num_threads(1);
     zoo::test::Source a(6, 3), b(6, 3), va(3, 4), vb(3, 4);
-    const int port = free_port();
+    const int port = zoo::test::free_port();
     std::string errors[2];
     auto run = [&](int r, zoo::test::Source& t, zoo::test::Source& v) {
       try {
@@ -182,7 +165,8 @@ TEST(DataParallel, AResumedRunGoesOnUnderAnotherWorldSize) {
 TEST(DataParallel, ARankThatCannotReachTheMasterFailsInOneLineWithinItsTimeout) {
   const auto start = std::chrono::steady_clock::now();
   const std::string e = error_of([&] {
-    zoo::ProcessGroup group(rank_env(1, 2, free_port()), std::chrono::milliseconds(1500));
+    zoo::ProcessGroup group(rank_env(1, 2, zoo::test::free_port()),
+                            std::chrono::milliseconds(1500));
   });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -193,7 +177,7 @@ TEST(DataParallel, ARankThatCannotReachTheMasterFailsInOneLineWithinItsTimeout) 
 }
 
 TEST(DataParallel, PeersOfARankThatIsGoneFailInOneLine) {
-  const int port = free_port();
+  const int port = zoo::test::free_port();
   std::string error;
   std::thread master([&] {
     zoo::ProcessGroup group(rank_env(0, 2, port), std::chrono::seconds(5));
@@ -211,7 +195,7 @@ TEST(DataParallel, PeersOfARankThatIsGoneFailInOneLine) {
 }
 
 TEST(DataParallel, SumsOverRanks) {
-  const int port = free_port();
+  const int port = zoo::test::free_port();
   torch::Tensor seen[2];
   auto run = [&](int r) {
     zoo::ProcessGroup group(rank_env(r, 2, port), std::chrono::seconds(10));

@@ -4,11 +4,7 @@
 // rank stops the others with a line naming it and the same command
 // resumes, a rank that cannot reach the master fails in one line, and bad
 // --nproc / ZOO_DIST_TIMEOUT values are one line.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <regex>
@@ -16,6 +12,7 @@
 #include <zoo/trainer.h>
 
 #include "cli_runner.h"
+#include "free_port.h"
 #include "tiny_experiment.h"
 
 namespace fs = std::filesystem;
@@ -23,18 +20,6 @@ using zoo::test::slurp;
 using zoo::test::Tiny;
 
 namespace {
-
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
 
 // The train total of each epoch in a train.log.
 std::vector<double> epoch_losses(const fs::path& log) {
@@ -117,7 +102,7 @@ TEST(DataParallel, ARankThatCannotReachTheMasterFailsInOneLine) {
   auto r = zoo::test::run_zoo(
       train_args(t, t.dir.path / "u") + " --threads 1",
       t.env + " WORLD_SIZE=2 RANK=1 MASTER_ADDR=127.0.0.1 ZOO_DIST_TIMEOUT=2 MASTER_PORT=" +
-          std::to_string(free_port()));
+          std::to_string(zoo::test::free_port()));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(r.code, 1);
