@@ -16,17 +16,17 @@ namespace zoo {
 
 namespace {
 
-// An integer environment variable within [low, high]; absent: `fallback`.
-int env_int(const char* name, int fallback, int low, int high) {
+// An integer environment variable within [low, high] (`what` it counts);
+// absent: `fallback`.
+int env_int(const char* name, int fallback, int low, int high, const char* what = "an integer") {
   const char* text = std::getenv(name);
   if (!text || !*text) return fallback;
   char* end = nullptr;
   errno = 0;
   const long v = std::strtol(text, &end, 10);
   if (errno != 0 || *end != '\0' || v < low || v > high)
-    throw Error(
-        fmt::format("environment variable {}: expected an integer from {} to {}, got \"{}\"", name,
-                    low, high, printable(text)));
+    throw Error(fmt::format("environment variable {}: expected {} from {} to {}, got \"{}\"", name,
+                            what, low, high, printable(text)));
   return static_cast<int>(v);
 }
 
@@ -61,6 +61,7 @@ DistributedEnv DistributedEnv::from_environment() {
   env.local_rank = env_int("LOCAL_RANK", env.rank, 0, env.world_size - 1);
   if (const char* addr = std::getenv("MASTER_ADDR"); addr && *addr) env.master_addr = addr;
   env.master_port = env_int("MASTER_PORT", env.master_port, 1, 65535);
+  env.timeout_seconds = env_int("ZOO_DIST_TIMEOUT", env.timeout_seconds, 1, 86400, "seconds");
   return env;
 }
 

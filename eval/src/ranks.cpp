@@ -11,7 +11,6 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
-#include <cstdlib>
 #include <cstring>
 #include <thread>
 
@@ -63,17 +62,7 @@ std::string status_text(int status) {
 std::unique_ptr<ProcessGroup> join_ranks_from_environment() {
   const DistributedEnv env = DistributedEnv::from_environment();
   if (!env.distributed()) return nullptr;
-  int seconds = 1800;
-  if (const char* t = std::getenv("ZOO_DIST_TIMEOUT"); t && *t) {
-    char* end = nullptr;
-    const long v = std::strtol(t, &end, 10);
-    if (*end != '\0' || v < 1 || v > 86400)
-      throw Error(fmt::format(
-          "environment variable ZOO_DIST_TIMEOUT: expected seconds from 1 to 86400, got \"{}\"",
-          t));
-    seconds = static_cast<int>(v);
-  }
-  return std::make_unique<ProcessGroup>(env, std::chrono::seconds(seconds));
+  return std::make_unique<ProcessGroup>(env, std::chrono::seconds(env.timeout_seconds));
 }
 
 void check_nproc(int nproc) {

@@ -13,9 +13,8 @@
 
 namespace zoo::cli {
 
-// The group of this process when WORLD_SIZE > 1 (null otherwise); the
-// collectives' timeout is ZOO_DIST_TIMEOUT seconds (default 1800: rank 0
-// evaluates while the others wait), joining's the same.
+// The group of this process when WORLD_SIZE > 1 (null otherwise), with
+// DistributedEnv's timeout (ZOO_DIST_TIMEOUT).
 std::unique_ptr<ProcessGroup> join_ranks_from_environment();
 
 // Whether this process writes outputs: one process, or rank 0.

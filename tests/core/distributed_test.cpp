@@ -224,7 +224,8 @@ TEST(DataParallel, ShardsCoverEachBatchOnce) {
 
 TEST(DataParallel, LauncherVariablesAreReadStrictly) {
   auto with = [](std::vector<std::pair<const char*, const char*>> vars) {
-    for (const char* v : {"WORLD_SIZE", "RANK", "LOCAL_RANK", "MASTER_ADDR", "MASTER_PORT"})
+    for (const char* v :
+         {"WORLD_SIZE", "RANK", "LOCAL_RANK", "MASTER_ADDR", "MASTER_PORT", "ZOO_DIST_TIMEOUT"})
       ::unsetenv(v);
     for (auto [k, v] : vars)
       ::setenv(k, v, 1);
@@ -248,5 +249,10 @@ TEST(DataParallel, LauncherVariablesAreReadStrictly) {
                 .find("MASTER_PORT: expected an integer from 1 to 65535, got \"70000\""),
             std::string::npos);
   EXPECT_NE(with({{"WORLD_SIZE", "0"}}).find("WORLD_SIZE"), std::string::npos);
+  EXPECT_EQ(with({{"WORLD_SIZE", "2"}, {"RANK", "1"}, {"ZOO_DIST_TIMEOUT", "7"}}), "(no error)");
+  EXPECT_EQ(zoo::DistributedEnv::from_environment().timeout_seconds, 7);
+  EXPECT_NE(with({{"WORLD_SIZE", "2"}, {"RANK", "1"}, {"ZOO_DIST_TIMEOUT", "0"}})
+                .find("ZOO_DIST_TIMEOUT: expected seconds from 1 to 86400, got \"0\""),
+            std::string::npos);
   with({});
 }

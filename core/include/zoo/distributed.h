@@ -20,6 +20,9 @@ struct DistributedEnv {
   int local_rank = 0;                     // LOCAL_RANK (this machine's rank; defaults to RANK)
   std::string master_addr = "127.0.0.1";  // MASTER_ADDR
   int master_port = 29500;                // MASTER_PORT
+  // ZOO_DIST_TIMEOUT: joining and every collective (rank 0 may evaluate
+  // while the others wait for it).
+  int timeout_seconds = 1800;
   bool distributed() const { return world_size > 1; }
 
   // From the environment; WORLD_SIZE unset or 1 is one process. A bad value
