@@ -5,7 +5,9 @@
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
 
+#include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <optional>
 
@@ -119,6 +121,40 @@ void ProcessGroup::barrier() {
     throw Error(fmt::format("rank {} of {}: lost the other ranks at a barrier: {}", env_.rank,
                             env_.world_size, first_line(e)));
   }
+}
+
+std::vector<std::string> ProcessGroup::gather_bytes(const std::string& mine) {
+  const int world = env_.world_size;
+  // Gloo's gather takes tensors of one size: the sizes first, then every
+  // rank's bytes padded to the largest.
+  at::Tensor sizes = at::zeros({world}, at::kDouble);  // exact below 2^53
+  sizes[env_.rank] = static_cast<double>(mine.size());
+  all_reduce_sum(sizes);
+  const auto longest = static_cast<int64_t>(sizes.max().item<double>());
+  at::Tensor padded = at::zeros({std::max<int64_t>(longest, 1)}, at::kByte);
+  std::memcpy(padded.data_ptr(), mine.data(), mine.size());
+  std::vector<std::vector<at::Tensor>> out;
+  if (env_.rank == 0) {
+    out.emplace_back();
+    for (int r = 0; r < world; ++r)
+      out.back().push_back(at::empty_like(padded));
+  }
+  try {
+    std::vector<at::Tensor> in{padded};
+    c10d::GatherOptions options;
+    options.rootRank = 0;
+    impl_->group->gather(out, in, options)->wait();
+  } catch (const std::exception& e) {
+    throw Error(fmt::format("rank {} of {}: lost the other ranks while gathering results: {}",
+                            env_.rank, env_.world_size, first_line(e)));
+  }
+  std::vector<std::string> all;
+  if (env_.rank != 0) return all;
+  for (int r = 0; r < world; ++r) {
+    const auto* bytes = static_cast<const char*>(out[0][r].data_ptr());
+    all.emplace_back(bytes, bytes + static_cast<int64_t>(sizes[r].item<double>()));
+  }
+  return all;
 }
 
 Shard shard_of(int64_t windows, int rank, int world) {

@@ -1,4 +1,4 @@
-// zoo eval MODEL.toml --data DATASET.toml [--checkpoint FILE] [--json] [--split test]
+// zoo eval MODEL.toml --data DATASET.toml [--checkpoint FILE] [--json] [--split test] [--nproc N]
 #include <fmt/format.h>
 
 #include <iostream>
@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "pipeline.h"
+#include "ranks.h"
 #include "report.h"
 
 namespace zoo::cli {
@@ -16,6 +17,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
   CommonOptions common;
   std::string model_file, data_file, checkpoint, split = "test", precision;
   bool json = false;
+  int nproc = 1;
   po::options_description desc("options");
   desc.add_options()("model", po::value<std::string>(&model_file)->required(), "model config")(
       "data", po::value<std::string>(&data_file)->required(), "dataset config")(
@@ -23,14 +25,23 @@ int run(const Command& self, const std::vector<std::string>& args) {
       "split", po::value<std::string>(&split), "train, val or test (default test)")(
       "json", po::bool_switch(&json), "print one JSON object on stdout")(
       "precision", po::value<std::string>(&precision),
-      "fp32 or bf16 matrix products (default: [eval] precision, else fp32)");
+      "fp32 or bf16 matrix products (default: [eval] precision, else fp32)")(
+      "nproc", po::value<int>(&nproc)->default_value(1),
+      "ranks on this machine sharing the batches, --threads each (0: the cores / N); the "
+      "scores equal one process's");
   add_common_options(desc, common);
   po::positional_options_description positional;
   positional.add("model", 1);
   po::variables_map vm;
   if (!parse(self, args, desc, positional, vm, common)) return kExitOk;
   const data::Split which = parse_split(split);
+  check_nproc(nproc);
+  if (nproc > 1) {
+    launch_ranks("eval", args, nproc, common);
+    return kExitOk;
+  }
   apply_runtime(common);
+  const std::unique_ptr<ProcessGroup> group = join_ranks_from_environment();
   Session session(common);
   RunConfigs configs = load_run_configs(session, model_file, data_file, common);
   data::OpenedDataset dataset = open_dataset(configs.dataset, common, session.registries);
@@ -51,7 +62,8 @@ int run(const Command& self, const std::vector<std::string>& args) {
   }
   configs.model.check_unused();
   configs.dataset.check_unused();
-  const ScoredSplit scored = evaluate_model(*model, plan, dataset, which, common);
+  const ScoredSplit scored = evaluate_model(*model, plan, dataset, which, common, group.get());
+  if (!leads(group.get())) return kExitOk;  // rank 0 prints the scores
   eval::EvaluationInfo about{model->name(),
                              dataset.spec.name,
                              split,
@@ -72,7 +84,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
 }  // namespace
 
 Command eval_command() {
-  return make_command("eval", "MODEL.toml --data DATASET.toml [--checkpoint FILE] [--json]",
+  return make_command("eval", "MODEL.toml --data DATASET.toml [--checkpoint FILE] [--json] [--nproc N]",
                       "score a model on a dataset split (default test)", run);
 }
 

@@ -119,13 +119,14 @@ void ExperimentRunner::execute(std::size_t i) {
     if (group_) group_->barrier();  // every rank then sees the same checkpoints
     TrainOutcome outcome =
         train_model(model, plans_[i], hashes_[i], dataset_, run_dir, false, common_, group_);
-    if (!leader) return;  // rank 0 evaluates and writes
     Trainer::load_model(model, outcome.best, hashes_[i]);
-    about.training = training_summary(run_dir / "checkpoint" / "last.pt", plans_[i].train);
+    if (leader)
+      about.training = training_summary(run_dir / "checkpoint" / "last.pt", plans_[i].train);
   }
-  if (!leader) return;
-  write_run_results(run_dir,
-                    evaluate_model(model, plans_[i], dataset_, data::Split::kTest, common_), about);
+  // Every rank evaluates its share of the batches; rank 0 scores and writes.
+  const ScoredSplit scored =
+      evaluate_model(model, plans_[i], dataset_, data::Split::kTest, common_, group_);
+  if (leader) write_run_results(run_dir, scored, about);
 }
 
 void ExperimentRunner::run_one(const std::string& name) {

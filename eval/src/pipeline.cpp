@@ -13,7 +13,6 @@
 #include <zoo/datasets/loader.h>
 #include <zoo/distributed.h>
 #include <zoo/error.h>
-#include <zoo/prefetch.h>
 #include <zoo/progress.h>
 #include <zoo/runtime.h>
 #include <zoo/text.h>
@@ -276,60 +275,6 @@ fs::path adopt_trained_checkpoint(const fs::path& dir, const std::string& hash, 
     return candidate;
   }
   return {};
-}
-
-ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::OpenedDataset& dataset,
-                           data::Split split, const CommonOptions& common) {
-  const std::vector<std::size_t> indices =
-      data::split_indices(dataset.set, split, plan.eval_loader.max_windows, 0);
-  data::WindowLoader source(dataset.set, indices, dataset.spec.windows, plan.eval_loader);
-  if (source.num_windows() == 0) {
-    throw Error(fmt::format("dataset {}: the {} split has no windows", dataset.spec.name,
-                            split_name(split)));
-  }
-  ScoredSplit scored{eval::Evaluation(plan.horizons, plan.miss_threshold),
-                     std::vector<int64_t>(indices.begin(), indices.end()),
-                     {}};
-  eval::Evaluation& evaluation = scored.evaluation;
-  // The samples a stochastic model draws depend on the seed alone, not on
-  // whether this process trained the model first.
-  torch::manual_seed(plan.seed);
-  for (auto& [name, metric] : plan.metrics)
-    metric->reset();
-  auto module = model.module();
-  if (module) module->eval();
-  const bool cuda =
-      module && !module->parameters().empty() && module->parameters().front().is_cuda();
-  torch::NoGradGuard no_grad;
-  // bf16 is the CPU's autocast: on cuda the products stay fp32, so that a
-  // shipped config's precision = "auto" (bf16 on a CPU that has it) still
-  // evaluates there; as zoo bench does.
-  const Precision precision = cuda ? Precision::kFloat32 : plan.precision;
-  if (cuda && plan.precision != Precision::kFloat32)
-    info(common, "[eval] precision: bf16 is for the CPU; evaluating in fp32 on cuda");
-  Progress bar(common.quiet ? nullptr : &std::cerr, "eval " + model.name(), source.num_windows(),
-               "windows");
-  int64_t done = 0;
-  BatchPrefetcher batches(source, 0, 0);  // built while the model runs
-  for (int64_t b = 0; b < source.num_batches(); ++b) {
-    Batch batch = batches.next();  // source.batch(b, 0)
-    Prediction p;
-    {
-      PrecisionScope scope(precision);
-      p = model.predict(cuda ? batch.to(torch::kCUDA) : batch, plan.predict);
-    }
-    if (cuda) p = p.to(torch::kCPU);
-    if (precision != Precision::kFloat32) p = to_float(p);
-    evaluation.add(p, batch);
-    for (auto& [name, metric] : plan.metrics)
-      metric->add(p, batch);
-    done += batch.batch_size();
-    bar.update(done);
-  }
-  bar.finish();
-  for (auto& [name, metric] : plan.metrics)
-    scored.metrics[name] = metric->result();
-  return scored;
 }
 
 void write_run_results(const fs::path& dir, const ScoredSplit& scored,

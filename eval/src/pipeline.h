@@ -59,7 +59,7 @@ struct RunPlan {
   double miss_threshold = 2.0;
   PredictOptions predict;                     // [eval] samples, target_only
   Precision precision = Precision::kFloat32;  // [eval] precision: of the products at evaluation
-  uint64_t seed = 0;  // torch's RNG is reset to it before evaluating (sampling models)
+  uint64_t seed = 0;  // with the batch index, seeds torch before each evaluated batch (sampling models)
   // [eval] metrics beyond the built-in ones (which eval::Evaluation always
   // computes), each built from `registries` with its table [eval.NAME].
   std::vector<std::pair<std::string, std::shared_ptr<Metric>>> metrics;
@@ -108,9 +108,14 @@ struct ScoredSplit {
   std::map<std::string, MetricResult> metrics;  // RunPlan::metrics' results
 };
 
-// Scores `model` on `split`.
+// Scores `model` on `split` (evaluate.cpp). Torch's RNG is seeded before
+// each batch from the plan's seed and the batch's index, so a sampling
+// model's scores depend on the seed alone. With a process group the
+// batches are shared among the ranks and rank 0 returns the scores, equal
+// to one process's; the other ranks return an empty evaluation.
 ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::OpenedDataset& dataset,
-                           data::Split split, const CommonOptions& common);
+                           data::Split split, const CommonOptions& common,
+                           ProcessGroup* group = nullptr);
 
 // A run's results, each written atomically: dir/metrics.json and, beside
 // it, dir/window_errors.csv (eval::WindowErrors: what `zoo report`'s paired

@@ -1,6 +1,7 @@
-// zoo train / zoo run --nproc N and ranks started by a launcher's
-// variables (issue 21), on real processes over loopback: the ranks' run
-// ends where one process's does (within float rounding: 4 steps), a killed
+// zoo train / zoo run / zoo eval --nproc N and ranks started by a
+// launcher's variables (issue 21), on real processes over loopback: the
+// ranks' run ends where one process's does (within float rounding: 4
+// steps), sharded evaluation gives one process's scores exactly, a killed
 // rank stops the others with a line naming it and the same command
 // resumes, a rank that cannot reach the master fails in one line, and bad
 // --nproc / ZOO_DIST_TIMEOUT values are one line.
@@ -75,6 +76,46 @@ TEST(DataParallel, AnExperimentRunsWithTwoRanks) {
   ASSERT_TRUE(std::regex_search(rb, mb, cells));
   EXPECT_EQ(ma[1], mb[1]);
   EXPECT_NEAR(std::stod(mb[2]), std::stod(ma[2]), 1e-3 * std::stod(ma[2]));
+}
+
+// zoo eval --nproc N: the ranks share the batches and rank 0 scores them
+// in order, so the scores are one process's to the last digit, for a
+// sampling model too (RHINO: its draws are seeded per batch). 5 batches:
+// 2 and 3 ranks both end with an uneven round.
+TEST(DataParallel, ShardedEvaluationGivesOneProcesssScores) {
+  Tiny t;
+  t.write_stage_models();
+  const fs::path experiment = t.dir.write("rhino-exp.toml", R"([experiment]
+name = "tiny-rhino"
+dataset = "tiny-data.toml"
+runs = ["giraffe", "rhino"]
+[runs.giraffe]
+model = "tiny-giraffe.toml"
+[runs.rhino]
+model = "tiny-rhino.toml"
+stage_run = "giraffe"
+)");
+  const fs::path out = t.dir.path / "runs";
+  auto trained = t.zoo("run " + experiment.string() + " --out " + out.string());
+  ASSERT_EQ(trained.code, 0) << trained.err;
+  const fs::path config = out / "rhino" / "config.toml";
+  const std::string eval = "eval " + config.string() + " --data " + config.string() +
+                           " --checkpoint " + (out / "rhino" / "checkpoint" / "best.pt").string() +
+                           " --set eval.batch_size=8 --json";
+  auto one = t.zoo(eval);
+  ASSERT_EQ(one.code, 0) << one.err;
+  ASSERT_NE(one.out.find("\"best_of_k\""), std::string::npos) << one.out;
+  for (int n : {2, 3}) {
+    auto ranks = t.zoo(eval + " --nproc " + std::to_string(n));
+    ASSERT_EQ(ranks.code, 0) << ranks.err;
+    EXPECT_EQ(ranks.out, one.out) << n << " ranks";  // printed once, by rank 0
+  }
+  // The same seed gives the same draws; another seed, others.
+  auto again = t.zoo(eval);
+  EXPECT_EQ(again.out, one.out);
+  auto other = t.zoo(eval + " --seed 7");
+  ASSERT_EQ(other.code, 0) << other.err;
+  EXPECT_NE(other.out, one.out);
 }
 
 TEST(DataParallel, AKilledRankStopsTheOthersAndTheSameCommandResumes) {

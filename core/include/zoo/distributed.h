@@ -46,6 +46,9 @@ class ProcessGroup {
   // Sums a contiguous CPU float or double tensor over the ranks, in place.
   void all_reduce_sum(at::Tensor& tensor);
   void barrier();
+  // Every rank's `mine`, on rank 0 (in rank order; empty strings allowed);
+  // the other ranks get an empty vector. What sharded evaluation sends.
+  std::vector<std::string> gather_bytes(const std::string& mine);
 
  private:
   struct Impl;
