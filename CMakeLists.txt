@@ -72,6 +72,7 @@ add_subdirectory(core)
 add_subdirectory(datasets)
 add_subdirectory(eval)
 add_subdirectory(plugins)
+add_subdirectory(python)
 
 if(ZOO_BUILD_BENCH)
   add_subdirectory(bench)

@@ -11,6 +11,7 @@ add_library(zoo_cli STATIC
   src/bootstrap.cpp
   src/cmd_bench.cpp
   src/op_profile.cpp
+  src/check_inputs.cpp
   src/cmd_check.cpp
   src/cmd_config.cpp
   src/cmd_config_schema.cpp
@@ -21,6 +22,7 @@ add_library(zoo_cli STATIC
   src/cmd_report.cpp
   src/cmd_run.cpp
   src/cmd_train.cpp
+  src/evaluate.cpp
   src/experiment.cpp
   src/experiment_runner.cpp
   src/parallel_runs.cpp

@@ -10,6 +10,7 @@ packages=(
   libtomlplusplus-dev libfmt-dev libgtest-dev libbenchmark-dev
   zlib1g-dev                         # reads the shipped .csv.gz samples
   libgloo-dev                        # the headers of c10d's Gloo process group (data-parallel training)
+  python3-dev python3-pybind11 python3-torch python3-pytest  # the Python module (python/) and its suite
   "$@"
 )
 missing=()

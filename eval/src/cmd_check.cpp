@@ -9,25 +9,12 @@
 #include <zoo/error.h>
 
 #include <zoo/testing/check.h>
+#include "check_inputs.h"
 #include "commands.h"
 #include "pipeline.h"
 
 namespace zoo::cli {
 namespace {
-
-constexpr int64_t kWindows = 64;
-
-// The first kWindows windows of the dataset's test split (or of all of it).
-Batch dataset_batch(const data::OpenedDataset& dataset) {
-  auto indices = data::split_indices(dataset.set, data::Split::kTest, 0, 0);
-  if (indices.empty()) indices = data::split_indices(dataset.set, data::Split::kTrain, 0, 0);
-  if (indices.empty()) throw Error(fmt::format("dataset {}: no windows", dataset.spec.name));
-  if (indices.size() > static_cast<std::size_t>(kWindows)) indices.resize(kWindows);
-  data::LoaderOptions o;
-  o.batch_size = kWindows, o.shuffle = false;
-  data::WindowLoader loader(dataset.set, indices, dataset.spec.windows, o);
-  return loader.batch(0, 0);
-}
 
 int run(const Command& self, const std::vector<std::string>& args) {
   CommonOptions common;
@@ -53,38 +40,29 @@ int run(const Command& self, const std::vector<std::string>& args) {
 
   check::SceneShape shape{history, future, 0.1};
   Config model_config;
-  check::CheckInputs in;
+  Batch batch;
   std::string source;
   if (!data_file.empty()) {
     RunConfigs configs = load_run_configs(session, model_file, data_file, common);
     model_config = configs.model;
     data::OpenedDataset dataset = open_dataset(configs.dataset, common, session.registries);
     configs.dataset.check_unused();
-    in.batch = dataset_batch(dataset);
-    shape = {in.batch.history_frames(), in.batch.future_frames(), in.batch.dt};
-    source = fmt::format("{} test windows of {}", in.batch.batch_size(), dataset.spec.name);
+    batch = check_dataset_batch(dataset);
+    shape = {batch.history_frames(), batch.future_frames(), batch.dt};
+    source = fmt::format("{} test windows of {}", batch.batch_size(), dataset.spec.name);
   } else {
     model_config = session.load_config(model_file, common);
     model_config.mark_used("dataset");
-    in.batch = check::scene_batch(kWindows, shape, common.seed);
-    source = fmt::format("{} hand-built windows", kWindows);
+    batch = check::scene_batch(kCheckWindows, shape, common.seed);
+    source = fmt::format("{} hand-built windows", kCheckWindows);
   }
-  const int64_t epochs = TrainOptions::from_config(model_config.table("train")).epochs;
-  model_config.mark_used("train"), model_config.mark_used("eval");
   WindowSpec window;
   window.history = shape.history, window.future = shape.future, window.frame_rate = 1.0 / shape.dt;
-  in.build = [&](uint64_t seed) {
-    return build_model(session, model_config, window, seed, common.device);
-  };
-  in.checkpoint = checkpoint;
-  in.edges = check::edge_scenes(shape);
-  in.epochs = epochs > 1 ? std::vector<int64_t>{0, epochs - 1} : std::vector<int64_t>{0};
-  in.seed = common.seed;
-  if (common.device == "cuda") {
-    in.batch = in.batch.to(at::kCUDA);
-    for (check::EdgeScene& e : in.edges)
-      e.batch = e.batch.to(at::kCUDA);
-  }
+  check::CheckInputs in = check_inputs(
+      [&](uint64_t seed) {
+        return build_model(session, model_config, window, seed, common.device);
+      },
+      model_config, batch, checkpoint, common.seed, common.device);
   // An unknown key or a checkpoint that does not fit stops here, before any property.
   auto probe = in.build(in.seed);
   model_config.check_unused();

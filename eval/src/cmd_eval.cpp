@@ -84,7 +84,8 @@ int run(const Command& self, const std::vector<std::string>& args) {
 }  // namespace
 
 Command eval_command() {
-  return make_command("eval", "MODEL.toml --data DATASET.toml [--checkpoint FILE] [--json] [--nproc N]",
+  return make_command("eval",
+                      "MODEL.toml --data DATASET.toml [--checkpoint FILE] [--json] [--nproc N]",
                       "score a model on a dataset split (default test)", run);
 }
 

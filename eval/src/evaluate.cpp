@@ -26,14 +26,25 @@ uint64_t batch_seed(uint64_t seed, int64_t b) {
   return seed + 0x9e3779b97f4a7c15ull * static_cast<uint64_t>(b + 1);
 }
 
+// The tensor fields of a Prediction by name (its extras besides).
+const std::vector<std::pair<const char*, at::Tensor Prediction::*>>& prediction_fields() {
+  static const std::vector<std::pair<const char*, at::Tensor Prediction::*>> fields{
+      {"modes", &Prediction::modes},
+      {"mode_prob", &Prediction::mode_prob},
+      {"samples", &Prediction::samples},
+      {"point", &Prediction::point},
+      {"gaussian", &Prediction::gaussian}};
+  return fields;
+}
+
 // A prediction as bytes and back (torch's pickle format), on the CPU.
 std::string prediction_bytes(const Prediction& p) {
   c10::Dict<std::string, at::Tensor> fields;
   auto put = [&](const std::string& name, const at::Tensor& t) {
     if (t.defined()) fields.insert(name, t.contiguous());
   };
-  put("modes", p.modes), put("mode_prob", p.mode_prob), put("samples", p.samples);
-  put("point", p.point), put("gaussian", p.gaussian);
+  for (const auto& [name, field] : prediction_fields())
+    put(name, p.*field);
   for (const auto& [name, t] : p.extras)
     put("extras." + name, t);
   const std::vector<char> bytes = torch::pickle_save(fields);
@@ -47,13 +58,12 @@ Prediction prediction_from_bytes(const std::string& bytes, int64_t batch, int ra
   Prediction p;
   for (const auto& entry : value.toGenericDict()) {
     const std::string name = entry.key().toStringRef();
-    const at::Tensor t = entry.value().toTensor();
-    if (name == "modes") p.modes = t;
-    else if (name == "mode_prob") p.mode_prob = t;
-    else if (name == "samples") p.samples = t;
-    else if (name == "point") p.point = t;
-    else if (name == "gaussian") p.gaussian = t;
-    else if (name.rfind("extras.", 0) == 0) p.extras[name.substr(7)] = t;
+    if (name.rfind("extras.", 0) == 0) {
+      p.extras[name.substr(7)] = entry.value().toTensor();
+      continue;
+    }
+    for (const auto& [known, field] : prediction_fields())
+      if (name == known) p.*field = entry.value().toTensor();
   }
   return p;
 }

@@ -1,0 +1,70 @@
+"""Models from Python: a Python training loop through zoo's loss (autograd
+across), plugin models predicting, checkpoints the CLI reads, zoo check."""
+
+import torch
+
+import zoo
+from conftest import SAMPLE, SOURCE, write_tiny_vlstm, zoo_cli_json
+
+
+def mean_loss(model, batches):
+    with torch.no_grad():
+        return sum(model.loss(b)["total"].item() for b in batches) / len(batches)
+
+
+def test_a_python_training_loop_lowers_vlstms_loss(tmp_path):
+    torch.manual_seed(0)
+    train = zoo.Dataset(SAMPLE, split="train", max_windows=256)
+    model = zoo.load_model(write_tiny_vlstm(tmp_path), dataset=train)
+    assert model.trainable and model.parameters()
+    batches = list(train.batches(32))
+    before = mean_loss(model, batches)
+    optimiser = torch.optim.Adam(model.parameters(), lr=1e-2)
+    model.train()
+    for epoch in range(3):
+        for batch in batches:
+            optimiser.zero_grad()
+            loss = model.loss(batch)["total"]
+            assert loss.requires_grad  # autograd reaches Python
+            loss.backward()
+            optimiser.step()
+    assert all(p.grad is not None for p in model.parameters())
+    after = mean_loss(model, batches)
+    assert after < 0.8 * before, (before, after)
+
+    # Saved from Python, scored by zoo eval: the numbers zoo.evaluate gives.
+    model.eval()
+    checkpoint = tmp_path / "python.pt"
+    model.save(str(checkpoint))
+    config = write_tiny_vlstm(tmp_path)
+    test = train.split("test")
+    cli = zoo_cli_json("eval", config, "--data", SAMPLE, "--checkpoint", checkpoint)
+    assert zoo.evaluate(model, test) == cli
+    reloaded = zoo.load_model(config, dataset=test, checkpoint=str(checkpoint))
+    assert zoo.evaluate(reloaded, test) == cli
+
+
+def test_a_plugin_model_predicts_from_python(test_split):
+    plugins = {p["name"]: p for p in zoo.plugins()}
+    assert "giraffe" in plugins
+    assert {"kind": "model", "name": "giraffe"} in plugins["giraffe"]["components"]
+    config = zoo.Config(f"{SOURCE}/configs/models/giraffe.toml")
+    for key, value in (("hidden", 8), ("embedding", 8), ("latent", 8), ("decoder_hidden", 8)):
+        config.set(f"model.{key}", value)
+    model = zoo.load_model(config, dataset=test_split, seed=3)
+    assert model.name == "giraffe"
+    batch = test_split.batch(list(range(4)))
+    p = model.predict(batch)
+    p.validate(batch)
+    assert p.modes.shape == (4, 9, 3, 50, 2) and p.mode_prob.shape == (4, 9, 3)
+    assert torch.allclose(p.mode_prob.sum(-1)[batch.agent_mask], torch.ones(1), atol=1e-5)
+    # The same seed builds the same model.
+    again = zoo.load_model(config, dataset=test_split, seed=3).predict(batch)
+    assert torch.equal(again.point, p.point)
+
+
+def test_zoo_check_of_a_model():
+    model = zoo.load_model(f"{SOURCE}/configs/models/cv.toml")
+    report = zoo.check(model)
+    assert report.passed, report.summary
+    assert "causality" in report.summary and "properties passed" in report.summary
