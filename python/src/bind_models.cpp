@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <zoo/error.h>
+#include <zoo/json.h>
 #include <zoo/eval/evaluation.h>
 #include <zoo/testing/check.h>
 #include <zoo/testing/scenes.h>
@@ -16,6 +17,7 @@
 #include "bindings.h"
 #include "check_inputs.h"
 #include "pipeline.h"
+#include "report.h"
 
 namespace zoo::python {
 namespace {
@@ -200,6 +202,13 @@ each batch, then to_json() is the JSON zoo eval --json prints.)")
       py::arg("model"), py::arg("dataset"));
 }
 
+void bind_metrics_table(py::module_& m) {
+  m.def(
+      "metrics_table",
+      [](const std::string& json) { return cli::metrics_table(parse_json(json, "metrics")); },
+      py::arg("json"), "The table zoo eval prints for the JSON of zoo eval --json.");
+}
+
 void bind_check(py::module_& m) {
   m.def(
       "check_model",
@@ -246,6 +255,7 @@ void bind_models(py::module_& m) {
   bind_session(m);
   bind_model(m);
   bind_metrics(m);
+  bind_metrics_table(m);
   bind_check(m);
 }
 

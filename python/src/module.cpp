@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <zoo/error.h>
+#include <zoo/runtime.h>
 #include <zoo/version.h>
 
 #include "cli.h"
@@ -126,6 +127,12 @@ PYBIND11_MODULE(_zoo, m) {
       error(e.what());
     }
   });
+  m.def("keep_freed_memory", &zoo::keep_freed_memory,
+        "Keeps freed memory in the heap (glibc): what the zoo command does at start-up; "
+        "zoo's import calls it (python/README.md).");
+  m.def("set_threads", &zoo::set_threads, py::arg("threads"),
+        "LibTorch's, OpenMP's and the BLAS's threads, as zoo --threads (0: all cores); "
+        "returns the count in effect.");
   zoo::python::bind_config(m);
   zoo::python::bind_data(m);
   zoo::python::bind_models(m);

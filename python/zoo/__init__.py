@@ -5,15 +5,33 @@ tensors it hands over are torch.Tensors of the same LibTorch, not copies.
 python/README.md is the guide.
 """
 
-try:
-    import torch  # noqa: F401  (first: the tensor types the extension hands over)
-except ImportError as missing:  # pragma: no cover - the message is the point
+def _import_torch():
+    """Debian's torch (python3-torch: the LibTorch zoo is built on). An
+    interpreter without it (a pyenv or venv python3 first on the PATH) gets
+    Debian's dist-packages appended when torch imports from there, which it
+    does for the same Python minor version; otherwise one clear line."""
+    import os
     import sys
 
-    raise ImportError(
-        f"zoo's Python module needs Debian's python3-torch, which {sys.executable} cannot "
-        "import; run it with /usr/bin/python3 (bash scripts/setup.sh installs python3-torch)"
-    ) from missing
+    try:
+        import torch  # noqa: F401
+        return
+    except ImportError as missing:
+        debian = "/usr/lib/python3/dist-packages"
+        if os.path.isdir(os.path.join(debian, "torch")) and debian not in sys.path:
+            sys.path.append(debian)
+            try:
+                import torch  # noqa: F401,F811
+                return
+            except ImportError:
+                sys.path.remove(debian)
+        raise ImportError(
+            f"zoo's Python module needs Debian's python3-torch, which {sys.executable} cannot "
+            "import; run it with /usr/bin/python3 (bash scripts/setup.sh installs python3-torch)"
+        ) from missing
+
+
+_import_torch()  # first: the tensor types the extension hands over
 
 from ._zoo import (  # noqa: E402
     Batch,
@@ -27,12 +45,19 @@ from ._zoo import (  # noqa: E402
     Session,
     __version__,
     default_session,
+    keep_freed_memory,
     load_model,
+    set_threads,
 )
 from ._zoo import check_model as _check_model  # noqa: E402
 from ._zoo import evaluate_split as _evaluate_split  # noqa: E402
 from . import config as _config  # noqa: E402
 from . import data, metrics  # noqa: E402,F401
+
+# As the zoo command does before any work: big intermediate tensors reuse the
+# heap's freed blocks instead of fresh pages from the kernel (a GIRAFFE
+# decoder pass 219 -> 79 ms, zoo/runtime.h). Process-wide; python/README.md.
+keep_freed_memory()
 
 Config.get = _config.get
 Config.to_dict = _config.to_dict
@@ -91,4 +116,5 @@ __all__ = [
     "load_model",
     "metrics",
     "plugins",
+    "set_threads",
 ]

@@ -3,6 +3,7 @@
 import json
 
 from ._zoo import Evaluation
+from ._zoo import metrics_table as _metrics_table
 
 
 def evaluate(prediction, batch, horizons=None, miss_threshold=2.0):
@@ -15,4 +16,9 @@ def evaluate(prediction, batch, horizons=None, miss_threshold=2.0):
     return json.loads(e.to_json())
 
 
-__all__ = ["Evaluation", "evaluate"]
+def table(result):
+    """The table ``zoo eval`` prints, for a result dict (zoo.evaluate, Evaluation.to_json)."""
+    return _metrics_table(json.dumps(result))
+
+
+__all__ = ["Evaluation", "evaluate", "table"]
