@@ -58,6 +58,9 @@ def test_bad_arguments(test_split):
     with pytest.raises(zoo.Error) as e:
         test_split.split("training")
     assert "training" in one_line(e)
+    with pytest.raises(zoo.Error) as e:
+        test_split.split("train", max_windows=-1)
+    assert "max_windows" in one_line(e)
     with pytest.raises(IndexError):
         test_split[len(test_split)]
     with pytest.raises(IndexError):
