@@ -129,17 +129,18 @@ std::vector<std::string> ProcessGroup::gather_bytes(const std::string& mine) {
   // rank's bytes padded to the largest.
   at::Tensor sizes = at::zeros({world}, at::kDouble);  // exact below 2^53
   sizes[env_.rank] = static_cast<double>(mine.size());
-  all_reduce_sum(sizes);
-  const auto longest = static_cast<int64_t>(sizes.max().item<double>());
-  at::Tensor padded = at::zeros({std::max<int64_t>(longest, 1)}, at::kByte);
-  std::memcpy(padded.data_ptr(), mine.data(), mine.size());
   std::vector<std::vector<at::Tensor>> out;
-  if (env_.rank == 0) {
-    out.emplace_back();
-    for (int r = 0; r < world; ++r)
-      out.back().push_back(at::empty_like(padded));
-  }
   try {
+    std::vector<at::Tensor> one{sizes};
+    impl_->group->allreduce(one)->wait();
+    const auto longest = static_cast<int64_t>(sizes.max().item<double>());
+    at::Tensor padded = at::zeros({std::max<int64_t>(longest, 1)}, at::kByte);
+    std::memcpy(padded.data_ptr(), mine.data(), mine.size());
+    if (env_.rank == 0) {
+      out.emplace_back();
+      for (int r = 0; r < world; ++r)
+        out.back().push_back(at::empty_like(padded));
+    }
     std::vector<at::Tensor> in{padded};
     c10d::GatherOptions options;
     options.rootRank = 0;

@@ -37,7 +37,8 @@ int64_t WindowLoader::num_batches() const {
 }
 
 void WindowLoader::order_for(int64_t epoch) {
-  if (order_epoch_ == epoch) return;
+  // order_epoch_ starts at -1 with no order built: epoch -1 must build it too.
+  if (order_epoch_ == epoch && order_.size() == indices_.size()) return;
   order_ = indices_;
   if (options_.shuffle) {
     std::mt19937_64 rng(options_.seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(epoch));

@@ -28,7 +28,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
       "fp32 or bf16 matrix products (default: [eval] precision, else fp32)")(
       "nproc", po::value<int>(&nproc)->default_value(1),
       "ranks on this machine sharing the batches, --threads each (0: the cores / N); the "
-      "scores equal one process's");
+      "scores equal one process's with as many threads");
   add_common_options(desc, common);
   po::positional_options_description positional;
   positional.add("model", 1);
@@ -36,12 +36,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
   if (!parse(self, args, desc, positional, vm, common)) return kExitOk;
   const data::Split which = parse_split(split);
   check_nproc(nproc);
-  if (nproc > 1) {
-    launch_ranks("eval", args, nproc, common);
-    return kExitOk;
-  }
   apply_runtime(common);
-  const std::unique_ptr<ProcessGroup> group = join_ranks_from_environment();
   Session session(common);
   RunConfigs configs = load_run_configs(session, model_file, data_file, common);
   data::OpenedDataset dataset = open_dataset(configs.dataset, common, session.registries);
@@ -62,6 +57,13 @@ int run(const Command& self, const std::vector<std::string>& args) {
   }
   configs.model.check_unused();
   configs.dataset.check_unused();
+  // A bad flag, config or checkpoint has stopped this process before any
+  // rank starts; each rank then does the same and evaluates its share.
+  if (nproc > 1) {
+    launch_ranks("eval", args, nproc, common);
+    return kExitOk;
+  }
+  const std::unique_ptr<ProcessGroup> group = join_ranks_from_environment();
   const ScoredSplit scored = evaluate_model(*model, plan, dataset, which, common, group.get());
   if (!leads(group.get())) return kExitOk;  // rank 0 prints the scores
   eval::EvaluationInfo about{model->name(),

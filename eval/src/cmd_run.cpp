@@ -101,28 +101,30 @@ int run(const Command& self, const std::vector<std::string>& args) {
   if (jobs < 1) throw UsageError(fmt::format("--jobs: expected 1 or more, got {}", jobs));
   check_nproc(nproc);
   if (nproc > 1 && jobs > 1) throw UsageError("--jobs and --nproc: one or the other");
-  if (nproc > 1) {
-    launch_ranks("run", args, nproc, common);
-    return kExitOk;
-  }
   apply_runtime(common);
-  const std::unique_ptr<ProcessGroup> group = join_ranks_from_environment();
   Session session(common);
   const std::optional<uint64_t> seed =
       vm["seed"].defaulted() ? std::nullopt : std::optional<uint64_t>(common.seed);
   Experiment experiment = Experiment::read(session.load_config(file, common), seed, dataset_index);
   const fs::path dir = out.empty() ? fs::path("runs") / experiment.name : fs::path(out);
   if (experiment.per_dataset && dataset_index < 0) {
-    if (group)
-      throw Error(
-          fmt::format("{}: --nproc with experiment.datasets is not supported yet; run one "
-                      "dataset's experiment at a time",
-                      file));
+    // One child `zoo run --dataset-index I` per dataset, one after the
+    // other; with --nproc each child starts its own ranks.
+    if (DistributedEnv::from_environment().distributed())
+      throw Error(fmt::format(
+          "{}: an experiment over several datasets runs one dataset at a time: start the "
+          "ranks of each with --dataset-index I, or use zoo run --nproc N",
+          file));
     return run_per_dataset(
         args, experiment.dataset_files, dir,
         Manifest{experiment.name, common.profile, experiment.seeds, "", 0, {}, {}, {}, {}, {}},
         common);
   }
+  if (nproc > 1) {
+    launch_ranks("run", args, nproc, common);
+    return kExitOk;
+  }
+  const std::unique_ptr<ProcessGroup> group = join_ranks_from_environment();
   ExperimentRunner runner(session, std::move(experiment), dir, common);
   runner.set_process_group(group.get());
   if (!only.empty()) {

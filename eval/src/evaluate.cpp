@@ -5,7 +5,8 @@
 // batches, rank 0 gathers the predictions (zoo::ProcessGroup::gather_bytes)
 // and adds them, with the batches it collates itself, in batch order. The
 // evaluation and every metric thus see the same predictions in the same
-// order as one process: the scores are equal, not merely close. A sampling
+// order as one process: the scores are equal, not merely close (with the
+// same threads per process: float sums of products depend on them). A sampling
 // model draws with torch's RNG seeded per batch (batch_seed), so its
 // samples do not depend on which rank, or which process, drew them.
 #include <fmt/format.h>
@@ -124,6 +125,15 @@ ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::Opened
   for (auto& [name, metric] : plan.metrics)
     metric->reset();
   auto module = model.module();
+  // Eval mode for the pass, the caller's mode after it (a Python training
+  // loop that evaluates between epochs goes on training).
+  struct ModeRestore {
+    std::shared_ptr<torch::nn::Module> module;
+    bool training;
+    ~ModeRestore() {
+      if (module) module->train(training);
+    }
+  } restore{module, module && module->is_training()};
   if (module) module->eval();
   Predictor predict{model, plan};
   predict.cuda = module && !module->parameters().empty() && module->parameters().front().is_cuda();
@@ -159,13 +169,16 @@ ScoredSplit evaluate_model(Model& model, const RunPlan& plan, const data::Opened
       add(p, batch);
       continue;
     }
-    const std::vector<std::string> all = group->gather_bytes(mine < n ? prediction_bytes(p) : "");
+    // Rank 0 keeps its own prediction; the others send theirs.
+    const std::vector<std::string> all =
+        group->gather_bytes(mine < n && !leader ? prediction_bytes(p) : "");
     if (!leader) continue;
     add(p, batch);
     for (int r = 1; r < world && start + r < n; ++r)
       add(prediction_from_bytes(all[static_cast<std::size_t>(r)], start + r, r), batches.next());
   }
   bar.finish();
+  if (!leader) return scored;  // its metrics saw nothing
   for (auto& [name, metric] : plan.metrics)
     scored.metrics[name] = metric->result();
   return scored;

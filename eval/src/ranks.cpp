@@ -120,10 +120,9 @@ void launch_ranks(const std::string& subcommand, const std::vector<std::string>&
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   if (!failures.empty())
-    throw Error(
-        fmt::format("{} of {} ranks failed: {}; the same command resumes from the last "
-                    "checkpoint",
-                    failures.size(), nproc, fmt::join(failures, ", ")));
+    throw Error(fmt::format(
+        "{} of {} ranks failed: {}{}", failures.size(), nproc, fmt::join(failures, ", "),
+        subcommand == "eval" ? "" : "; the same command resumes from the last checkpoint"));
 }
 
 }  // namespace zoo::cli

@@ -27,7 +27,11 @@ void tensor_field(py::class_<T>& c, const char* name, at::Tensor T::*field, cons
         const at::Tensor& t = self.*field;
         return t.defined() ? py::cast(t) : py::none();
       },
-      [field](T& self, const py::object& value) {
+      [field, name](T& self, const py::object& value) {
+        if (!value.is_none() && !THPVariable_Check(value.ptr()))
+          throw py::type_error(
+              fmt::format("{}: expected a torch.Tensor or None, got {}", name,
+                          py::str(py::type::of(value).attr("__name__")).cast<std::string>()));
         self.*field = value.is_none() ? at::Tensor() : value.cast<at::Tensor>();
       },
       doc);
@@ -148,7 +152,8 @@ void bind_dataset(py::module_& m) {
 Dataset(config, split="all", overrides=(), max_windows=0, seed=0, session=None)
 opens CONFIG (a path or zoo.Config; overrides "dataset.KEY=VALUE"), building
 its window cache when needed. `split` is train, val, test or all; a
-max_windows cap draws a seeded subset as `zoo train` does. len() counts
+max_windows cap draws a seeded subset of a split as `zoo train` does (of
+"all": its first max_windows windows). len() counts
 windows; ds[i] is window i as a Batch of one; ds.batches(64) iterates
 batches as zoo's loaders collate them.)")
       .def(py::init([](const py::object& source, const std::string& split,
@@ -164,6 +169,9 @@ batches as zoo's loaders collate them.)")
                all.opened = std::make_shared<data::OpenedDataset>(
                    cli::open_dataset(*config, session->common, session->impl->registries));
              }
+             // A run's config.toml holds the model's tables too (as zoo eval reads it).
+             for (const char* k : {"model", "train", "eval"})
+               config->mark_used(k);
              config->check_unused();
              return with_split(all, split, max_windows, seed);
            }),

@@ -7,9 +7,10 @@
 
 #include <fmt/format.h>
 
+#include <zoo/datasets/loader.h>
 #include <zoo/error.h>
-#include <zoo/json.h>
 #include <zoo/eval/evaluation.h>
+#include <zoo/json.h>
 #include <zoo/testing/check.h>
 #include <zoo/testing/scenes.h>
 #include <zoo/trainer.h>
@@ -22,9 +23,10 @@
 namespace zoo::python {
 namespace {
 
-LoadedModel load(const py::object& source, const DatasetSplit* dataset,
-                 const std::string& checkpoint, const std::string& device, uint64_t seed,
-                 std::shared_ptr<Session> session, const std::vector<std::string>& overrides) {
+LoadedModel load(const py::object& source, const DatasetSplit* dataset, const py::object& path,
+                 const std::string& device, uint64_t seed, std::shared_ptr<Session> session,
+                 const std::vector<std::string>& overrides) {
+  const std::string checkpoint = path.is_none() ? "" : path_of(path);
   if (!session) session = default_session();
   if (device != "cpu" && device != "cuda")
     throw Error(fmt::format("zoo.load_model: device: expected cpu or cuda, got '{}'", device));
@@ -41,6 +43,14 @@ LoadedModel load(const py::object& source, const DatasetSplit* dataset,
   return m;
 }
 
+// Torch's default CPU generator as it was, when this goes: Python's own
+// draws (shuffles, dropout) go on after zoo's seeded evaluation.
+struct GeneratorRestore {
+  at::Generator generator = at::detail::getDefaultCPUGenerator();
+  at::Tensor state = generator.get_state();
+  ~GeneratorRestore() { generator.set_state(state); }
+};
+
 std::vector<at::Tensor> parameters_of(const LoadedModel& m) {
   auto module = m.model->module();
   return module ? module->parameters() : std::vector<at::Tensor>{};
@@ -52,8 +62,13 @@ void bind_session(py::module_& m) {
 Session(plugin_dirs=(), quiet=False): the built-in readers and metrics and
 the plugins on zoo's search path (ZOO_PLUGIN_PATH, the installed folder)
 and in plugin_dirs. Module-level calls use zoo.default_session().)")
-      .def(py::init<std::vector<std::string>, bool>(),
-           py::arg("plugin_dirs") = std::vector<std::string>{}, py::arg("quiet") = false)
+      .def(py::init([](const std::vector<py::object>& dirs, bool quiet) {
+             std::vector<std::string> paths;
+             for (const py::object& d : dirs)
+               paths.push_back(path_of(d));
+             return std::make_shared<Session>(paths, quiet);
+           }),
+           py::arg("plugin_dirs") = std::vector<py::object>{}, py::arg("quiet") = false)
       .def("plugins", [](const Session& s) {
         py::list out;
         for (const PluginInfo& p : s.impl->loader.plugins()) {
@@ -80,13 +95,16 @@ a Python loop trains parameters() with torch.optim.)")
       .def_property_readonly("name", [](const LoadedModel& x) { return x.model->name(); })
       .def_property_readonly("trainable", [](const LoadedModel& x) { return x.model->trainable(); })
       .def_property_readonly("notes", [](const LoadedModel& x) { return x.model->notes(); })
-      .def_readonly("config", &LoadedModel::config)
+      .def_property_readonly(
+          "config", [](const LoadedModel& x) { return copy_of(x.config); },
+          "A copy of the config the model was built from")
       .def(
           "predict",
           [](LoadedModel& x, const Batch& batch, int64_t samples, bool target_only,
              bool keep_grad) {
             PredictOptions o;
             o.samples = samples, o.target_only = target_only, o.keep_grad = keep_grad;
+            batch.validate();  // its fields may have been set since it was built
             py::gil_scoped_release unlocked;
             return x.model->predict(x.device == "cuda" ? batch.to(torch::kCUDA) : batch, o);
           },
@@ -96,6 +114,7 @@ a Python loop trains parameters() with torch.optim.)")
       .def(
           "loss",
           [](LoadedModel& x, const Batch& batch) {
+            batch.validate();
             py::gil_scoped_release unlocked;
             return x.model->loss(x.device == "cuda" ? batch.to(torch::kCUDA) : batch);
           },
@@ -116,6 +135,11 @@ a Python loop trains parameters() with torch.optim.)")
             if (auto module = x.model->module()) module->train(mode);
           },
           py::arg("mode") = true)
+      .def_property_readonly("training",
+                             [](const LoadedModel& x) {
+                               auto module = x.model->module();
+                               return module && module->is_training();
+                             })
       .def("eval",
            [](LoadedModel& x) {
              if (auto module = x.model->module()) module->eval();
@@ -125,7 +149,9 @@ a Python loop trains parameters() with torch.optim.)")
           py::arg("epoch"), "What zoo's trainer calls before each epoch (objective switches).")
       .def(
           "save",
-          [](LoadedModel& x, const std::string& path) { Trainer::save_model(*x.model, path); },
+          [](LoadedModel& x, const py::object& path) {
+            Trainer::save_model(*x.model, path_of(path));
+          },
           py::arg("path"), "A checkpoint that zoo eval --checkpoint and load_model read.")
       .def("__repr__", [](const LoadedModel& x) {
         int64_t n = 0;
@@ -136,12 +162,12 @@ a Python loop trains parameters() with torch.optim.)")
       });
   m.def(
       "load_model",
-      [](const py::object& config, const DatasetSplit* dataset, const std::string& checkpoint,
+      [](const py::object& config, const DatasetSplit* dataset, const py::object& checkpoint,
          const std::string& device, uint64_t seed, std::shared_ptr<Session> session,
          const std::vector<std::string>& overrides) {
         return load(config, dataset, checkpoint, device, seed, std::move(session), overrides);
       },
-      py::arg("config"), py::arg("dataset") = nullptr, py::arg("checkpoint") = "",
+      py::arg("config"), py::arg("dataset") = nullptr, py::arg("checkpoint") = py::none(),
       py::arg("device") = "cpu", py::arg("seed") = 0, py::arg("session") = nullptr,
       py::arg("overrides") = std::vector<std::string>{},
       R"(The [model] of CONFIG (a path or zoo.Config), built for the windows of `dataset`
@@ -167,6 +193,7 @@ each batch, then to_json() is the JSON zoo eval --json prints.)")
       .def(
           "add",
           [](eval::Evaluation& e, const Prediction& p, const Batch& b) {
+            b.validate();
             py::gil_scoped_release unlocked;
             e.add(p.point.is_cuda() ? p.to(torch::kCPU) : p, b);
           },
@@ -191,7 +218,13 @@ each batch, then to_json() is the JSON zoo eval --json prints.)")
         const data::Split split = cli::parse_split(d.split);
         cli::RunPlan plan =
             cli::read_plan(x.config, d.window(), x.seed, x.session->impl->registries);
+        if (d.indices != data::split_indices(d.opened->set, split, plan.eval_loader.max_windows, 0))
+          throw Error(fmt::format(
+              "zoo.evaluate: scores the {} split as zoo eval does ([eval] max_windows {}); "
+              "this Dataset holds another subset of {} windows (zoo.Evaluation scores any)",
+              d.split, plan.eval_loader.max_windows, d.indices.size()));
         py::gil_scoped_release unlocked;
+        const GeneratorRestore restore;  // zoo eval seeds torch per batch
         const cli::ScoredSplit scored =
             cli::evaluate_model(*x.model, plan, *d.opened, split, x.session->common);
         eval::EvaluationInfo about{

@@ -69,7 +69,7 @@ each override "KEY=VALUE" as `--set` does. `toml` is the resolved text;
 zoo.Config.get (python/zoo/config.py) reads a value.)")
       .def(py::init([](const py::object& path, const std::string& profile,
                        const std::vector<std::string>& overrides) {
-             Config c = Config::load(py::str(path).cast<std::string>());
+             Config c = Config::load(path_of(path));
              if (!profile.empty()) c.apply_profile(profile);
              for (const std::string& s : overrides)
                c.set_assignment(s);
@@ -104,9 +104,21 @@ zoo.Config.get (python/zoo/config.py) reads a value.)")
 
 }  // namespace
 
+Config copy_of(const Config& c) {
+  // Copies of a Config share its state: a merge into an empty one is a
+  // deep copy (values, each key's origin, which keys are paths).
+  Config fresh;
+  fresh.merge(c.prefix(), c);
+  return c.prefix().empty() ? fresh : fresh.table(c.prefix());
+}
+
 Config config_of(const py::object& source) {
-  if (py::isinstance<Config>(source)) return source.cast<Config>();
-  return Config::load(py::str(source).cast<std::string>());
+  if (py::isinstance<Config>(source)) return copy_of(source.cast<Config>());
+  return Config::load(path_of(source));
+}
+
+std::string path_of(const py::handle& path) {
+  return py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
 }
 
 }  // namespace zoo::python

@@ -1,12 +1,12 @@
 """Reading values of a zoo.Config: its resolved TOML, parsed by Python's tomllib."""
 
-import tomllib
-
 _MISSING = object()
 
 
 def to_dict(config):
     """The resolved config as nested dicts."""
+    import tomllib  # Python 3.11 and later (Debian 12's); imported when first needed
+
     return tomllib.loads(config.toml)
 
 

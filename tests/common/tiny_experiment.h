@@ -49,6 +49,21 @@ model = "tiny-vlstm.toml"
 )");
   }
   Result zoo(const std::string& args) const { return run_zoo(args + " --threads 1 --quiet", env); }
+  // rhino-exp.toml: runs giraffe and rhino (stage_run giraffe) in `order`
+  // (a TOML list), after write_stage_models().
+  std::filesystem::path write_stage_experiment(
+      const std::string& order = R"(["giraffe", "rhino"])") const {
+    return dir.write("rhino-exp.toml", R"([experiment]
+name = "tiny-rhino"
+dataset = "tiny-data.toml"
+runs = )" + order + R"(
+[runs.giraffe]
+model = "tiny-giraffe.toml"
+[runs.rhino]
+model = "tiny-rhino.toml"
+stage_run = "giraffe"
+)");
+  }
   // tiny-giraffe.toml and tiny-rhino.toml (a RHINO on that GIRAFFE).
   void write_stage_models() const {
     dir.write("tiny-giraffe.toml", "extends = '" + kSource + R"(/configs/models/giraffe.toml'

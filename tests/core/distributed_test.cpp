@@ -208,6 +208,28 @@ TEST(DataParallel, SumsOverRanks) {
   EXPECT_TRUE(torch::equal(seen[1], seen[0]));
 }
 
+// gather_bytes: rank 0 gets each rank's bytes in rank order, whatever
+// their sizes (empty ones and zero bytes included); the others get nothing.
+TEST(DataParallel, GatherBytesBringsEveryRanksBytesToRankZero) {
+  const int port = zoo::test::free_port();
+  const std::vector<std::string> sent{std::string("a\0b", 3), "", std::string(70000, 'z')};
+  std::vector<std::string> got[3], empty_round;
+  auto run = [&](int r) {
+    zoo::ProcessGroup group(rank_env(r, 3, port), std::chrono::seconds(10));
+    got[r] = group.gather_bytes(sent[static_cast<std::size_t>(r)]);
+    if (r == 0)
+      empty_round = group.gather_bytes("");
+    else
+      group.gather_bytes("");
+  };
+  std::thread a(run, 0), b(run, 1), c(run, 2);
+  a.join(), b.join(), c.join();
+  EXPECT_EQ(got[0], sent);
+  EXPECT_TRUE(got[1].empty());
+  EXPECT_TRUE(got[2].empty());
+  EXPECT_EQ(empty_round, std::vector<std::string>(3, ""));
+}
+
 TEST(DataParallel, ShardsCoverEachBatchOnce) {
   for (int world : {1, 2, 3, 7})
     for (int64_t windows : {1, 4, 5, 64}) {

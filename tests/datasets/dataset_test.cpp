@@ -216,6 +216,11 @@ TEST(Loader, BatchesCoverTheSplitShuffledBySeedAndEpoch) {
   EXPECT_TRUE(torch::equal(e0.history, again.history));  // same seed and epoch
   EXPECT_FALSE(torch::equal(e0.history, e1.history));    // another epoch, another order
   EXPECT_DOUBLE_EQ(e0.dt, 0.1);
+  // Any epoch number orders the windows, -1 (the loader's "none yet") too.
+  WindowLoader fresh(d.set, train, d.spec.windows, o);
+  zoo::Batch minus = fresh.batch(0, -1);
+  EXPECT_EQ(minus.batch_size(), 16);
+  EXPECT_TRUE(torch::equal(minus.history, loader.batch(0, -1).history));
 
   auto capped = split_indices(d.set, Split::kTrain, 25, 1);
   EXPECT_EQ(capped.size(), 25u);

@@ -85,16 +85,7 @@ TEST(DataParallel, AnExperimentRunsWithTwoRanks) {
 TEST(DataParallel, ShardedEvaluationGivesOneProcesssScores) {
   Tiny t;
   t.write_stage_models();
-  const fs::path experiment = t.dir.write("rhino-exp.toml", R"([experiment]
-name = "tiny-rhino"
-dataset = "tiny-data.toml"
-runs = ["giraffe", "rhino"]
-[runs.giraffe]
-model = "tiny-giraffe.toml"
-[runs.rhino]
-model = "tiny-rhino.toml"
-stage_run = "giraffe"
-)");
+  const fs::path experiment = t.write_stage_experiment();
   const fs::path out = t.dir.path / "runs";
   auto trained = t.zoo("run " + experiment.string() + " --out " + out.string());
   ASSERT_EQ(trained.code, 0) << trained.err;
@@ -166,6 +157,13 @@ TEST(DataParallel, BadNprocAndTimeoutAreOneLine) {
                                    t.env + " WORLD_SIZE=2 RANK=0");
   EXPECT_EQ(nested.code, 2);
   EXPECT_NE(nested.err.find("already one rank of several"), std::string::npos) << nested.err;
+  // zoo eval --nproc checks its inputs before starting ranks: one message.
+  auto eval = t.zoo("eval " + t.vlstm.string() + " --data " + t.dataset.string() + " --nproc 2");
+  EXPECT_EQ(eval.code, 2);
+  const std::string required = "--checkpoint FILE is required";
+  const auto first = eval.err.find(required);
+  ASSERT_NE(first, std::string::npos) << eval.err;
+  EXPECT_EQ(eval.err.find(required, first + 1), std::string::npos) << eval.err;
   auto timeout = zoo::test::run_zoo(train_args(t, t.dir.path / "t"),
                                     t.env + " WORLD_SIZE=2 RANK=0 ZOO_DIST_TIMEOUT=soon");
   EXPECT_EQ(timeout.code, 1);

@@ -96,6 +96,28 @@ TEST(ExperimentDatasets, OneReportWithRowsDatasetByHorizon) {
   EXPECT_TRUE(fs::exists(out / "tiny-b/report.md"));
 }
 
+// --nproc 2: each dataset's child starts its two ranks; the same report
+// (CV's numbers identical; V-LSTM's trained by two ranks, within rounding).
+TEST(ExperimentDatasets, EachDatasetTrainsWithTheRanksOfNproc) {
+  TwoDatasets t;
+  const fs::path experiment = t.two_datasets(R"(["tiny-data.toml", "tiny-b.toml"])");
+  const fs::path one = t.dir.path / "one", two = t.dir.path / "two";
+  Result a = t.zoo("run " + experiment.string() + " --out " + one.string());
+  ASSERT_EQ(a.code, 0) << a.err;
+  Result b = t.zoo("run " + experiment.string() + " --out " + two.string() + " --nproc 2");
+  ASSERT_EQ(b.code, 0) << b.err;
+  for (const char* d : {"tiny", "tiny-b"}) {
+    EXPECT_NE(slurp(two / d / "vlstm" / "train.log").find(", 2 data-parallel ranks"),
+              std::string::npos)
+        << d;
+    EXPECT_EQ(rmse(two / d / "cv/metrics.json", "rmse", "50"),
+              rmse(one / d / "cv/metrics.json", "rmse", "50"));
+    const double v1 = rmse(one / d / "vlstm/metrics.json", "rmse", "50");
+    EXPECT_NEAR(rmse(two / d / "vlstm/metrics.json", "rmse", "50"), v1, 1e-3 * v1) << d;
+  }
+  EXPECT_TRUE(fs::exists(two / "report.md"));
+}
+
 TEST(ExperimentDatasets, BadDatasetListsAreOneLineErrors) {
   TwoDatasets t;
   const fs::path out = t.dir.path / "bad";

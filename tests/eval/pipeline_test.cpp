@@ -232,21 +232,8 @@ TEST(Pipeline, ReportShowsIntentionAccuracyBesideTheClassShares) {
 TEST(Pipeline, StageRunHandsATrainedStageToTheNextRun) {
   Tiny t;
   t.write_stage_models();
-  auto experiment = [&](const std::string& order) {
-    return t.dir.write("rhino-exp.toml", R"([experiment]
-name = "tiny-rhino"
-dataset = "tiny-data.toml"
-runs = )" + order + R"(
-[runs.giraffe]
-model = "tiny-giraffe.toml"
-[runs.rhino]
-model = "tiny-rhino.toml"
-stage_run = "giraffe"
-)");
-  };
   const fs::path out = t.dir.path / "runs";
-  Result r =
-      t.zoo("run " + experiment("[\"giraffe\", \"rhino\"]").string() + " --out " + out.string());
+  Result r = t.zoo("run " + t.write_stage_experiment().string() + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string config = slurp(out / "rhino/config.toml");
   EXPECT_NE(config.find((out / "giraffe/checkpoint/best.pt").string()), std::string::npos)
@@ -259,10 +246,7 @@ stage_run = "giraffe"
   // Again, from the checkpoints: RHINO's samples are the same bytes (its
   // sampling is seeded before evaluation, trained in this process or not).
   const std::string first = slurp(out / "rhino/metrics.json");
-  ASSERT_EQ(
-      t.zoo("run " + experiment("[\"giraffe\", \"rhino\"]").string() + " --out " + out.string())
-          .code,
-      0);
+  ASSERT_EQ(t.zoo("run " + t.write_stage_experiment().string() + " --out " + out.string()).code, 0);
   EXPECT_EQ(slurp(out / "rhino/metrics.json"), first);
   EXPECT_NE(r.out.find("| 5.0 s (50) |"), std::string::npos);
   // Moved elsewhere, the runs keep their training hashes: nothing retrains.
@@ -271,18 +255,13 @@ stage_run = "giraffe"
   fs::rename(out, moved);
   const std::string giraffe_log = slurp(moved / "giraffe/train.log");
   const std::string rhino_log = slurp(moved / "rhino/train.log");
-  ASSERT_EQ(
-      t.zoo("run " + experiment("[\"giraffe\", \"rhino\"]").string() + " --out " + moved.string())
-          .code,
-      0);
+  ASSERT_EQ(t.zoo("run " + t.write_stage_experiment().string() + " --out " + moved.string()).code,
+            0);
   EXPECT_EQ(slurp(moved / "giraffe/train.log"), giraffe_log);
   EXPECT_EQ(slurp(moved / "rhino/train.log"), rhino_log);
   EXPECT_EQ(slurp(moved / "rhino/metrics.json"), first);
   fs::rename(moved, out);  // back, and its config.toml files pointed here again
-  ASSERT_EQ(
-      t.zoo("run " + experiment("[\"giraffe\", \"rhino\"]").string() + " --out " + out.string())
-          .code,
-      0);
+  ASSERT_EQ(t.zoo("run " + t.write_stage_experiment().string() + " --out " + out.string()).code, 0);
 
   // zoo report --scene: each column's prediction for test windows 0 and 3,
   // and RHINO's hypergraph beside its matrices.
@@ -319,7 +298,7 @@ stage_run = "giraffe"
       << far.err;
 
   // With seeds, each RHINO gets the GIRAFFE of its own seed.
-  std::string text = slurp(experiment("[\"giraffe\", \"rhino\"]"));
+  std::string text = slurp(t.write_stage_experiment());
   text.replace(text.find("\nruns = "), 1, "\nseeds = [0, 1]\n");
   const fs::path seeded = t.dir.write("seeded.toml", text);
   const fs::path seeded_out = t.dir.path / "seeded";
@@ -332,8 +311,8 @@ stage_run = "giraffe"
                 .find((seeded_out / "giraffe-seed0/checkpoint/best.pt").string()),
             std::string::npos);
 
-  Result wrong = t.zoo("run " + experiment("[\"rhino\", \"giraffe\"]").string() + " --out " +
-                       (t.dir.path / "wrong").string());
+  Result wrong = t.zoo("run " + t.write_stage_experiment(R"(["rhino", "giraffe"])").string() +
+                       " --out " + (t.dir.path / "wrong").string());
   EXPECT_EQ(wrong.code, 1);
   EXPECT_EQ(wrong.err_lines(), 1) << wrong.err;
   EXPECT_NE(wrong.err.find("runs.rhino.stage_run: expected a run listed before 'rhino', got "

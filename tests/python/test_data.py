@@ -42,6 +42,7 @@ def test_one_batch_metrics(test_split):
 
 def test_indexing_batches_and_the_torch_adaptor_give_the_same_windows(test_split):
     first = next(iter(test_split.batches(8)))
+    assert next(iter(test_split.batches(8, epoch=-1))).batch_size == 8  # any epoch number
     assert first.batch_size == 8 and len(test_split.batches(8)) == (len(test_split) + 7) // 8
     for i in (0, 7):
         one = test_split[i]

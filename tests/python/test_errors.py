@@ -76,5 +76,13 @@ def test_bad_arguments(test_split):
         zoo.Evaluation(horizons=[0, 10])
     with pytest.raises(AttributeError):
         zoo.Batch(histroy=torch.zeros(1, 9, 30, 4))
+    with pytest.raises(TypeError) as e:
+        zoo.Batch(history=[[0.0]])
+    assert "history: expected a torch.Tensor or None, got list" in str(e.value)
+    batch = test_split.batch([0, 1])
+    batch.future = batch.future[:, :, :10]  # changed after it was built
+    with pytest.raises(zoo.Error) as e:
+        zoo.load_model(f"{SOURCE}/configs/models/cv.toml").predict(batch)
+    assert "future" in one_line(e)
     with pytest.raises(zoo.Error):
         zoo.evaluate(zoo.load_model(f"{SOURCE}/configs/models/cv.toml"), test_split.split("all"))

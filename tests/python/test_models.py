@@ -1,10 +1,11 @@
 """Models from Python: a Python training loop through zoo's loss (autograd
 across), plugin models predicting, checkpoints the CLI reads, zoo check."""
 
+import pytest
 import torch
 
 import zoo
-from conftest import SAMPLE, SOURCE, write_tiny_vlstm, zoo_cli_json
+from conftest import SAMPLE, SOURCE, write_tiny_vlstm, zoo_cli, zoo_cli_json
 
 
 def mean_loss(model, batches):
@@ -35,12 +36,12 @@ def test_a_python_training_loop_lowers_vlstms_loss(tmp_path):
     # Saved from Python, scored by zoo eval: the numbers zoo.evaluate gives.
     model.eval()
     checkpoint = tmp_path / "python.pt"
-    model.save(str(checkpoint))
+    model.save(checkpoint)  # a pathlib.Path, as any path argument
     config = write_tiny_vlstm(tmp_path)
     test = train.split("test")
     cli = zoo_cli_json("eval", config, "--data", SAMPLE, "--checkpoint", checkpoint)
     assert zoo.evaluate(model, test) == cli
-    reloaded = zoo.load_model(config, dataset=test, checkpoint=str(checkpoint))
+    reloaded = zoo.load_model(config, dataset=test, checkpoint=checkpoint)
     assert zoo.evaluate(reloaded, test) == cli
 
 
@@ -68,3 +69,37 @@ def test_zoo_check_of_a_model():
     report = zoo.check(model)
     assert report.passed, report.summary
     assert "causality" in report.summary and "properties passed" in report.summary
+
+
+def test_zoo_evaluate_leaves_pythons_state_as_it_was(test_split, tmp_path):
+    model = zoo.load_model(write_tiny_vlstm(tmp_path), dataset=test_split)
+    model.train()
+    torch.manual_seed(5)
+    expected = torch.rand(3)
+    torch.manual_seed(5)
+    zoo.evaluate(model, test_split)  # seeds torch per batch inside
+    assert torch.equal(torch.rand(3), expected)
+    assert model.training  # the training mode it had
+    with pytest.raises(zoo.Error) as e:  # a subset is not what zoo eval scores
+        zoo.evaluate(model, test_split.split("test", max_windows=10))
+    assert "subset of 10 windows" in str(e.value)
+
+
+def test_configs_are_not_shared_with_what_they_build(tmp_path):
+    config = zoo.Config(write_tiny_vlstm(tmp_path))
+    model = zoo.load_model(config, overrides=["model.embedding=4"])
+    assert config.get("model.embedding") == 8  # the caller's config as it was
+    assert model.config.get("model.embedding") == 4
+    model.config.set("model.embedding", 2)  # a copy: the model's own stays
+    assert model.config.get("model.embedding") == 4
+
+
+def test_a_runs_config_toml_opens_as_model_and_dataset(tmp_path):
+    run = tmp_path / "run"  # config.toml beside the checkpoint: both configs in one file
+    zoo_cli("train", write_tiny_vlstm(tmp_path), "--data", SAMPLE, "--out", run,
+            "--set", "train.epochs=1", "--set", "train.max_windows=32")
+    both = run / "config.toml"
+    test = zoo.Dataset(both, split="test")
+    assert len(test) == len(zoo.Dataset(SAMPLE, split="test"))
+    model = zoo.load_model(both, dataset=test, checkpoint=run / "checkpoint" / "best.pt")
+    assert model.name == "vlstm"
