@@ -10,6 +10,7 @@
 #include <chrono>
 #include <regex>
 
+#include <zoo/json.h>
 #include <zoo/trainer.h>
 
 #include "cli_runner.h"
@@ -96,6 +97,11 @@ TEST(DataParallel, ShardedEvaluationGivesOneProcesssScores) {
   auto one = t.zoo(eval);
   ASSERT_EQ(one.code, 0) << one.err;
   ASSERT_NE(one.out.find("\"best_of_k\""), std::string::npos) << one.out;
+  // 40 windows in batches of 8: 5 batches, so both world sizes end with an
+  // uneven round. (Rank 0 scoring everything alone would pass the equality
+  // below too; the per-batch seeding is what makes it hold when ranks 1 and
+  // 2 draw: with one seed for the split it fails, checked by hand.)
+  ASSERT_EQ(zoo::parse_json(one.out, "eval").at("windows", "eval").number, 40);
   for (int n : {2, 3}) {
     auto ranks = t.zoo(eval + " --nproc " + std::to_string(n));
     ASSERT_EQ(ranks.code, 0) << ranks.err;
