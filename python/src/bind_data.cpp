@@ -131,6 +131,14 @@ DatasetSplit with_split(const DatasetSplit& of, const std::string& split, int64_
   return out;
 }
 
+// Window i of the split (negative: from the end, as Python counts).
+std::size_t position(const DatasetSplit& d, int64_t i) {
+  const auto n = static_cast<int64_t>(d.indices.size());
+  if (i < 0) i += n;
+  if (i < 0 || i >= n) throw py::index_error(fmt::format("window {} of {}", i, n));
+  return static_cast<std::size_t>(i);
+}
+
 // The dataset's batches of one split, as zoo's loaders build them.
 struct BatchIterator {
   DatasetSplit split;
@@ -209,10 +217,7 @@ batches as zoo's loaders collate them.)")
       .def(
           "window_info",
           [](const DatasetSplit& d, int64_t i) {
-            const auto n = static_cast<int64_t>(d.indices.size());
-            if (i < 0) i += n;
-            if (i < 0 || i >= n) throw py::index_error(fmt::format("window {} of {}", i, n));
-            const data::Window& w = d.opened->set.windows[d.indices[static_cast<std::size_t>(i)]];
+            const data::Window& w = d.opened->set.windows[d.indices[position(d, i)]];
             const data::Recording& r =
                 d.opened->set.recordings[static_cast<std::size_t>(w.recording)];
             return py::dict(
@@ -223,25 +228,18 @@ batches as zoo's loaders collate them.)")
           py::arg("i"), "Where window i comes from: recording, target vehicle id, sample of t.")
       .def("__len__", [](const DatasetSplit& d) { return d.indices.size(); })
       .def("__getitem__",
-           [](const DatasetSplit& d, int64_t i) {
-             const auto n = static_cast<int64_t>(d.indices.size());
-             if (i < 0) i += n;
-             if (i < 0 || i >= n) throw py::index_error(fmt::format("window {} of {}", i, n));
-             return d.batch_of({static_cast<std::size_t>(i)});
-           })
+           [](const DatasetSplit& d, int64_t i) { return d.batch_of({position(d, i)}); })
       .def(
           "batch",
           [](const DatasetSplit& d, const std::vector<int64_t>& positions) {
             std::vector<std::size_t> p;
-            for (int64_t i : positions) {
-              if (i < 0 || i >= static_cast<int64_t>(d.indices.size()))
-                throw py::index_error(fmt::format("window {} of {}", i, d.indices.size()));
-              p.push_back(static_cast<std::size_t>(i));
-            }
+            for (int64_t i : positions)
+              p.push_back(position(d, i));
             py::gil_scoped_release unlocked;
             return d.batch_of(p);
           },
-          py::arg("positions"), "The windows at these positions as one Batch.")
+          py::arg("positions"),
+          "The windows at these positions (negative from the end) as one Batch.")
       .def(
           "batches",
           [](const DatasetSplit& d, int64_t batch_size, bool shuffle, uint64_t seed,

@@ -50,6 +50,7 @@ def test_indexing_batches_and_the_torch_adaptor_give_the_same_windows(test_split
         assert torch.equal(one.history[0], first.history[i])
         assert torch.equal(one.future_mask[0], first.future_mask[i])
     assert torch.equal(test_split[-1].history, test_split[len(test_split) - 1].history)
+    assert torch.equal(test_split.batch([0, -1]).history[1], test_split[-1].history[0])
     adaptor = zoo.data.TorchDataset(test_split)
     loader = torch.utils.data.DataLoader(adaptor, batch_size=8, collate_fn=adaptor.collate)
     again = next(iter(loader))

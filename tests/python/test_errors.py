@@ -64,7 +64,9 @@ def test_bad_arguments(test_split):
     with pytest.raises(IndexError):
         test_split[len(test_split)]
     with pytest.raises(IndexError):
-        test_split.batch([0, -1])
+        test_split.batch([0, len(test_split)])
+    with pytest.raises(IndexError):
+        test_split.batch([-len(test_split) - 1])
     with pytest.raises(zoo.Error):
         test_split.batches(0)
     with pytest.raises(zoo.Error) as e:
