@@ -9,10 +9,12 @@
 
 #include "gru_cell_kernel.h"
 #include "gru_internal.h"
+#include "step_weight.h"
 
 namespace zoo::nn {
 
 using internal::SerialWhenSmall;
+using internal::step_weight;
 
 namespace {
 
@@ -101,6 +103,8 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
     gi_all =
         torch::addmm(weights[2], x.transpose(0, 1).reshape({T * R, I}), w_ih).view({T, R, 3 * H});
   auto h = torch::zeros({R, H}, x.options().dtype(torch::kFloat));
+  w_hh = step_weight(weights[1]);
+  if (!all_steps) w_ih = step_weight(weights[0]);
   SerialWhenSmall serial(R * 3 * H);
   for (int64_t t = 0; t < T; ++t) {
     if (all_steps) {
@@ -135,7 +139,7 @@ ProjectedGruImpl::Output ProjectedGruImpl::run(const torch::Tensor& gi, const to
   }
   std::vector<torch::Tensor> outputs;
   outputs.reserve(static_cast<std::size_t>(T));
-  auto w_hh = weight_hh.t();
+  auto w_hh = step_weight(weight_hh);
   SerialWhenSmall serial(R * 3 * H);
   for (int64_t t = 0; t < T; ++t) {
     h = gru_cell(gi[t], torch::mm(h, w_hh), h, {}, bias_hh);  // [R, H]

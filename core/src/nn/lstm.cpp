@@ -4,6 +4,8 @@
 
 #include <torch/torch.h>
 
+#include "step_weight.h"
+
 namespace zoo::nn {
 
 torch::Tensor lstm_input_gates(const torch::nn::LSTM& lstm, const torch::Tensor& x) {
@@ -13,7 +15,7 @@ torch::Tensor lstm_input_gates(const torch::nn::LSTM& lstm, const torch::Tensor&
 
 torch::Tensor lstm_unroll(const torch::nn::LSTM& lstm, const torch::Tensor& gates, int64_t steps) {
   const int64_t R = gates.size(0), H = lstm->options.hidden_size();
-  auto w_hh = lstm->named_parameters()["weight_hh_l0"].t();  // [H, 4H]
+  auto w_hh = internal::step_weight(lstm->named_parameters()["weight_hh_l0"]);  // [H, 4H]
   auto h = torch::zeros({R, H}, gates.options());
   auto c = torch::zeros({R, H}, gates.options());
   std::vector<torch::Tensor> outputs;
