@@ -59,8 +59,8 @@ struct RunPlan {
   double miss_threshold = 2.0;
   PredictOptions predict;                     // [eval] samples, target_only
   Precision precision = Precision::kFloat32;  // [eval] precision: of the products at evaluation
-  uint64_t seed =
-      0;  // with the batch index, seeds torch before each evaluated batch (sampling models)
+  // With the batch index, seeds torch before each evaluated batch (sampling models).
+  uint64_t seed = 0;
   // [eval] metrics beyond the built-in ones (which eval::Evaluation always
   // computes), each built from `registries` with its table [eval.NAME].
   std::vector<std::pair<std::string, std::shared_ptr<Metric>>> metrics;
