@@ -23,23 +23,12 @@ session.
 import argparse
 import ctypes
 import os
-import statistics
 import sys
-import time
 import types
 
 import torch
 
-
-def median_ms(step, repeats, warmup=3):
-    for _ in range(warmup):
-        step()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        step()
-        times.append((time.perf_counter() - start) * 1e3)
-    return statistics.median(times)
+from timing import median_ms  # bench/timing.py (the script's folder is on sys.path)
 
 
 def windows(batch, agents, past, future):

@@ -13,7 +13,6 @@ evaluation (zoo.evaluate).
 
 import json
 import os
-import statistics
 import subprocess
 import sys
 import time
@@ -21,21 +20,11 @@ import time
 import torch
 
 import zoo
+from timing import median_ms  # bench/timing.py (the script's folder is on sys.path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SAMPLE = os.path.join(ROOT, "configs", "datasets", "ngsim-us101-sample.toml")
 ZOO = os.path.join(ROOT, "build", "bin", "zoo")
-
-
-def median_ms(step, warmup=3, repeats=20):
-    for _ in range(warmup):
-        step()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        step()
-        times.append((time.perf_counter() - start) * 1e3)
-    return statistics.median(times)
 
 
 def cpp_ms_per_window(config):
@@ -58,7 +47,7 @@ def main():
         cpp = cpp_ms_per_window(config)
         for B in (1, 64):
             batch = test.batch(list(range(B)))
-            py = median_ms(lambda: model.predict(batch)) / B
+            py = median_ms(lambda: model.predict(batch), 20) / B
             print(f"{model.name:9} {B:5}  {py:16.4f}  {cpp[B]:13.4f}  {py - cpp[B]:+20.4f}")
     model = zoo.load_model(os.path.join(ROOT, "configs", "models", "vlstm.toml"), dataset=test)
     start = time.perf_counter()
