@@ -18,6 +18,8 @@ add_library(zoo_core SHARED
   src/nn/gru.cpp
   src/nn/gru_cell_kernel.cpp
   src/nn/gru_grad_kernel.cpp
+  src/nn/packed_gemm.cpp
+  src/nn/packed_step.cpp
   src/nn/gru_sequence.cpp
   src/nn/lstm.cpp
   src/nn/rollout.cpp

@@ -93,7 +93,11 @@ double matmul_flops(const std::string& op, const std::vector<std::vector<int64_t
       n *= static_cast<double>(s);
     return n;
   };
-  if (op == "aten::mm" || op == "aten::bmm") return product(0, 1);
+  if (op == "aten::mm" || op == "aten::bmm" || op == "zoo::packed_mm") return product(0, 1);
+  // zoo's GRU step on a packed weight (core/src/nn/packed_step.cpp): h [R, H] x W_hh^T [H, 3H].
+  if (op == "zoo::gru_packed_step" && !shapes.empty() && shapes[0].size() == 2)
+    return 6.0 * static_cast<double>(shapes[0][0]) *
+           static_cast<double>(shapes[0][1] * shapes[0][1]);
   if (op == "aten::addmm" || op == "aten::baddbmm" || op == "aten::addbmm") return product(1, 2);
   if (op == "aten::mv" || op == "aten::dot") return vector(0);
   if (op == "aten::addmv") return vector(1);

@@ -30,6 +30,7 @@ add_executable(zoo_core_tests
   gru_test.cpp
   loader_test.cpp
   nn_test.cpp
+  packed_gemm_test.cpp
   precision_test.cpp
   prefetch_test.cpp
   registry_test.cpp

@@ -57,7 +57,8 @@ struct Twins {
 
 TEST(GruSequence, GradientsEqualTorchGrusForEveryInputAndWeight) {
   torch::manual_seed(21);
-  for (int64_t H : {1, 7, 37}) {
+  // 32: a multiple of 16, the packed kernels' step (packed_gemm.h) where the CPU has them.
+  for (int64_t H : {1, 7, 37, 32}) {
     for (int64_t T : {1, 6}) {
       Twins twins(5, H);
       auto x = torch::randn({9, T, 5});

@@ -142,17 +142,24 @@ TEST(GruLastHidden, MatchesTorchGruBothWaysOfProjecting) {
   EXPECT_GT(gru->all_weights()[1].grad().abs().sum().item<double>(), 0.0);
 }
 
+// H 40 runs the fused cell after LibTorch's product, H 48 the packed step
+// (packed_gemm.h) where the CPU has AVX-512.
 TEST(ProjectedGru, InferenceEqualsTheTrainingPath) {
   torch::manual_seed(10);
-  Pair p(6, 40);
-  auto x = torch::randn({11, 8, 6});
-  auto trained = p.ours(x).outputs;
-  ASSERT_TRUE(trained.requires_grad());
-  torch::NoGradGuard no_grad;
-  EXPECT_LT(max_diff(p.ours(x).outputs, trained.detach()), 2e-6);
-  EXPECT_LT(max_diff(p.ours->unroll(x.select(1, 0), 5).outputs,
-                     std::get<0>(p.reference(x.select(1, 0).unsqueeze(1).expand({11, 5, 6})))),
-            1e-5);
+  for (int64_t H : {40, 48}) {
+    Pair p(6, H);
+    auto x = torch::randn({11, 8, 6});
+    auto trained = p.ours(x).outputs;
+    ASSERT_TRUE(trained.requires_grad());
+    torch::NoGradGuard no_grad;
+    auto inferred = p.ours(x);
+    EXPECT_LT(max_diff(inferred.outputs, trained.detach()), 2e-6) << H;
+    EXPECT_TRUE(inferred.last.equal(inferred.outputs.select(1, 7))) << H;
+    EXPECT_LT(max_diff(p.ours->unroll(x.select(1, 0), 5).outputs,
+                       std::get<0>(p.reference(x.select(1, 0).unsqueeze(1).expand({11, 5, 6})))),
+              1e-5)
+        << H;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // and the profile's calls, self times and FLOPs of real ops.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
+#include <zoo/nn/gru.h>
 
 #include <algorithm>
 
@@ -25,6 +26,9 @@ TEST(OpProfile, CountsTwoMknPerProduct) {
   EXPECT_EQ(matmul_flops("aten::baddbmm", {{3, 4, 6}, {3, 4, 5}, {3, 5, 6}}), 2.0 * 3 * 4 * 5 * 6);
   EXPECT_EQ(matmul_flops("aten::mv", {{4, 5}, {5}}), 2.0 * 4 * 5);
   EXPECT_EQ(matmul_flops("aten::addmv", {{4}, {4, 5}, {5}}), 2.0 * 4 * 5);
+  // zoo's own: the backward's product on a packed weight, the GRU step (h [R, H] x [H, 3H]).
+  EXPECT_EQ(matmul_flops("zoo::packed_mm", {{4, 5}, {5, 6}}), 2.0 * 4 * 5 * 6);
+  EXPECT_EQ(matmul_flops("zoo::gru_packed_step", {{4, 16}, {4, 48}}), 2.0 * 4 * 16 * 48);
   // Not a product, or too few inputs: nothing.
   EXPECT_EQ(matmul_flops("aten::add", {{4, 5}, {4, 5}}), 0.0);
   EXPECT_EQ(matmul_flops("aten::mm", {{4, 5}}), 0.0);
@@ -71,6 +75,21 @@ TEST(OpProfile, ListsOneOpPerInputShapes) {
   ASSERT_NE(find(ops, "aten::mm [4, 5] x [5, 6]"), nullptr);
   ASSERT_NE(find(ops, "aten::mm [2, 3] x [3, 1]"), nullptr);
   EXPECT_EQ(find(ops, "aten::mm [2, 3] x [3, 1]")->flops, 2.0 * 2 * 3 * 1);
+}
+
+// zoo's GRU steps on a packed weight (core/src/nn/packed_step.cpp) are
+// products too: counted as one op a step with the FLOPs of h W_hh^T.
+TEST(OpProfile, CountsTheFlopsOfZoosPackedGruSteps) {
+  torch::NoGradGuard no_grad;
+  torch::nn::GRU gru(torch::nn::GRUOptions(3, 32).batch_first(true));
+  auto x = torch::randn({5, 7, 3});
+  OpProfile profile;
+  zoo::nn::gru_last_hidden(*gru, x);
+  auto ops = profile.stop();
+  const OpStat* step = find(ops, "zoo::gru_packed_step");
+  if (!step) GTEST_SKIP() << "this CPU multiplies with LibTorch (no AVX-512)";
+  EXPECT_EQ(step->calls, 7);
+  EXPECT_EQ(step->flops, 7 * 2.0 * 5 * 32 * 96);
 }
 
 TEST(OpProfile, OnlyOneAtATime) {

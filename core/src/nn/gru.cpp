@@ -103,14 +103,20 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
     gi_all =
         torch::addmm(weights[2], x.transpose(0, 1).reshape({T * R, I}), w_ih).view({T, R, 3 * H});
   auto h = torch::zeros({R, H}, x.options().dtype(torch::kFloat));
-  w_hh = step_weight(weights[1]);
+  const auto packed = internal::packed_recurrent_weight(weights[1]);
   if (!all_steps) w_ih = step_weight(weights[0]);
+  w_hh = torch::Tensor();  // cast for autocast when first needed
   SerialWhenSmall serial(R * 3 * H);
   for (int64_t t = 0; t < T; ++t) {
-    if (all_steps) {
-      h = gru_cell(gi_all[t], torch::mm(h, w_hh), h, {}, weights[3]);  // [R, H]
+    const auto gi = all_steps ? gi_all[t] : torch::mm(x.select(1, t), w_ih);  // [R, 3H]
+    const auto b_ih = all_steps ? torch::Tensor() : weights[2];
+    if (packed && internal::packed_step_fits(gi, h, b_ih, weights[3])) {
+      auto next = torch::empty({R, H}, h.options());
+      internal::packed_step(gi, h, *packed, b_ih, weights[3], next.data_ptr<float>(), H);
+      h = next;  // [R, H]
     } else {
-      h = gru_cell(torch::mm(x.select(1, t), w_ih), torch::mm(h, w_hh), h, weights[2], weights[3]);
+      if (!w_hh.defined()) w_hh = step_weight(weights[1]);
+      h = gru_cell(gi, torch::mm(h, w_hh), h, b_ih, weights[3]);  // [R, H]
     }
   }
   return h;
@@ -137,10 +143,21 @@ ProjectedGruImpl::Output ProjectedGruImpl::run(const torch::Tensor& gi, const to
       return {hs.all.transpose(0, 1).contiguous(), hs.last};
     }
   }
+  SerialWhenSmall serial(R * 3 * H);
+  const auto packed = internal::packed_recurrent_weight(weight_hh);
+  if (packed && T > 0 && internal::packed_step_fits(gi[0], h, {}, bias_hh)) {
+    // Each step writes its state into the outputs, and reads it from there.
+    auto all = torch::empty({R, T, H}, h.options());  // [R, T, H]
+    for (int64_t t = 0; t < T; ++t) {
+      auto out = all.select(1, t);
+      internal::packed_step(gi[t], h, *packed, {}, bias_hh, out.data_ptr<float>(), T * H);
+      h = out;  // [R, H], rows T H apart
+    }
+    return {all, h.contiguous()};
+  }
   std::vector<torch::Tensor> outputs;
   outputs.reserve(static_cast<std::size_t>(T));
   auto w_hh = step_weight(weight_hh);
-  SerialWhenSmall serial(R * 3 * H);
   for (int64_t t = 0; t < T; ++t) {
     h = gru_cell(gi[t], torch::mm(h, w_hh), h, {}, bias_hh);  // [R, H]
     outputs.push_back(h);

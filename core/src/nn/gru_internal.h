@@ -2,8 +2,12 @@
 // Internal to libzoo_core's GRU (gru.cpp, gru_sequence.cpp).
 #include <cstdint>
 
+#include <optional>
+
 #include <omp.h>
 #include <torch/types.h>
+
+#include "packed_gemm.h"
 
 namespace zoo::nn::internal {
 
@@ -28,6 +32,26 @@ class SerialWhenSmall {
   int previous_;
   bool active_;
 };
+
+// W_hh [3H, H] packed for the fused step (packed_gemm.h), in bf16 under the
+// CPU's bf16 autocast (zoo::PrecisionScope) and fp32 otherwise; nullopt
+// where the kernels do not apply (no AVX-512, not a float CPU weight, H not
+// a multiple of 16): the caller multiplies with LibTorch then.
+std::optional<kernel::PackedMatrix> packed_recurrent_weight(const torch::Tensor& w_hh);
+
+// Whether packed_step takes these: CPU rows with contiguous values, gi
+// float or bf16, h float, biases float and contiguous (or undefined), and
+// none of them recording a gradient.
+bool packed_step_fits(const torch::Tensor& gi, const torch::Tensor& h, const torch::Tensor& b_ih,
+                      const torch::Tensor& b_hh);
+
+// One GRU step, h' = cell(gi + b_ih, h W_hh^T + b_hh, h), with the product
+// from the packed weight fused with the gates, its rows over the threads:
+// into out [R, H] (rows out_stride apart), and r, z, n, gh_n + b_hh_n into
+// saved [R, 4H] when given (for gru_sequence's backward).
+void packed_step(const torch::Tensor& gi, const torch::Tensor& h, const kernel::PackedMatrix& w,
+                 const torch::Tensor& b_ih, const torch::Tensor& b_hh, float* out,
+                 int64_t out_stride, float* saved = nullptr);
 
 // Whether gru_sequence takes these: CPU tensors, gi [T, R, 3H] float or
 // bf16 with contiguous gate values, float h0 [R, H], w_hh [3H, H], b_hh [3H].

@@ -45,7 +45,14 @@ struct GruSequence : torch::autograd::Function<GruSequence> {
     const auto bias = b_hh.contiguous();
     SerialWhenSmall serial(R * 3 * H);
     torch::Tensor h = h0.contiguous();
+    const auto packed = packed_recurrent_weight(w_hh);
     for (int64_t t = 0; t < T; ++t) {
+      if (packed && packed_step_fits(gi.select(0, t), h, {}, bias)) {
+        packed_step(gi.select(0, t), h, *packed, {}, bias, hs[t].data_ptr<float>(), H,
+                    saved[t].data_ptr<float>());
+        h = hs[t];
+        continue;
+      }
       auto gh = torch::mm(h, w);  // [R, 3H], bf16 under autocast
       auto git = gi.select(0, t);
       if (git.scalar_type() != gh.scalar_type())
@@ -80,12 +87,21 @@ struct GruSequence : torch::autograd::Function<GruSequence> {
     };
     const torch::Tensor g_hs = as_float(grads[0]);
     auto dgi = torch::empty({T, R, 3 * H}, opts), dgh_n = torch::empty({T, R, H}, opts);
-    auto dgh = torch::empty({R, 3 * H}, opts), dh_direct = torch::empty({R, H}, opts);  // a step's
+    auto dgh = torch::empty({R, 3 * H}, opts);  // a step's
+    // d h_{t-1} = dh_direct + dgh W_hh, written into one of two buffers in
+    // turn (the step reads the other: the later step's carry).
+    torch::Tensor next_carry[2] = {torch::empty({R, H}, opts), torch::empty({R, H}, opts)};
     const auto w = w_hh.to(torch::kFloat).contiguous();
+    // W_hh [3H, H] as B of C = A B (fp32: the backward is float).
+    const auto packed =
+        kernel::packed_products_supported(false)
+            ? std::optional(kernel::pack_matrix(w.data_ptr<float>(), 3 * H, H, H, 1, false))
+            : std::nullopt;
     const auto h0f = h0.contiguous();
     torch::Tensor carry = as_float(grads[1]);  // d h_t from the later steps (and d last), [R, H]
     SerialWhenSmall serial(R * 3 * H);
     for (int64_t t = T - 1; t >= 0; --t) {
+      auto& dh_direct = next_carry[t % 2];
       const torch::Tensor h_prev = t > 0 ? hs[t - 1] : h0f;  // [R, H]
       kernel::GruRowsGrad g;
       g.rows = R, g.hidden = H;
@@ -98,7 +114,17 @@ struct GruSequence : torch::autograd::Function<GruSequence> {
       g.dh_direct = dh_direct.data_ptr<float>();
       at::parallel_for(0, R, grain(H),
                        [&](int64_t b, int64_t e) { kernel::gru_rows_backward(g, b, e); });
-      carry = torch::addmm(dh_direct, dgh, w);  // d h_{t-1} [R, H]
+      if (packed) {  // dh_direct += dgh W_hh in place
+        RECORD_FUNCTION("zoo::packed_mm", std::vector<c10::IValue>({dgh, w}));  // for profiles
+        at::parallel_for(0, R, std::max<int64_t>(48, (int64_t{1} << 20) / (6 * H * H)),
+                         [&](int64_t b, int64_t e) {
+                           kernel::packed_gemm(dgh.data_ptr<float>(), 3 * H, *packed,
+                                               dh_direct.data_ptr<float>(), H, true, b, e);
+                         });
+        carry = dh_direct;  // d h_{t-1} [R, H]
+      } else {
+        carry = torch::addmm(dh_direct, dgh, w);  // d h_{t-1} [R, H]
+      }
     }
     // The weight gradient over all steps at once, sum_t dgh_t^T h_{t-1}: the
     // r and z rows from dgi (the same values), the n rows from dgh_n.

@@ -1,0 +1,344 @@
+// packed_gemm.h's kernels: AVX-512 intrinsics, each function compiled for
+// the instruction set it uses (target attributes) and called only where
+// packed_products_supported() says that the CPU has it.
+//
+// A tile is up to 6 rows x 4 panels (16 columns each) of C in 24 of the 32
+// vector registers: per step of k, 4 loads of B, one broadcast of A a row
+// and 24 fused multiply-adds (fp32) or bf16 dot products of a k pair
+// (AVX512_BF16's vdpbf16ps). Rows are taken 48 at a time (converted to
+// bf16 first where the product is bf16); for each run of panels every row
+// tile of the 48 passes it, so that the panels and the rows stay in cache.
+#include "packed_gemm.h"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cstring>
+
+// GCC 12 warns of the _mm512_undefined_* operands inside its own intrinsic
+// headers wherever they are inlined (GCC bug 105593, fixed in GCC 13).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#define ZOO_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,fma")))
+#define ZOO_AVX512_BF16 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,fma,avx512bf16")))
+
+namespace zoo::nn::kernel {
+namespace {
+
+constexpr int64_t kLanes = 16;      // columns of a panel
+constexpr int64_t kTileRows = 6;    // rows of a tile
+constexpr int64_t kTilePanels = 4;  // panels of a tile
+constexpr int64_t kChunk = 48;      // rows taken at a time
+
+uint16_t to_bf16(float f) {  // round to nearest even; NaN stays NaN
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  if ((u & 0x7fffffffu) > 0x7f800000u) return static_cast<uint16_t>((u >> 16) | 0x40u);
+  u += 0x7fffu + ((u >> 16) & 1u);
+  return static_cast<uint16_t>(u >> 16);
+}
+
+// One tile: C rows [rows] x panels [panels] over the depth (k for fp32, k
+// pairs for bf16). dst is C's first value of the tile (ld apart); the last
+// panel writes only the columns of `last_mask`.
+struct TileArgs {
+  const void* a = nullptr;  // fp32 rows, or bf16 pair rows
+  int64_t lda = 0;          // in floats, or in pairs
+  const void* b = nullptr;  // the first panel
+  int64_t depth = 0;
+  float* dst = nullptr;
+  int64_t ldd = 0;
+  bool accumulate = false;
+  __mmask16 last_mask = 0xffff;
+};
+using TileFn = void (*)(const TileArgs&);
+
+template <int MR, int NR>
+ZOO_AVX512 void tile_f32(const TileArgs& t) {
+  const float* a = static_cast<const float*>(t.a);
+  const float* b = static_cast<const float*>(t.b);
+  const int64_t panel = t.depth * kLanes;
+  __m512 acc[MR][NR];
+  for (int i = 0; i < MR; ++i)
+    for (int q = 0; q < NR; ++q)
+      acc[i][q] = !t.accumulate ? _mm512_setzero_ps()
+                  : q + 1 < NR  ? _mm512_loadu_ps(t.dst + i * t.ldd + q * kLanes)
+                               : _mm512_maskz_loadu_ps(t.last_mask, t.dst + i * t.ldd + q * kLanes);
+  for (int64_t k = 0; k < t.depth; ++k) {
+    __m512 bv[NR];
+    for (int q = 0; q < NR; ++q)
+      bv[q] = _mm512_loadu_ps(b + q * panel + k * kLanes);
+    for (int i = 0; i < MR; ++i) {
+      const __m512 av = _mm512_set1_ps(a[i * t.lda + k]);
+      for (int q = 0; q < NR; ++q)
+        acc[i][q] = _mm512_fmadd_ps(av, bv[q], acc[i][q]);
+    }
+  }
+  for (int i = 0; i < MR; ++i) {
+    for (int q = 0; q + 1 < NR; ++q)
+      _mm512_storeu_ps(t.dst + i * t.ldd + q * kLanes, acc[i][q]);
+    _mm512_mask_storeu_ps(t.dst + i * t.ldd + (NR - 1) * kLanes, t.last_mask, acc[i][NR - 1]);
+  }
+}
+
+template <int MR, int NR>
+ZOO_AVX512_BF16 void tile_bf16(const TileArgs& t) {
+  const int32_t* a = static_cast<const int32_t*>(t.a);  // a bf16 pair each
+  const uint16_t* b = static_cast<const uint16_t*>(t.b);
+  const int64_t panel = t.depth * 2 * kLanes;
+  __m512 acc[MR][NR];
+  for (int i = 0; i < MR; ++i)
+    for (int q = 0; q < NR; ++q)
+      acc[i][q] = !t.accumulate ? _mm512_setzero_ps()
+                  : q + 1 < NR  ? _mm512_loadu_ps(t.dst + i * t.ldd + q * kLanes)
+                               : _mm512_maskz_loadu_ps(t.last_mask, t.dst + i * t.ldd + q * kLanes);
+  for (int64_t p = 0; p < t.depth; ++p) {
+    __m512bh bv[NR];
+    for (int q = 0; q < NR; ++q)
+      bv[q] = (__m512bh)_mm512_loadu_si512(b + q * panel + p * 2 * kLanes);
+    for (int i = 0; i < MR; ++i) {
+      const __m512bh av = (__m512bh)_mm512_set1_epi32(a[i * t.lda + p]);
+      for (int q = 0; q < NR; ++q)
+        acc[i][q] = _mm512_dpbf16_ps(acc[i][q], av, bv[q]);
+    }
+  }
+  for (int i = 0; i < MR; ++i) {
+    for (int q = 0; q + 1 < NR; ++q)
+      _mm512_storeu_ps(t.dst + i * t.ldd + q * kLanes, acc[i][q]);
+    _mm512_mask_storeu_ps(t.dst + i * t.ldd + (NR - 1) * kLanes, t.last_mask, acc[i][NR - 1]);
+  }
+}
+
+#define ZOO_TILE_ROW(fn, m) \
+  { &fn<m, 1>, &fn<m, 2>, &fn<m, 3>, &fn<m, 4> }
+constexpr TileFn kTilesF32[kTileRows][kTilePanels] = {
+    ZOO_TILE_ROW(tile_f32, 1), ZOO_TILE_ROW(tile_f32, 2), ZOO_TILE_ROW(tile_f32, 3),
+    ZOO_TILE_ROW(tile_f32, 4), ZOO_TILE_ROW(tile_f32, 5), ZOO_TILE_ROW(tile_f32, 6)};
+constexpr TileFn kTilesBf16[kTileRows][kTilePanels] = {
+    ZOO_TILE_ROW(tile_bf16, 1), ZOO_TILE_ROW(tile_bf16, 2), ZOO_TILE_ROW(tile_bf16, 3),
+    ZOO_TILE_ROW(tile_bf16, 4), ZOO_TILE_ROW(tile_bf16, 5), ZOO_TILE_ROW(tile_bf16, 6)};
+#undef ZOO_TILE_ROW
+
+// Rows of A as bf16 pairs, [rows][pairs] (k padded with a zero when odd).
+ZOO_AVX512_BF16 void rows_to_bf16(const float* a, int64_t lda, int64_t rows, int64_t k,
+                                  int64_t pairs, uint16_t* out) {
+  for (int64_t r = 0; r < rows; ++r) {
+    const float* src = a + r * lda;
+    uint16_t* dst = out + r * 2 * pairs;
+    int64_t i = 0;
+    for (; i + kLanes <= k; i += kLanes)
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + i),
+                          (__m256i)_mm512_cvtneps_pbh(_mm512_loadu_ps(src + i)));
+    if (i < k) {
+      const auto m = static_cast<__mmask16>((1u << (k - i)) - 1u);
+      _mm256_mask_storeu_epi16(dst + i, m,
+                               (__m256i)_mm512_cvtneps_pbh(_mm512_maskz_loadu_ps(m, src + i)));
+    }
+    if (k % 2) dst[k] = 0;
+  }
+}
+
+// The operand of a chunk of rows: A itself (fp32), or its rows in bf16.
+struct ChunkOperand {
+  const void* a;
+  int64_t lda;
+};
+ChunkOperand chunk_operand(const float* a, int64_t lda, int64_t rows, const PackedMatrix& b,
+                           std::vector<uint16_t>& scratch) {
+  if (!b.bf16) return {a, lda};
+  const int64_t pairs = (b.k + 1) / 2;
+  scratch.resize(static_cast<std::size_t>(rows * 2 * pairs));
+  rows_to_bf16(a, lda, rows, b.k, pairs, scratch.data());
+  return {scratch.data(), pairs};
+}
+
+// A row's offset in the chunk operand, in its own elements.
+const void* operand_row(const ChunkOperand& op, bool bf16, int64_t row) {
+  if (bf16) return static_cast<const int32_t*>(op.a) + row * op.lda;
+  return static_cast<const float*>(op.a) + row * op.lda;
+}
+
+const void* panel_of(const PackedMatrix& b, int64_t p) {
+  if (b.bf16) return b.b16.data() + p * ((b.k + 1) / 2) * 2 * kLanes;
+  return b.f32.data() + p * b.k * kLanes;
+}
+
+// ---- the GRU's gates on a tile (gru_rows_packed) ----
+
+ZOO_AVX512 inline __m512 exp16(__m512 x) {  // gru_cell_kernel.cpp's exp, 16 lanes
+  x = _mm512_min_ps(_mm512_max_ps(x, _mm512_set1_ps(-87.0f)), _mm512_set1_ps(88.0f));
+  const __m512 shift = _mm512_set1_ps(12582912.0f);
+  const __m512 n = _mm512_sub_ps(_mm512_fmadd_ps(x, _mm512_set1_ps(1.44269504f), shift), shift);
+  __m512 f = _mm512_fnmadd_ps(n, _mm512_set1_ps(0.693145752f), x);
+  f = _mm512_fnmadd_ps(n, _mm512_set1_ps(1.42860677e-6f), f);
+  __m512 p = _mm512_set1_ps(1.0f / 720.0f);
+  for (const float c : {1.0f / 120.0f, 1.0f / 24.0f, 1.0f / 6.0f, 0.5f, 1.0f, 1.0f})
+    p = _mm512_fmadd_ps(p, f, _mm512_set1_ps(c));
+  const __m512i bits =
+      _mm512_slli_epi32(_mm512_add_epi32(_mm512_cvtps_epi32(n), _mm512_set1_epi32(127)), 23);
+  return _mm512_mul_ps(p, _mm512_castsi512_ps(bits));
+}
+ZOO_AVX512 inline __m512 sigmoid16(__m512 x) {
+  const __m512 one = _mm512_set1_ps(1.0f);
+  return _mm512_div_ps(one, _mm512_add_ps(one, exp16(_mm512_sub_ps(_mm512_setzero_ps(), x))));
+}
+ZOO_AVX512 inline __m512 tanh16(__m512 x) {
+  const __m512 one = _mm512_set1_ps(1.0f);
+  const __m512 e = exp16(_mm512_mul_ps(x, _mm512_set1_ps(-2.0f)));
+  return _mm512_sub_ps(_mm512_div_ps(_mm512_set1_ps(2.0f), _mm512_add_ps(one, e)), one);
+}
+ZOO_AVX512 inline __m512 load_gate(const void* gi, bool bf16, int64_t i) {
+  if (!bf16) return _mm512_loadu_ps(static_cast<const float*>(gi) + i);
+  const __m256i h = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(
+      static_cast<const uint16_t*>(gi) + i));  // bf16: the high half of a float
+  return _mm512_castsi512_ps(_mm512_slli_epi32(_mm512_cvtepu16_epi32(h), 16));
+}
+
+// gi + b_ih + gh + b_hh of gate r (0) or z (1) at units [j, j + 16).
+ZOO_AVX512 inline __m512 pre_activation(const void* gi, const GruRows& g, const float* gh,
+                                        int64_t gate, int64_t j) {
+  const int64_t H = g.hidden;
+  const __m512 x =
+      _mm512_add_ps(load_gate(gi, g.bf16, gate * H + j), _mm512_loadu_ps(g.b_ih + gate * H + j));
+  const __m512 y =
+      _mm512_add_ps(_mm512_loadu_ps(gh + gate * kLanes), _mm512_loadu_ps(g.b_hh + gate * H + j));
+  return _mm512_add_ps(x, y);
+}
+
+// Units [j, j + 16) of `rows` rows from `row0`, their gh (r, z, n, without
+// b_hh) in gh rows of 3 x 16 values.
+ZOO_AVX512 void gates(const GruRows& g, int64_t j, int64_t row0, int64_t rows, const float* gh) {
+  const int64_t H = g.hidden;
+  const int64_t gi_size = g.bf16 ? 2 : 4;
+  for (int64_t i = 0; i < rows; ++i) {
+    const int64_t row = row0 + i;
+    const void* gi = static_cast<const char*>(g.gi) + row * g.gi_stride * gi_size;
+    const float* h = g.h + row * g.h_stride;
+    const float* ghr = gh + i * 3 * kLanes;
+    const __m512 r = sigmoid16(pre_activation(gi, g, ghr, 0, j));
+    const __m512 z = sigmoid16(pre_activation(gi, g, ghr, 1, j));
+    const __m512 ghn =
+        _mm512_add_ps(_mm512_loadu_ps(ghr + 2 * kLanes), _mm512_loadu_ps(g.b_hh + 2 * H + j));
+    const __m512 gin =
+        _mm512_add_ps(load_gate(gi, g.bf16, 2 * H + j), _mm512_loadu_ps(g.b_ih + 2 * H + j));
+    const __m512 n = tanh16(_mm512_fmadd_ps(r, ghn, gin));
+    const __m512 out = _mm512_fmadd_ps(z, _mm512_sub_ps(_mm512_loadu_ps(h + j), n), n);
+    _mm512_storeu_ps(g.out + row * g.out_stride + j, out);
+    if (g.saved) {
+      float* s = g.saved + row * g.saved_stride + j;
+      _mm512_storeu_ps(s, r), _mm512_storeu_ps(s + H, z);
+      _mm512_storeu_ps(s + 2 * H, n), _mm512_storeu_ps(s + 3 * H, ghn);
+    }
+  }
+}
+
+}  // namespace
+
+bool packed_products_supported(bool bf16) {
+  static const bool avx512 = __builtin_cpu_supports("avx512f") &&
+                             __builtin_cpu_supports("avx512bw") &&
+                             __builtin_cpu_supports("avx512dq") &&
+                             __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("fma");
+  static const bool with_bf16 = avx512 && __builtin_cpu_supports("avx512bf16");
+  return bf16 ? with_bf16 : avx512;
+}
+
+namespace {
+PackedMatrix pack_panels(const float* b, int64_t k, int64_t n, int64_t stride_k, int64_t stride_n,
+                         bool bf16, const std::vector<int64_t>& panel_starts) {
+  PackedMatrix p;
+  p.k = k, p.n = n, p.bf16 = bf16, p.panels = static_cast<int64_t>(panel_starts.size());
+  const int64_t pairs = (k + 1) / 2;
+  if (bf16)
+    p.b16.assign(static_cast<std::size_t>(p.panels * pairs * 2 * kLanes), 0);
+  else
+    p.f32.assign(static_cast<std::size_t>(p.panels * k * kLanes), 0.0f);
+  for (int64_t q = 0; q < p.panels; ++q) {
+    const int64_t width = std::min(kLanes, n - panel_starts[q]);
+    for (int64_t l = 0; l < width; ++l) {
+      const float* column = b + (panel_starts[q] + l) * stride_n;
+      for (int64_t i = 0; i < k; ++i) {
+        const float v = column[i * stride_k];
+        if (bf16)  // [panel][pair][column][2]
+          p.b16[static_cast<std::size_t>(((q * pairs + i / 2) * kLanes + l) * 2 + i % 2)] =
+              to_bf16(v);
+        else  // [panel][k][column]
+          p.f32[static_cast<std::size_t>((q * k + i) * kLanes + l)] = v;
+      }
+    }
+  }
+  return p;
+}
+}  // namespace
+
+PackedMatrix pack_matrix(const float* b, int64_t k, int64_t n, int64_t stride_k, int64_t stride_n,
+                         bool bf16) {
+  std::vector<int64_t> starts;
+  for (int64_t j = 0; j < n; j += kLanes)
+    starts.push_back(j);
+  return pack_panels(b, k, n, stride_k, stride_n, bf16, starts);
+}
+
+PackedMatrix pack_gru_weight(const float* w_hh, int64_t hidden, bool bf16) {
+  std::vector<int64_t> starts;  // r, z, n of units [u, u + 16)
+  for (int64_t u = 0; u < hidden; u += kLanes)
+    for (int64_t gate = 0; gate < 3; ++gate)
+      starts.push_back(gate * hidden + u);
+  // B = W_hh^T: B(i, j) = w_hh[j * H + i].
+  return pack_panels(w_hh, hidden, 3 * hidden, 1, hidden, bf16, starts);
+}
+
+void packed_gemm(const float* a, int64_t lda, const PackedMatrix& b, float* c, int64_t ldc,
+                 bool accumulate, int64_t begin, int64_t end) {
+  thread_local std::vector<uint16_t> scratch;
+  const auto& tiles = b.bf16 ? kTilesBf16 : kTilesF32;
+  const int64_t depth = b.bf16 ? (b.k + 1) / 2 : b.k;
+  const int64_t last_width = b.n - (b.panels - 1) * kLanes;
+  for (int64_t m0 = begin; m0 < end; m0 += kChunk) {
+    const int64_t rows = std::min(kChunk, end - m0);
+    const ChunkOperand op = chunk_operand(a + m0 * lda, lda, rows, b, scratch);
+    for (int64_t p0 = 0; p0 < b.panels; p0 += kTilePanels) {
+      const int64_t panels = std::min(kTilePanels, b.panels - p0);
+      TileArgs t;
+      t.lda = op.lda, t.b = panel_of(b, p0), t.depth = depth, t.ldd = ldc;
+      t.accumulate = accumulate;
+      if (p0 + panels == b.panels) t.last_mask = static_cast<__mmask16>((1u << last_width) - 1u);
+      for (int64_t r0 = 0; r0 < rows; r0 += kTileRows) {
+        const int64_t tile_rows = std::min(kTileRows, rows - r0);
+        t.a = operand_row(op, b.bf16, r0);
+        t.dst = c + (m0 + r0) * ldc + p0 * kLanes;
+        tiles[tile_rows - 1][panels - 1](t);
+      }
+    }
+  }
+}
+
+void gru_rows_packed(const GruRows& in, const PackedMatrix& w, int64_t begin, int64_t end) {
+  thread_local std::vector<uint16_t> scratch;
+  const int64_t H = in.hidden;
+  std::vector<float> zeros(in.b_ih && in.b_hh ? 0 : static_cast<std::size_t>(3 * H), 0.0f);
+  GruRows g = in;
+  if (g.out_stride == 0) g.out_stride = H;
+  if (!g.b_ih) g.b_ih = zeros.data();
+  if (!g.b_hh) g.b_hh = zeros.data();
+  const auto& tiles = w.bf16 ? kTilesBf16 : kTilesF32;
+  const int64_t depth = w.bf16 ? (w.k + 1) / 2 : w.k;
+  float gh[kTileRows * 3 * kLanes];  // a tile's r, z, n products
+  for (int64_t m0 = begin; m0 < end; m0 += kChunk) {
+    const int64_t rows = std::min(kChunk, end - m0);
+    const ChunkOperand op = chunk_operand(g.h + m0 * g.h_stride, g.h_stride, rows, w, scratch);
+    for (int64_t u = 0; u < H / kLanes; ++u) {
+      TileArgs t;
+      t.lda = op.lda, t.b = panel_of(w, 3 * u), t.depth = depth;
+      t.dst = gh, t.ldd = 3 * kLanes;
+      for (int64_t r0 = 0; r0 < rows; r0 += kTileRows) {
+        const int64_t tile_rows = std::min(kTileRows, rows - r0);
+        t.a = operand_row(op, w.bf16, r0);
+        tiles[tile_rows - 1][2](t);
+        gates(g, u * kLanes, m0 + r0, tile_rows, gh);
+      }
+    }
+  }
+}
+
+}  // namespace zoo::nn::kernel

@@ -1,0 +1,68 @@
+// The GRU step on a packed recurrent weight (gru_internal.h): where the
+// packed kernels apply and the step over the threads.
+#include <ATen/Parallel.h>
+#include <ATen/autocast_mode.h>
+#include <ATen/record_function.h>
+#include <torch/types.h>
+
+#include "gru_internal.h"
+
+namespace zoo::nn::internal {
+
+namespace {
+bool records_grad(const torch::Tensor& t) {
+  return t.defined() && torch::GradMode::is_enabled() && t.requires_grad();
+}
+bool float_vector(const torch::Tensor& b) {
+  return !b.defined() || (b.device().is_cpu() && b.scalar_type() == torch::kFloat &&
+                          b.is_contiguous() && !records_grad(b));
+}
+}  // namespace
+
+std::optional<kernel::PackedMatrix> packed_recurrent_weight(const torch::Tensor& w_hh) {
+  if (!w_hh.device().is_cpu() || w_hh.scalar_type() != torch::kFloat || w_hh.dim() != 2)
+    return std::nullopt;
+  const int64_t H = w_hh.size(1);
+  if (H == 0 || H % 16 != 0 || w_hh.size(0) != 3 * H) return std::nullopt;
+  const bool bf16 =
+      at::autocast::is_cpu_enabled() && at::autocast::get_autocast_cpu_dtype() == at::kBFloat16;
+  if (!kernel::packed_products_supported(bf16)) return std::nullopt;
+  const auto w = w_hh.detach().contiguous();
+  return kernel::pack_gru_weight(w.data_ptr<float>(), H, bf16);
+}
+
+bool packed_step_fits(const torch::Tensor& gi, const torch::Tensor& h, const torch::Tensor& b_ih,
+                      const torch::Tensor& b_hh) {
+  auto rows_ok = [](const torch::Tensor& t) {
+    return t.device().is_cpu() && t.dim() == 2 && t.stride(1) == 1 && !records_grad(t);
+  };
+  const auto type = gi.scalar_type();
+  return rows_ok(gi) && rows_ok(h) && (type == torch::kFloat || type == torch::kBFloat16) &&
+         h.scalar_type() == torch::kFloat && gi.size(0) == h.size(0) &&
+         gi.size(1) == 3 * h.size(1) && float_vector(b_ih) && float_vector(b_hh);
+}
+
+void packed_step(const torch::Tensor& gi, const torch::Tensor& h, const kernel::PackedMatrix& w,
+                 const torch::Tensor& b_ih, const torch::Tensor& b_hh, float* out,
+                 int64_t out_stride, float* saved) {
+  // Named in op profiles (zoo bench --profile-ops) as an op of its own.
+  // Its inputs h [R, H] and gi give the profile its shapes and FLOPs.
+  RECORD_FUNCTION("zoo::gru_packed_step", std::vector<c10::IValue>({h, gi}));
+  const int64_t R = h.size(0), H = h.size(1);
+  kernel::GruRows g;
+  g.rows = R, g.hidden = H;
+  g.gi = gi.data_ptr(), g.gi_stride = gi.stride(0);
+  g.bf16 = gi.scalar_type() == torch::kBFloat16;
+  if (b_ih.defined()) g.b_ih = b_ih.data_ptr<float>();
+  if (b_hh.defined()) g.b_hh = b_hh.data_ptr<float>();
+  g.h = h.data_ptr<float>(), g.h_stride = h.stride(0);
+  g.out = out, g.out_stride = out_stride;
+  if (saved) g.saved = saved, g.saved_stride = 4 * H;
+  // A row costs 6 H^2 flops of product and the gate pass: chunks of at
+  // least 48 rows (the kernel's own block) and about 1 MFLOP.
+  const int64_t grain = std::max<int64_t>(48, (int64_t{1} << 20) / (6 * H * H));
+  at::parallel_for(0, R, grain,
+                   [&](int64_t begin, int64_t end) { kernel::gru_rows_packed(g, w, begin, end); });
+}
+
+}  // namespace zoo::nn::internal

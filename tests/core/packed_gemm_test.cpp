@@ -1,0 +1,124 @@
+// The packed products of the GRU's recurrence (core/src/nn/packed_gemm.h)
+// against LibTorch's: every remainder of the 6 x 4-panel tiles (rows, odd
+// depths, widths that are not multiples of 16), a weight read in either
+// orientation, accumulation, a range of rows leaving the others untouched,
+// and the GRU step fused with its gates against the cell written in torch
+// ops, float and bf16 gates, with and without the values kept for training.
+// Skipped on CPUs without AVX-512 (the kernels are not called there).
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "../../core/src/nn/packed_gemm.h"
+
+namespace {
+
+using zoo::nn::kernel::packed_products_supported;
+
+double max_diff(const torch::Tensor& a, const torch::Tensor& b) {
+  return (a.to(torch::kDouble) - b.to(torch::kDouble)).abs().max().item<double>();
+}
+
+// The values the kernels multiply: bf16-rounded where the product is bf16.
+torch::Tensor operand(const torch::Tensor& t, bool bf16) {
+  return bf16 ? t.to(torch::kBFloat16).to(torch::kFloat) : t;
+}
+
+TEST(PackedGemm, EqualsTorchsProductAtEveryTileRemainder) {
+  if (!packed_products_supported(false)) GTEST_SKIP() << "no AVX-512";
+  torch::manual_seed(3);
+  for (bool bf16 : {false, true}) {
+    if (!packed_products_supported(bf16)) continue;
+    for (int64_t M : {1, 5, 6, 7, 13, 50})
+      for (int64_t K : {1, 3, 16, 37, 64})
+        for (int64_t N : {1, 15, 16, 17, 70}) {
+          SCOPED_TRACE("bf16 " + std::to_string(bf16) + " M " + std::to_string(M) + " K " +
+                       std::to_string(K) + " N " + std::to_string(N));
+          auto a = torch::randn({M, K});
+          auto w = torch::randn({N, K});  // a torch weight: C = A W^T
+          auto packed = zoo::nn::kernel::pack_matrix(w.data_ptr<float>(), K, N, 1, K, bf16);
+          auto c = torch::empty({M, N});
+          zoo::nn::kernel::packed_gemm(a.data_ptr<float>(), K, packed, c.data_ptr<float>(), N,
+                                       false, 0, M);
+          auto ref = torch::mm(operand(a, bf16).to(torch::kDouble),
+                               operand(w, bf16).to(torch::kDouble).t());
+          EXPECT_LT(max_diff(c, ref), 1e-5 * K);
+
+          // B [K, N] as stored (C = A B), accumulated onto D.
+          auto b = torch::randn({K, N});
+          auto d = torch::randn({M, N});
+          auto packed_b = zoo::nn::kernel::pack_matrix(b.data_ptr<float>(), K, N, N, 1, bf16);
+          auto c2 = d.clone();
+          zoo::nn::kernel::packed_gemm(a.data_ptr<float>(), K, packed_b, c2.data_ptr<float>(), N,
+                                       true, 0, M);
+          auto ref2 = d.to(torch::kDouble) + torch::mm(operand(a, bf16).to(torch::kDouble),
+                                                       operand(b, bf16).to(torch::kDouble));
+          EXPECT_LT(max_diff(c2, ref2), 1e-5 * K);
+        }
+  }
+}
+
+TEST(PackedGemm, WritesOnlyItsRowsAndColumns) {
+  if (!packed_products_supported(false)) GTEST_SKIP() << "no AVX-512";
+  torch::manual_seed(4);
+  const int64_t M = 20, K = 9, N = 21, ldc = 40;  // C rows wider than N
+  auto a = torch::randn({M, K});
+  auto w = torch::randn({N, K});
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (bool bf16 : {false, true}) {
+    if (!packed_products_supported(bf16)) continue;
+    auto packed = zoo::nn::kernel::pack_matrix(w.data_ptr<float>(), K, N, 1, K, bf16);
+    auto c = torch::full({M, ldc}, nan);
+    zoo::nn::kernel::packed_gemm(a.data_ptr<float>(), K, packed, c.data_ptr<float>(), ldc, false, 7,
+                                 15);
+    auto ref = torch::mm(operand(a, bf16), operand(w, bf16).t());
+    EXPECT_LT(max_diff(c.slice(0, 7, 15).slice(1, 0, N), ref.slice(0, 7, 15)), 1e-4);
+    EXPECT_TRUE(c.slice(0, 0, 7).isnan().all().item<bool>());
+    EXPECT_TRUE(c.slice(0, 15).isnan().all().item<bool>());
+    EXPECT_TRUE(c.slice(1, N).isnan().all().item<bool>());
+  }
+}
+
+TEST(PackedGemm, GruStepEqualsTheCellInTorchOps) {
+  if (!packed_products_supported(false)) GTEST_SKIP() << "no AVX-512";
+  torch::manual_seed(5);
+  for (bool bf16 : {false, true}) {
+    if (!packed_products_supported(bf16)) continue;
+    for (int64_t H : {16, 48, 128})
+      for (int64_t R : {1, 9, 50})
+        for (bool gi_bf16 : {false, true})
+          for (bool save : {false, true}) {
+            SCOPED_TRACE("bf16 " + std::to_string(bf16) + " H " + std::to_string(H) + " R " +
+                         std::to_string(R) + " gi bf16 " + std::to_string(gi_bf16));
+            auto w_hh = torch::randn({3 * H, H}) / std::sqrt(static_cast<double>(H));
+            auto b_ih = torch::randn({3 * H}), b_hh = torch::randn({3 * H});
+            auto h = torch::randn({R, H});
+            auto gi = torch::randn({R, 3 * H}).to(gi_bf16 ? torch::kBFloat16 : torch::kFloat);
+            auto out = torch::empty({R, H});
+            auto saved = torch::empty({R, 4 * H});
+            auto packed = zoo::nn::kernel::pack_gru_weight(w_hh.data_ptr<float>(), H, bf16);
+            zoo::nn::kernel::GruRows g;
+            g.rows = R, g.hidden = H, g.bf16 = gi_bf16;
+            g.gi = gi.data_ptr(), g.gi_stride = 3 * H;
+            g.b_ih = b_ih.data_ptr<float>(), g.b_hh = b_hh.data_ptr<float>();
+            g.h = h.data_ptr<float>(), g.h_stride = H;
+            g.out = out.data_ptr<float>(), g.out_stride = H;
+            if (save) g.saved = saved.data_ptr<float>(), g.saved_stride = 4 * H;
+            zoo::nn::kernel::gru_rows_packed(g, packed, 0, R);
+
+            auto gif = gi.to(torch::kFloat) + b_ih;
+            auto gh = torch::mm(operand(h, bf16), operand(w_hh, bf16).t()) + b_hh;
+            auto r = torch::sigmoid(gif.narrow(1, 0, H) + gh.narrow(1, 0, H));
+            auto z = torch::sigmoid(gif.narrow(1, H, H) + gh.narrow(1, H, H));
+            auto n = torch::tanh(gif.narrow(1, 2 * H, H) + r * gh.narrow(1, 2 * H, H));
+            EXPECT_LT(max_diff(out, (1 - z) * n + z * h), 2e-5);
+            if (save) {
+              EXPECT_LT(max_diff(saved, torch::cat({r, z, n, gh.narrow(1, 2 * H, H)}, 1)), 2e-5);
+            }
+          }
+  }
+}
+
+}  // namespace
