@@ -13,5 +13,6 @@ set_target_properties(zoo_datasets_bench PROPERTIES
 # profiles: build/bench/zoo_gemm_bench --threads 2
 find_package(Torch REQUIRED)
 add_executable(zoo_gemm_bench gemm_bench.cpp)
-target_link_libraries(zoo_gemm_bench PRIVATE ${TORCH_LIBRARIES} benchmark::benchmark)
-set_target_properties(zoo_gemm_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+target_link_libraries(zoo_gemm_bench PRIVATE zoo::core ${TORCH_LIBRARIES} benchmark::benchmark)
+set_target_properties(zoo_gemm_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench
+  BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")

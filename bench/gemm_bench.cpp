@@ -1,14 +1,20 @@
 // The matrix-product throughput this machine reaches with LibTorch's BLAS
-// (OpenBLAS for fp32, oneDNN for bf16), at the shapes zoo's models run and
-// at a large square one: the ceiling each model's profile is held against
-// (zoo bench --profile-ops prints a model's FLOPs and GFLOP/s).
+// (OpenBLAS for fp32, oneDNN for bf16) and with zoo's packed kernels
+// (core/src/nn/packed_gemm.h: the weight packed once, as a GRU's recurrence
+// and zoo::nn::linear use it), at the shapes zoo's models run and at a
+// large square one: the ceiling each model's profile is held against (zoo
+// bench --profile-ops prints a model's FLOPs and GFLOP/s).
 //   build/bench/zoo_gemm_bench [--threads N] [--benchmark_filter=...]
 // Reported counter: GFLOP/s (2 m k n per product).
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
+#include <ATen/Parallel.h>
+
 #include <cstdlib>
 #include <cstring>
+
+#include "../core/src/nn/packed_gemm.h"
 
 namespace {
 
@@ -32,6 +38,32 @@ void bf16(benchmark::State& state) {
   product(state, torch::kBFloat16);
 }
 
+// C = A W^T on a weight packed before the loop, rows over the threads.
+void packed(benchmark::State& state, bool bf16) {
+  if (!zoo::nn::kernel::packed_products_supported(bf16)) {
+    state.SkipWithError("this CPU has no AVX-512 (BF16)");
+    return;
+  }
+  const int64_t m = state.range(0), k = state.range(1), n = state.range(2);
+  auto a = torch::randn({m, k}), w = torch::randn({n, k}), out = torch::empty({m, n});
+  const auto b = zoo::nn::kernel::pack_matrix(w.data_ptr<float>(), k, n, 1, k, bf16);
+  for (auto _ : state) {
+    at::parallel_for(0, m, 48, [&](int64_t begin, int64_t end) {
+      zoo::nn::kernel::packed_gemm(a.data_ptr<float>(), k, b, out.data_ptr<float>(), n, false,
+                                   begin, end);
+    });
+    benchmark::DoNotOptimize(out.data_ptr());
+  }
+  state.counters["GFLOP/s"] = benchmark::Counter(2e-9 * static_cast<double>(m * k * n),
+                                                 benchmark::Counter::kIsIterationInvariantRate);
+}
+void packed_fp32(benchmark::State& state) {
+  packed(state, false);
+}
+void packed_bf16(benchmark::State& state) {
+  packed(state, true);
+}
+
 // m x k x n: a large square product; GIRAFFE's decoder step at b 64 (1728
 // rows, hidden 128 -> 3 gates); RHINO's second-stage GRU step (11520 rows of
 // K 20 x 576 agents, hidden 64); the same at b 1 (27 and 180 rows); a
@@ -47,6 +79,8 @@ void shapes(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(fp32)->Apply(shapes);
 BENCHMARK(bf16)->Apply(shapes);
+BENCHMARK(packed_fp32)->Apply(shapes);
+BENCHMARK(packed_bf16)->Apply(shapes);
 
 }  // namespace
 

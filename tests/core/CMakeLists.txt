@@ -28,6 +28,7 @@ add_executable(zoo_core_tests
   distributed_test.cpp
   gru_sequence_test.cpp
   gru_test.cpp
+  linear_test.cpp
   loader_test.cpp
   nn_test.cpp
   packed_gemm_test.cpp

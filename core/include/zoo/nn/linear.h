@@ -1,0 +1,19 @@
+#pragma once
+// zoo::nn::linear: a torch Linear layer's y = x W^T + b, with the large
+// fp32 products on zoo's packed kernels. This header includes torch.
+#include <torch/nn/modules/linear.h>
+
+namespace zoo::nn {
+
+// layer(x) for x [..., in] -> [..., out]. Where the CPU has AVX-512, the
+// product is fp32 (no autocast) and large (at least 256 rows and 4 M
+// multiply-adds), the weight is packed once a call and the rows are
+// multiplied on core/src/nn/packed_gemm.h's kernels: Debian's OpenBLAS
+// runs its AVX2 kernels on AMD's AVX-512 CPUs, 44-120 GFLOP/s at a model's
+// shapes on two cores against about 300 for these (docs/results/README.md).
+// Differentiable in x, W and b (the input gradient on the same kernels,
+// the weight gradient by LibTorch). Otherwise torch::linear. The two agree
+// to fp32 rounding (the sums are ordered differently).
+torch::Tensor linear(const torch::nn::LinearImpl& layer, const torch::Tensor& x);
+
+}  // namespace zoo::nn
