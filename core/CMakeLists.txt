@@ -21,6 +21,7 @@ add_library(zoo_core SHARED
   src/nn/packed_gemm.cpp
   src/nn/packed_step.cpp
   src/nn/gru_sequence.cpp
+  src/nn/gru_projected.cpp
   src/nn/linear.cpp
   src/nn/lstm.cpp
   src/nn/rollout.cpp

@@ -98,7 +98,9 @@ double matmul_flops(const std::string& op, const std::vector<std::vector<int64_t
   if (op == "zoo::gru_packed_step" && !shapes.empty() && shapes[0].size() == 2)
     return 6.0 * static_cast<double>(shapes[0][0]) *
            static_cast<double>(shapes[0][1] * shapes[0][1]);
-  if (op == "aten::addmm" || op == "aten::baddbmm" || op == "aten::addbmm") return product(1, 2);
+  if (op == "aten::addmm" || op == "aten::addmm_" || op == "aten::baddbmm" ||
+      op == "aten::addbmm")
+    return product(1, 2);
   if (op == "aten::mv" || op == "aten::dot") return vector(0);
   if (op == "aten::addmv") return vector(1);
   return 0.0;

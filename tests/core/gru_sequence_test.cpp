@@ -98,25 +98,43 @@ TEST(GruSequence, UnrolledInputGetsTheSumOfItsStepsGradients) {
   EXPECT_GT(twins.ours->weight_hh.grad().abs().sum().item<double>(), 0.0);
 }
 
+// H 24: the input products of all steps, then the sequence node; H 32 and
+// 48 (multiples of 16, where the CPU has AVX-512): the node that projects
+// each step itself (gru_projected.cpp), at input widths 3 (RHINO's second
+// stage) and 32 (the history encoders' embedding).
 TEST(GruSequence, LastHiddenOfATorchGruTrainsItsOwnWeights) {
   torch::manual_seed(23);
-  torch::nn::GRU gru(torch::nn::GRUOptions(4, 24).batch_first(true));
-  torch::nn::GRU copy(torch::nn::GRUOptions(4, 24).batch_first(true));
-  {
-    torch::NoGradGuard no_grad;
+  for (auto [I, H] : {std::pair<int64_t, int64_t>{4, 24}, {3, 32}, {32, 48}}) {
+    torch::nn::GRU gru(torch::nn::GRUOptions(I, H).batch_first(true));
+    torch::nn::GRU copy(torch::nn::GRUOptions(I, H).batch_first(true));
+    {
+      torch::NoGradGuard no_grad;
+      for (size_t i = 0; i < 4; ++i)
+        copy->all_weights()[i].copy_(gru->all_weights()[i]);
+    }
+    auto x = torch::randn({10, 8, I});
+    auto x1 = x.clone().requires_grad_(), x2 = x.clone().requires_grad_();
+    auto up = torch::randn({10, H});
+    auto ours = zoo::nn::gru_last_hidden(*gru, x1);
+    EXPECT_TRUE(graph_has(ours, "GruSequence") || graph_has(ours, "GruProjected"));
+    (ours * up).sum().backward();
+    (std::get<1>(copy(x2))[-1] * up).sum().backward();
+    const std::string at = "I " + std::to_string(I) + ", H " + std::to_string(H);
+    EXPECT_LT(max_diff(ours, std::get<1>(copy(x2))[-1]), 2e-6) << at;
+    EXPECT_LT(max_diff(x1.grad(), x2.grad()), 2e-5) << at;
     for (size_t i = 0; i < 4; ++i)
-      copy->all_weights()[i].copy_(gru->all_weights()[i]);
+      EXPECT_LT(max_diff(gru->all_weights()[i].grad(), copy->all_weights()[i].grad()), 5e-5)
+          << at << " weight " << i;
+    // Without a gradient for x (an input that is data): the weights' still match.
+    for (auto& m : {gru, copy})
+      for (auto& p : m->parameters())
+        p.mutable_grad() = torch::Tensor();
+    (zoo::nn::gru_last_hidden(*gru, x) * up).sum().backward();
+    (std::get<1>(copy(x))[-1] * up).sum().backward();
+    for (size_t i = 0; i < 4; ++i)
+      EXPECT_LT(max_diff(gru->all_weights()[i].grad(), copy->all_weights()[i].grad()), 5e-5)
+          << at << " weight " << i << " (x without gradient)";
   }
-  auto x = torch::randn({10, 8, 4});
-  auto x1 = x.clone().requires_grad_(), x2 = x.clone().requires_grad_();
-  auto up = torch::randn({10, 24});
-  auto ours = zoo::nn::gru_last_hidden(*gru, x1);
-  EXPECT_TRUE(graph_has(ours, "GruSequence"));
-  (ours * up).sum().backward();
-  (std::get<1>(copy(x2))[-1] * up).sum().backward();
-  EXPECT_LT(max_diff(x1.grad(), x2.grad()), 2e-5);
-  for (size_t i = 0; i < 4; ++i)
-    EXPECT_LT(max_diff(gru->all_weights()[i].grad(), copy->all_weights()[i].grad()), 5e-5) << i;
 }
 
 // Under bf16 autocast the forward's products are bf16 (as every other

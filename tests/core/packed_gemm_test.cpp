@@ -60,6 +60,25 @@ TEST(PackedGemm, EqualsTorchsProductAtEveryTileRemainder) {
   }
 }
 
+TEST(PackedGemm, SumsOuterProductsOverRows) {
+  if (!packed_products_supported(false)) GTEST_SKIP() << "no AVX-512";
+  torch::manual_seed(6);
+  for (int64_t rows : {1, 300, 700})  // blocks of 256 rows
+    for (int64_t m : {1, 7, 192})
+      for (int64_t n : {3, 16, 50, 64, 70}) {
+        SCOPED_TRACE("rows " + std::to_string(rows) + " m " + std::to_string(m) + " n " +
+                     std::to_string(n));
+        auto a = torch::randn({rows, m + 2}), b = torch::randn({rows, n + 5});  // strided rows
+        auto c = torch::randn({m, n + 1});
+        auto expected = c.to(torch::kDouble);
+        expected.slice(1, 0, n) +=
+            torch::mm(a.slice(1, 0, m).t().to(torch::kDouble), b.slice(1, 0, n).to(torch::kDouble));
+        zoo::nn::kernel::sum_outer_products(a.data_ptr<float>(), m + 2, b.data_ptr<float>(), n + 5,
+                                            rows, m, n, c.data_ptr<float>(), n + 1);
+        EXPECT_LT(max_diff(c, expected), 1e-5 * rows);  // the column past n untouched too
+      }
+}
+
 TEST(PackedGemm, WritesOnlyItsRowsAndColumns) {
   if (!packed_products_supported(false)) GTEST_SKIP() << "no AVX-512";
   torch::manual_seed(4);

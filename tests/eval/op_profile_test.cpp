@@ -22,6 +22,7 @@ const OpStat* find(const std::vector<OpStat>& ops, const std::string& name) {
 TEST(OpProfile, CountsTwoMknPerProduct) {
   EXPECT_EQ(matmul_flops("aten::mm", {{4, 5}, {5, 6}}), 2.0 * 4 * 5 * 6);
   EXPECT_EQ(matmul_flops("aten::addmm", {{6}, {4, 5}, {5, 6}}), 2.0 * 4 * 5 * 6);
+  EXPECT_EQ(matmul_flops("aten::addmm_", {{4, 6}, {4, 5}, {5, 6}}), 2.0 * 4 * 5 * 6);
   EXPECT_EQ(matmul_flops("aten::bmm", {{3, 4, 5}, {3, 5, 6}}), 2.0 * 3 * 4 * 5 * 6);
   EXPECT_EQ(matmul_flops("aten::baddbmm", {{3, 4, 6}, {3, 4, 5}, {3, 5, 6}}), 2.0 * 3 * 4 * 5 * 6);
   EXPECT_EQ(matmul_flops("aten::mv", {{4, 5}, {5}}), 2.0 * 4 * 5);

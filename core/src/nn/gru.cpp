@@ -86,7 +86,8 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   const int64_t R = x.size(0), T = x.size(1), I = x.size(2), H = o.hidden_size();
   auto w_ih = weights[0].t(), w_hh = weights[1].t();
   if (any_records_grad({x, weights[0], weights[1], weights[2], weights[3]})) {  // training
-    auto x_steps = x.transpose(0, 1).reshape({T * R, I});                       // time-major
+    if (internal::projected_fits(x, weights)) return internal::gru_projected_last(x, weights);
+    auto x_steps = x.transpose(0, 1).reshape({T * R, I});  // time-major
     auto gi = torch::addmm(weights[2], x_steps, w_ih).view({T, R, 3 * H});
     auto h0 = torch::zeros({R, H}, x.options().dtype(torch::kFloat));
     if (!internal::sequence_fits(gi, h0, weights[1], weights[3]))

@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include <optional>
+#include <vector>
 
 #include <omp.h>
 #include <torch/types.h>
@@ -38,6 +39,7 @@ class SerialWhenSmall {
 // where the kernels do not apply (no AVX-512, not a float CPU weight, H not
 // a multiple of 16): the caller multiplies with LibTorch then.
 std::optional<kernel::PackedMatrix> packed_recurrent_weight(const torch::Tensor& w_hh);
+bool packed_recurrent_fits(const torch::Tensor& w_hh);  // whether the above packs it
 
 // Whether packed_step takes these: CPU rows with contiguous values, gi
 // float or bf16, h float, biases float and contiguous (or undefined), and
@@ -52,6 +54,15 @@ bool packed_step_fits(const torch::Tensor& gi, const torch::Tensor& h, const tor
 void packed_step(const torch::Tensor& gi, const torch::Tensor& h, const kernel::PackedMatrix& w,
                  const torch::Tensor& b_ih, const torch::Tensor& b_hh, float* out,
                  int64_t out_stride, float* saved = nullptr);
+
+// The last hidden state [R, H] of a GRU over x [R, T, I] from a zero
+// state, for training: one autograd node that projects each step's input
+// itself and sums every weight gradient step by step (gru_projected.cpp),
+// so that no [T, R, 3H] input products or gradients are kept. w = w_ih,
+// w_hh, b_ih, b_hh (torch's GRU); projected_fits says whether it applies
+// (float CPU tensors, the packed kernels, H a multiple of 16).
+bool projected_fits(const torch::Tensor& x, const std::vector<torch::Tensor>& w);
+torch::Tensor gru_projected_last(const torch::Tensor& x, const std::vector<torch::Tensor>& w);
 
 // Whether gru_sequence takes these: CPU tensors, gi [T, R, 3H] float or
 // bf16 with contiguous gate values, float h0 [R, H], w_hh [3H, H], b_hh [3H].

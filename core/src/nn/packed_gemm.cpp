@@ -53,17 +53,36 @@ struct TileArgs {
 };
 using TileFn = void (*)(const TileArgs&);
 
+// A tile's accumulators from C (zeros when c is null) and back; the last
+// panel's columns `last_mask` only.
+template <int MR, int NR>
+ZOO_AVX512 __attribute__((always_inline)) inline void load_tile(__m512 (&acc)[MR][NR],
+                                                                const float* c, int64_t ldc,
+                                                                __mmask16 last_mask) {
+  for (int i = 0; i < MR; ++i)
+    for (int q = 0; q < NR; ++q)
+      acc[i][q] = !c           ? _mm512_setzero_ps()
+                  : q + 1 < NR ? _mm512_loadu_ps(c + i * ldc + q * kLanes)
+                               : _mm512_maskz_loadu_ps(last_mask, c + i * ldc + q * kLanes);
+}
+template <int MR, int NR>
+ZOO_AVX512 __attribute__((always_inline)) inline void store_tile(const __m512 (&acc)[MR][NR],
+                                                                 float* c, int64_t ldc,
+                                                                 __mmask16 last_mask) {
+  for (int i = 0; i < MR; ++i) {
+    for (int q = 0; q + 1 < NR; ++q)
+      _mm512_storeu_ps(c + i * ldc + q * kLanes, acc[i][q]);
+    _mm512_mask_storeu_ps(c + i * ldc + (NR - 1) * kLanes, last_mask, acc[i][NR - 1]);
+  }
+}
+
 template <int MR, int NR>
 ZOO_AVX512 void tile_f32(const TileArgs& t) {
   const float* a = static_cast<const float*>(t.a);
   const float* b = static_cast<const float*>(t.b);
   const int64_t panel = t.depth * kLanes;
   __m512 acc[MR][NR];
-  for (int i = 0; i < MR; ++i)
-    for (int q = 0; q < NR; ++q)
-      acc[i][q] = !t.accumulate ? _mm512_setzero_ps()
-                  : q + 1 < NR  ? _mm512_loadu_ps(t.dst + i * t.ldd + q * kLanes)
-                               : _mm512_maskz_loadu_ps(t.last_mask, t.dst + i * t.ldd + q * kLanes);
+  load_tile<MR, NR>(acc, t.accumulate ? t.dst : nullptr, t.ldd, t.last_mask);
   for (int64_t k = 0; k < t.depth; ++k) {
     __m512 bv[NR];
     for (int q = 0; q < NR; ++q)
@@ -74,11 +93,7 @@ ZOO_AVX512 void tile_f32(const TileArgs& t) {
         acc[i][q] = _mm512_fmadd_ps(av, bv[q], acc[i][q]);
     }
   }
-  for (int i = 0; i < MR; ++i) {
-    for (int q = 0; q + 1 < NR; ++q)
-      _mm512_storeu_ps(t.dst + i * t.ldd + q * kLanes, acc[i][q]);
-    _mm512_mask_storeu_ps(t.dst + i * t.ldd + (NR - 1) * kLanes, t.last_mask, acc[i][NR - 1]);
-  }
+  store_tile<MR, NR>(acc, t.dst, t.ldd, t.last_mask);
 }
 
 template <int MR, int NR>
@@ -87,11 +102,7 @@ ZOO_AVX512_BF16 void tile_bf16(const TileArgs& t) {
   const uint16_t* b = static_cast<const uint16_t*>(t.b);
   const int64_t panel = t.depth * 2 * kLanes;
   __m512 acc[MR][NR];
-  for (int i = 0; i < MR; ++i)
-    for (int q = 0; q < NR; ++q)
-      acc[i][q] = !t.accumulate ? _mm512_setzero_ps()
-                  : q + 1 < NR  ? _mm512_loadu_ps(t.dst + i * t.ldd + q * kLanes)
-                               : _mm512_maskz_loadu_ps(t.last_mask, t.dst + i * t.ldd + q * kLanes);
+  load_tile<MR, NR>(acc, t.accumulate ? t.dst : nullptr, t.ldd, t.last_mask);
   for (int64_t p = 0; p < t.depth; ++p) {
     __m512bh bv[NR];
     for (int q = 0; q < NR; ++q)
@@ -102,11 +113,7 @@ ZOO_AVX512_BF16 void tile_bf16(const TileArgs& t) {
         acc[i][q] = _mm512_dpbf16_ps(acc[i][q], av, bv[q]);
     }
   }
-  for (int i = 0; i < MR; ++i) {
-    for (int q = 0; q + 1 < NR; ++q)
-      _mm512_storeu_ps(t.dst + i * t.ldd + q * kLanes, acc[i][q]);
-    _mm512_mask_storeu_ps(t.dst + i * t.ldd + (NR - 1) * kLanes, t.last_mask, acc[i][NR - 1]);
-  }
+  store_tile<MR, NR>(acc, t.dst, t.ldd, t.last_mask);
 }
 
 #define ZOO_TILE_ROW(fn, m) \
@@ -118,6 +125,36 @@ constexpr TileFn kTilesBf16[kTileRows][kTilePanels] = {
     ZOO_TILE_ROW(tile_bf16, 1), ZOO_TILE_ROW(tile_bf16, 2), ZOO_TILE_ROW(tile_bf16, 3),
     ZOO_TILE_ROW(tile_bf16, 4), ZOO_TILE_ROW(tile_bf16, 5), ZOO_TILE_ROW(tile_bf16, 6)};
 #undef ZOO_TILE_ROW
+
+// C tile [MR, NR panels] += sum over `rows` rows of a[r, 0..MR)^T b[r, panels]
+// (sum_outer_products): A and B read in place, the last panel's columns
+// `last_mask` (B's loads masked too, so that no row is read past its end).
+template <int MR, int NR>
+ZOO_AVX512 void tile_outer(const float* a, int64_t lda, const float* b, int64_t ldb, int64_t rows,
+                           float* c, int64_t ldc, __mmask16 last_mask) {
+  __m512 acc[MR][NR];
+  load_tile<MR, NR>(acc, c, ldc, last_mask);
+  for (int64_t r = 0; r < rows; ++r) {
+    __m512 bv[NR];
+    for (int q = 0; q + 1 < NR; ++q)
+      bv[q] = _mm512_loadu_ps(b + r * ldb + q * kLanes);
+    bv[NR - 1] = _mm512_maskz_loadu_ps(last_mask, b + r * ldb + (NR - 1) * kLanes);
+    for (int i = 0; i < MR; ++i) {
+      const __m512 av = _mm512_set1_ps(a[r * lda + i]);
+      for (int q = 0; q < NR; ++q)
+        acc[i][q] = _mm512_fmadd_ps(av, bv[q], acc[i][q]);
+    }
+  }
+  store_tile<MR, NR>(acc, c, ldc, last_mask);
+}
+using OuterFn = void (*)(const float*, int64_t, const float*, int64_t, int64_t, float*, int64_t,
+                         __mmask16);
+#define ZOO_OUTER_ROW(m) \
+  { &tile_outer<m, 1>, &tile_outer<m, 2>, &tile_outer<m, 3>, &tile_outer<m, 4> }
+constexpr OuterFn kOuterTiles[kTileRows][kTilePanels] = {ZOO_OUTER_ROW(1), ZOO_OUTER_ROW(2),
+                                                         ZOO_OUTER_ROW(3), ZOO_OUTER_ROW(4),
+                                                         ZOO_OUTER_ROW(5), ZOO_OUTER_ROW(6)};
+#undef ZOO_OUTER_ROW
 
 // Rows of A as bf16 pairs, [rows][pairs] (k padded with a zero when odd).
 ZOO_AVX512_BF16 void rows_to_bf16(const float* a, int64_t lda, int64_t rows, int64_t k,
@@ -308,6 +345,24 @@ void packed_gemm(const float* a, int64_t lda, const PackedMatrix& b, float* c, i
         t.a = operand_row(op, b.bf16, r0);
         t.dst = c + (m0 + r0) * ldc + p0 * kLanes;
         tiles[tile_rows - 1][panels - 1](t);
+      }
+    }
+  }
+}
+
+void sum_outer_products(const float* a, int64_t lda, const float* b, int64_t ldb, int64_t rows,
+                        int64_t m, int64_t n, float* c, int64_t ldc) {
+  constexpr int64_t kRowBlock = 256;  // rows of A and B kept in cache while every tile passes
+  for (int64_t r0 = 0; r0 < rows; r0 += kRowBlock) {
+    const int64_t block = std::min(kRowBlock, rows - r0);
+    for (int64_t j0 = 0; j0 < n; j0 += kTilePanels * kLanes) {
+      const int64_t width = std::min(kTilePanels * kLanes, n - j0);
+      const int64_t panels = (width + kLanes - 1) / kLanes;
+      const auto mask = static_cast<__mmask16>((1u << (width - (panels - 1) * kLanes)) - 1u);
+      for (int64_t i0 = 0; i0 < m; i0 += kTileRows) {
+        const int64_t tile_rows = std::min(kTileRows, m - i0);
+        kOuterTiles[tile_rows - 1][panels - 1](a + r0 * lda + i0, lda, b + r0 * ldb + j0, ldb,
+                                               block, c + i0 * ldc + j0, ldc, mask);
       }
     }
   }

@@ -50,6 +50,12 @@ PackedMatrix pack_gru_weight(const float* w_hh, int64_t hidden, bool bf16);
 void packed_gemm(const float* a, int64_t lda, const PackedMatrix& b, float* c, int64_t ldc,
                  bool accumulate, int64_t begin, int64_t end);
 
+// C [m, n] (ldc) += A^T B = sum over rows r of A[r]^T B[r], for A [rows, m]
+// and B [rows, n] float rows lda / ldb apart (a weight gradient summed over
+// a batch's rows; neither is packed: both are read row by row). fp32.
+void sum_outer_products(const float* a, int64_t lda, const float* b, int64_t ldb, int64_t rows,
+                        int64_t m, int64_t n, float* c, int64_t ldc);
+
 // Rows [begin, end) of the GRU step of `g` (gru_cell_kernel.h) with
 // gh = h W_hh^T computed here from the packed weight and used while it is
 // in registers (g.gh is not read; g.b_hh is added): the product and the

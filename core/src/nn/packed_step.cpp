@@ -19,16 +19,24 @@ bool float_vector(const torch::Tensor& b) {
 }
 }  // namespace
 
-std::optional<kernel::PackedMatrix> packed_recurrent_weight(const torch::Tensor& w_hh) {
+namespace {
+bool autocast_bf16() {
+  return at::autocast::is_cpu_enabled() && at::autocast::get_autocast_cpu_dtype() == at::kBFloat16;
+}
+}  // namespace
+
+bool packed_recurrent_fits(const torch::Tensor& w_hh) {
   if (!w_hh.device().is_cpu() || w_hh.scalar_type() != torch::kFloat || w_hh.dim() != 2)
-    return std::nullopt;
+    return false;
   const int64_t H = w_hh.size(1);
-  if (H == 0 || H % 16 != 0 || w_hh.size(0) != 3 * H) return std::nullopt;
-  const bool bf16 =
-      at::autocast::is_cpu_enabled() && at::autocast::get_autocast_cpu_dtype() == at::kBFloat16;
-  if (!kernel::packed_products_supported(bf16)) return std::nullopt;
+  return H > 0 && H % 16 == 0 && w_hh.size(0) == 3 * H &&
+         kernel::packed_products_supported(autocast_bf16());
+}
+
+std::optional<kernel::PackedMatrix> packed_recurrent_weight(const torch::Tensor& w_hh) {
+  if (!packed_recurrent_fits(w_hh)) return std::nullopt;
   const auto w = w_hh.detach().contiguous();
-  return kernel::pack_gru_weight(w.data_ptr<float>(), H, bf16);
+  return kernel::pack_gru_weight(w.data_ptr<float>(), w.size(1), autocast_bf16());
 }
 
 bool packed_step_fits(const torch::Tensor& gi, const torch::Tensor& h, const torch::Tensor& b_ih,
