@@ -95,11 +95,20 @@ double matmul_flops(const std::string& op, const std::vector<std::vector<int64_t
   };
   if (op == "aten::mm" || op == "aten::bmm" || op == "zoo::packed_mm") return product(0, 1);
   // zoo's GRU step on a packed weight (core/src/nn/packed_step.cpp): h [R, H] x W_hh^T [H, 3H].
+  // The training node that projects each step (core/src/nn/gru_projected.cpp), inputs x [R, T,
+  // I] and w_hh [3H, H]: per step x_t W_ih^T and h W_hh^T; its backward twice that (the input
+  // gradients and the weight gradients).
+  if ((op == "zoo::gru_projected" || op == "zoo::gru_projected_backward") && shapes.size() >= 2 &&
+      shapes[0].size() == 3 && shapes[1].size() == 2) {
+    const double R = static_cast<double>(shapes[0][0]), T = static_cast<double>(shapes[0][1]),
+                 I = static_cast<double>(shapes[0][2]), H = static_cast<double>(shapes[1][1]);
+    const double forward = 6.0 * T * R * H * (I + H);
+    return op == "zoo::gru_projected" ? forward : 2.0 * forward;
+  }
   if (op == "zoo::gru_packed_step" && !shapes.empty() && shapes[0].size() == 2)
     return 6.0 * static_cast<double>(shapes[0][0]) *
            static_cast<double>(shapes[0][1] * shapes[0][1]);
-  if (op == "aten::addmm" || op == "aten::addmm_" || op == "aten::baddbmm" ||
-      op == "aten::addbmm")
+  if (op == "aten::addmm" || op == "aten::addmm_" || op == "aten::baddbmm" || op == "aten::addbmm")
     return product(1, 2);
   if (op == "aten::mv" || op == "aten::dot") return vector(0);
   if (op == "aten::addmv") return vector(1);

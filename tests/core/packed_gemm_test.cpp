@@ -79,6 +79,23 @@ TEST(PackedGemm, SumsOuterProductsOverRows) {
       }
 }
 
+TEST(PackedGemm, NarrowProductIsADotProductPerValue) {
+  if (!packed_products_supported(false)) GTEST_SKIP() << "no AVX-512";
+  torch::manual_seed(7);
+  for (int64_t k : {5, 16, 37, 192})
+    for (int64_t n : {1, 3, 16}) {
+      SCOPED_TRACE("k " + std::to_string(k) + " n " + std::to_string(n));
+      auto a = torch::randn({9, k}), w = torch::randn({n, k});
+      auto c = torch::full({9, n + 2}, std::numeric_limits<float>::quiet_NaN());
+      zoo::nn::kernel::narrow_product(a.data_ptr<float>(), k, w.data_ptr<float>(), k, k, n,
+                                      c.data_ptr<float>(), n + 2, 2, 7);
+      auto ref = torch::mm(a.to(torch::kDouble), w.to(torch::kDouble).t());
+      EXPECT_LT(max_diff(c.slice(0, 2, 7).slice(1, 0, n), ref.slice(0, 2, 7)), 1e-5 * k);
+      EXPECT_TRUE(c.slice(0, 0, 2).isnan().all().item<bool>());
+      EXPECT_TRUE(c.slice(1, n).isnan().all().item<bool>());
+    }
+}
+
 TEST(PackedGemm, WritesOnlyItsRowsAndColumns) {
   if (!packed_products_supported(false)) GTEST_SKIP() << "no AVX-512";
   torch::manual_seed(4);

@@ -30,6 +30,11 @@ TEST(OpProfile, CountsTwoMknPerProduct) {
   // zoo's own: the backward's product on a packed weight, the GRU step (h [R, H] x [H, 3H]).
   EXPECT_EQ(matmul_flops("zoo::packed_mm", {{4, 5}, {5, 6}}), 2.0 * 4 * 5 * 6);
   EXPECT_EQ(matmul_flops("zoo::gru_packed_step", {{4, 16}, {4, 48}}), 2.0 * 4 * 16 * 48);
+  // The training GRU node (x [R, T, I], w_hh [3H, H]): per step 2 R I 3H + 2 R H 3H; backward
+  // twice.
+  EXPECT_EQ(matmul_flops("zoo::gru_projected", {{5, 7, 3}, {48, 16}}), 7 * 6.0 * 5 * 16 * (3 + 16));
+  EXPECT_EQ(matmul_flops("zoo::gru_projected_backward", {{5, 7, 3}, {48, 16}}),
+            2 * 7 * 6.0 * 5 * 16 * (3 + 16));
   // Not a product, or too few inputs: nothing.
   EXPECT_EQ(matmul_flops("aten::add", {{4, 5}, {4, 5}}), 0.0);
   EXPECT_EQ(matmul_flops("aten::mm", {{4, 5}}), 0.0);

@@ -54,8 +54,12 @@ struct GruRowsGrad {
   int64_t h_stride = 0;
   float* dgi = nullptr;  // [rows, 3H], a row every dgi_stride values
   int64_t dgi_stride = 0;
-  float* dgh = nullptr;        // [rows, 3H] contiguous
-  float* dgh_n = nullptr;      // [rows, H] contiguous
+  float* dgh = nullptr;    // [rows, 3H] contiguous
+  float* dgh_n = nullptr;  // [rows, H] contiguous; not written when bias_sums is set
+  // When set, the biases' gradients summed over the rows instead of dgh_n:
+  // bias_sums[0, 3H) += sum of dgi (b_ih's), [3H, 4H) += sum of dgh's n
+  // part (b_hh's n; its r and z parts are b_ih's). Float [4H].
+  float* bias_sums = nullptr;
   float* dh_direct = nullptr;  // [rows, H] contiguous
 };
 void gru_rows_backward(const GruRowsGrad& g, int64_t begin, int64_t end);

@@ -25,20 +25,17 @@ int64_t row_grain(int64_t work_per_row) {
   return std::max<int64_t>(48, (int64_t{1} << 20) / std::max<int64_t>(1, work_per_row));
 }
 
-// C [R, ...] (ldc) = A [R, k] (lda) B, or += when accumulate, rows over the threads.
-void product(const float* a, int64_t lda, int64_t rows, const kernel::PackedMatrix& b, float* c,
-             int64_t ldc, bool accumulate) {
-  at::parallel_for(0, rows, row_grain(2 * b.k * b.n), [&](int64_t begin, int64_t end) {
-    kernel::packed_gemm(a, lda, b, c, ldc, accumulate, begin, end);
-  });
-}
+// Rows a thread takes through all the stages of a step at a time: their
+// values stay in its cache between the stages.
+constexpr int64_t kBlock = 48;
 
 struct GruProjected : torch::autograd::Function<GruProjected> {
   // x [R, T, I], w_ih [3H, I], w_hh [3H, H], b_ih, b_hh [3H] -> the last state [R, H]
   static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x_in,
                                const torch::Tensor& w_ih, const torch::Tensor& w_hh,
                                const torch::Tensor& b_ih, const torch::Tensor& b_hh) {
-    RECORD_FUNCTION("zoo::gru_projected", std::vector<c10::IValue>{});
+    // x and w_hh give op profiles the node's shapes and FLOPs.
+    RECORD_FUNCTION("zoo::gru_projected", std::vector<c10::IValue>({x_in, w_hh}));
     const auto x = x_in.contiguous();
     const int64_t R = x.size(0), T = x.size(1), I = x.size(2), H = w_hh.size(1);
     const auto packed_hh = packed_recurrent_weight(w_hh);  // bf16 under bf16 autocast
@@ -48,14 +45,30 @@ struct GruProjected : torch::autograd::Function<GruProjected> {
     auto opts = x.options();
     auto hs = torch::empty({T, R, H}, opts);
     auto saved = torch::empty({T, R, 4 * H}, opts);  // r, z, n, gh_n + b_hh_n
-    auto gi = torch::empty({R, 3 * H}, opts);        // one step's x_t W_ih^T
     const auto bi = b_ih.contiguous(), bh = b_hh.contiguous();
     torch::Tensor h = torch::zeros({R, H}, opts);
     SerialWhenSmall serial(R * 3 * H);
     for (int64_t t = 0; t < T; ++t) {
-      product(x.data_ptr<float>() + t * I, T * I, R, packed_ih, gi.data_ptr<float>(), 3 * H, false);
-      packed_step(gi, h, *packed_hh, bi, bh, hs[t].data_ptr<float>(), H,
-                  saved[t].data_ptr<float>());
+      // Each block of rows: its inputs projected, then its step.
+      const float* x_t = x.data_ptr<float>() + t * I;  // rows T I apart
+      float* out = hs[t].data_ptr<float>();
+      float* keep = saved[t].data_ptr<float>();
+      const float* h_in = h.data_ptr<float>();
+      at::parallel_for(0, R, row_grain(6 * H * (H + I)), [&](int64_t b, int64_t e) {
+        std::vector<float> gi(static_cast<std::size_t>(kBlock * 3 * H));  // x_t W_ih^T
+        for (int64_t r0 = b; r0 < e; r0 += kBlock) {
+          const int64_t rows = std::min(kBlock, e - r0);
+          kernel::packed_gemm(x_t + r0 * T * I, T * I, packed_ih, gi.data(), 3 * H, false, 0, rows);
+          kernel::GruRows g;
+          g.rows = rows, g.hidden = H;
+          g.gi = gi.data(), g.gi_stride = 3 * H;
+          g.b_ih = bi.data_ptr<float>(), g.b_hh = bh.data_ptr<float>();
+          g.h = h_in + r0 * H, g.h_stride = H;
+          g.out = out + r0 * H, g.out_stride = H;
+          g.saved = keep + r0 * 4 * H, g.saved_stride = 4 * H;
+          kernel::gru_rows_packed(g, *packed_hh, 0, rows);
+        }
+      });
       h = hs[t];  // [R, H]
     }
     ctx->save_for_backward({x, w_ih, w_hh, hs, saved});
@@ -64,68 +77,86 @@ struct GruProjected : torch::autograd::Function<GruProjected> {
 
   // d last [R, H] -> d x, d w_ih, d w_hh, d b_ih, d b_hh
   static tensor_list backward(AutogradContext* ctx, tensor_list grads) {
-    RECORD_FUNCTION("zoo::gru_projected_backward", std::vector<c10::IValue>{});
-    c10::impl::ExcludeDispatchKeyGuard float_products(c10::DispatchKey::AutocastCPU);
     const auto v = ctx->get_saved_variables();
+    RECORD_FUNCTION("zoo::gru_projected_backward", std::vector<c10::IValue>({v[0], v[2]}));
+    c10::impl::ExcludeDispatchKeyGuard float_products(c10::DispatchKey::AutocastCPU);
     const auto &x = v[0], &hs = v[3], &saved = v[4];
     const auto w_ih = v[1].contiguous(), w_hh = v[2].contiguous();
     const int64_t T = hs.size(0), R = hs.size(1), H = hs.size(2), I = x.size(2);
     auto opts = hs.options();
     const bool want_x = ctx->needs_input_grad(0);
     auto dx = want_x ? torch::empty({R, T, I}, opts) : torch::Tensor();
-    auto dw_ih = torch::zeros({3 * H, I}, opts), dw_hh = torch::zeros({3 * H, H}, opts);
-    auto db_ih = torch::zeros({3 * H}, opts), db_hh = torch::zeros({3 * H}, opts);
-    auto dgi = torch::empty({R, 3 * H}, opts), dgh = torch::empty({R, 3 * H}, opts);
-    auto dgh_n = torch::empty({R, H}, opts);  // the kernel's copy of dgh's n part, not needed here
     torch::Tensor next_carry[2] = {torch::empty({R, H}, opts), torch::empty({R, H}, opts)};
     const auto h0 = torch::zeros({R, H}, opts);
-    // d h_{t-1} += dgh W_hh (B = W_hh [3H, H] as stored); d x_t = dgi W_ih (B = W_ih [3H, I]).
+    // d h_{t-1} += dgh W_hh (B = W_hh [3H, H] as stored); d x_t = dgi W_ih:
+    // packed for a wide input, one dot product a value for a narrow one
+    // (RHINO's second stage: I = 3), from W_ih^T's rows.
     const auto packed_hh = kernel::pack_matrix(w_hh.data_ptr<float>(), 3 * H, H, H, 1, false);
-    const auto packed_ih = kernel::pack_matrix(w_ih.data_ptr<float>(), 3 * H, I, I, 1, false);
+    const bool narrow = I <= 16;
+    const auto w_ih_t = w_ih.t().contiguous();  // [I, 3H]
+    const auto packed_ih = narrow
+                               ? kernel::PackedMatrix()
+                               : kernel::pack_matrix(w_ih.data_ptr<float>(), 3 * H, I, I, 1, false);
     torch::Tensor carry =
         grads[0].defined() ? grads[0].to(torch::kFloat).contiguous() : torch::zeros({R, H}, opts);
     SerialWhenSmall serial(R * 3 * H);
-    // The weight gradients, each thread summing its rows' outer products
-    // into its own copy; added up after the last step.
+    // The weight and bias gradients, each thread summing its rows into its
+    // own copy (W_hh's [3H, H], W_ih's transposed [I, 3H], the biases' 4H:
+    // GruRowsGrad::bias_sums); added up after the last step.
     const int threads = at::get_num_threads();
-    std::vector<torch::Tensor> part_hh, part_ih;
+    std::vector<torch::Tensor> part_hh, part_ih_t, part_b;
     for (int i = 0; i < threads; ++i) {
       part_hh.push_back(torch::zeros({3 * H, H}, opts));
-      part_ih.push_back(torch::zeros({3 * H, I}, opts));
+      part_ih_t.push_back(torch::zeros({I, 3 * H}, opts));
+      part_b.push_back(torch::zeros({4 * H}, opts));
     }
     for (int64_t t = T - 1; t >= 0; --t) {
       const torch::Tensor& h_prev = t > 0 ? hs[t - 1] : h0;  // [R, H]
-      auto& dh_direct = next_carry[t % 2];
-      kernel::GruRowsGrad g;
-      g.rows = R, g.hidden = H;
-      g.g_carry = carry.data_ptr<float>();
-      g.saved = saved[t].data_ptr<float>(), g.saved_stride = 4 * H;
-      g.h = h_prev.data_ptr<float>(), g.h_stride = H;
-      g.dgi = dgi.data_ptr<float>(), g.dgi_stride = 3 * H;
-      g.dgh = dgh.data_ptr<float>(), g.dgh_n = dgh_n.data_ptr<float>();
-      g.dh_direct = dh_direct.data_ptr<float>();
-      at::parallel_for(0, R, row_grain(12 * H),
-                       [&](int64_t b, int64_t e) { kernel::gru_rows_backward(g, b, e); });
-      product(dgh.data_ptr<float>(), 3 * H, R, packed_hh, dh_direct.data_ptr<float>(), H, true);
-      carry = dh_direct;  // d h_{t-1} [R, H]
-      if (want_x)
-        product(dgi.data_ptr<float>(), 3 * H, R, packed_ih, dx.data_ptr<float>() + t * I, T * I,
-                false);
-      // sum_t dgh_t^T h_{t-1} and sum_t dgi_t^T x_t
-      at::parallel_for(0, R, row_grain(8 * H * (H + I)), [&](int64_t b, int64_t e) {
+      auto& next = next_carry[t % 2];                        // d h_{t-1}
+      const float* x_t = x.data_ptr<float>() + t * I;        // rows T I apart
+      // Each block of rows through every stage while it is in cache: the
+      // gate pass, d h_{t-1} = dh_direct + dgh W_hh, the weight and bias
+      // gradients' sums, d x_t.
+      at::parallel_for(0, R, row_grain(16 * H * (H + I)), [&](int64_t b, int64_t e) {
         const int tid = at::get_thread_num();
-        kernel::sum_outer_products(dgh.data_ptr<float>() + b * 3 * H, 3 * H,
-                                   h_prev.data_ptr<float>() + b * H, H, e - b, 3 * H, H,
-                                   part_hh[tid].data_ptr<float>(), H);
-        kernel::sum_outer_products(dgi.data_ptr<float>() + b * 3 * H, 3 * H,
-                                   x.data_ptr<float>() + b * T * I + t * I, T * I, e - b, 3 * H, I,
-                                   part_ih[tid].data_ptr<float>(), I);
+        std::vector<float> dgi(static_cast<std::size_t>(kBlock * 3 * H)), dgh(dgi.size());
+        for (int64_t r0 = b; r0 < e; r0 += kBlock) {
+          const int64_t rows = std::min(kBlock, e - r0);
+          float* carry_out = next.data_ptr<float>() + r0 * H;
+          kernel::GruRowsGrad g;
+          g.rows = rows, g.hidden = H;
+          g.g_carry = carry.data_ptr<float>() + r0 * H;
+          g.saved = saved[t].data_ptr<float>() + r0 * 4 * H, g.saved_stride = 4 * H;
+          g.h = h_prev.data_ptr<float>() + r0 * H, g.h_stride = H;
+          g.dgi = dgi.data(), g.dgi_stride = 3 * H;
+          g.dgh = dgh.data();
+          g.dh_direct = carry_out;
+          g.bias_sums = part_b[tid].data_ptr<float>();
+          kernel::gru_rows_backward(g, 0, rows);
+          kernel::packed_gemm(dgh.data(), 3 * H, packed_hh, carry_out, H, true, 0, rows);
+          // sum dgh^T h_{t-1}, and sum x_t^T dgi (W_ih's gradient transposed:
+          // I rows of 3H lanes keep the lanes busy where I is small)
+          kernel::sum_outer_products(dgh.data(), 3 * H, g.h, H, rows, 3 * H, H,
+                                     part_hh[tid].data_ptr<float>(), H);
+          kernel::sum_outer_products(x_t + r0 * T * I, T * I, dgi.data(), 3 * H, rows, I, 3 * H,
+                                     part_ih_t[tid].data_ptr<float>(), 3 * H);
+          if (!want_x) continue;
+          float* dx_t = dx.data_ptr<float>() + r0 * T * I + t * I;
+          if (narrow)
+            kernel::narrow_product(dgi.data(), 3 * H, w_ih_t.data_ptr<float>(), 3 * H, 3 * H, I,
+                                   dx_t, T * I, 0, rows);
+          else
+            kernel::packed_gemm(dgi.data(), 3 * H, packed_ih, dx_t, T * I, false, 0, rows);
+        }
       });
-      db_hh += dgh.sum(0), db_ih += dgi.sum(0);
+      carry = next;
     }
-    for (int i = 0; i < threads; ++i)
-      dw_hh += part_hh[i], dw_ih += part_ih[i];
-    return {dx, dw_ih, dw_hh, db_ih, db_hh};
+    auto dw_hh = part_hh[0], dw_ih_t = part_ih_t[0], sums = part_b[0];
+    for (int i = 1; i < threads; ++i)
+      dw_hh += part_hh[i], dw_ih_t += part_ih_t[i], sums += part_b[i];
+    auto db_ih = sums.narrow(0, 0, 3 * H);                                          // [3H]
+    auto db_hh = torch::cat({sums.narrow(0, 0, 2 * H), sums.narrow(0, 3 * H, H)});  // [3H]
+    return {dx, dw_ih_t.t().contiguous(), dw_hh, db_ih, db_hh};
   }
 };
 

@@ -368,6 +368,32 @@ void sum_outer_products(const float* a, int64_t lda, const float* b, int64_t ldb
   }
 }
 
+namespace {
+ZOO_AVX512 void narrow_rows(const float* a, int64_t lda, const float* w, int64_t ldw, int64_t k,
+                            int64_t n, float* c, int64_t ldc, int64_t begin, int64_t end) {
+  const int64_t full = k / kLanes * kLanes;
+  const auto tail = static_cast<__mmask16>((1u << (k - full)) - 1u);
+  for (int64_t r = begin; r < end; ++r) {
+    const float* row = a + r * lda;
+    for (int64_t j = 0; j < n; ++j) {
+      const float* col = w + j * ldw;
+      __m512 acc = _mm512_setzero_ps();
+      for (int64_t i = 0; i < full; i += kLanes)
+        acc = _mm512_fmadd_ps(_mm512_loadu_ps(row + i), _mm512_loadu_ps(col + i), acc);
+      if (tail)
+        acc = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(tail, row + full),
+                              _mm512_maskz_loadu_ps(tail, col + full), acc);
+      c[r * ldc + j] = _mm512_reduce_add_ps(acc);
+    }
+  }
+}
+}  // namespace
+
+void narrow_product(const float* a, int64_t lda, const float* w, int64_t ldw, int64_t k, int64_t n,
+                    float* c, int64_t ldc, int64_t begin, int64_t end) {
+  narrow_rows(a, lda, w, ldw, k, n, c, ldc, begin, end);
+}
+
 void gru_rows_packed(const GruRows& in, const PackedMatrix& w, int64_t begin, int64_t end) {
   thread_local std::vector<uint16_t> scratch;
   const int64_t H = in.hidden;
