@@ -169,4 +169,37 @@ TEST(GruSequence, RunsUnderBf16Autocast) {
   }
 }
 
+// gru_last_hidden's training node under bf16 autocast (its products bf16,
+// its backward fp32): finite, within bf16's rounding of fp32, different from
+// it (so bf16 ran), and its gradients within bf16's rounding of fp32's.
+TEST(GruSequence, LastHiddenTrainsUnderBf16Autocast) {
+  torch::manual_seed(25);
+  torch::nn::GRU gru(torch::nn::GRUOptions(3, 32).batch_first(true));
+  auto x = torch::randn({40, 6, 3});
+  auto up = torch::randn({40, 32});
+  auto run = [&](zoo::Precision precision) {
+    for (auto& p : gru->parameters())
+      p.mutable_grad() = torch::Tensor();
+    auto x1 = x.clone().requires_grad_();
+    torch::Tensor out;
+    {
+      zoo::PrecisionScope scope(precision);
+      out = zoo::nn::gru_last_hidden(*gru, x1);
+      (out * up).sum().backward();
+    }
+    return std::vector<torch::Tensor>{out.detach(), x1.grad(),
+                                      gru->all_weights()[1].grad().clone()};
+  };
+  auto fp32 = run(zoo::Precision::kFloat32);
+  auto bf16 = run(zoo::Precision::kBFloat16);
+  for (std::size_t i = 0; i < fp32.size(); ++i) {
+    EXPECT_TRUE(torch::isfinite(bf16[i]).all().item<bool>()) << i;
+    const double scale = fp32[i].abs().max().item<double>();
+    EXPECT_LT(max_diff(bf16[i], fp32[i]), 0.05 * scale) << i;
+  }
+  if (zoo::cpu_has_bf16()) {
+    EXPECT_GT(max_diff(bf16[0], fp32[0]), 0.0);
+  }
+}
+
 }  // namespace
