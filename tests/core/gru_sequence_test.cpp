@@ -13,6 +13,8 @@
 #include <zoo/nn/gru.h>
 #include <zoo/precision.h>
 
+#include "../../core/src/nn/packed_gemm.h"
+
 namespace {
 
 double max_diff(const torch::Tensor& a, const torch::Tensor& b) {
@@ -101,10 +103,15 @@ TEST(GruSequence, UnrolledInputGetsTheSumOfItsStepsGradients) {
 // H 24: the input products of all steps, then the sequence node; H 32 and
 // 48 (multiples of 16, where the CPU has AVX-512): the node that projects
 // each step itself (gru_projected.cpp), at input widths 3 (RHINO's second
-// stage) and 32 (the history encoders' embedding).
+// stage) and 32 (the history encoders' embedding), on 10 rows (one block,
+// one thread) and on 400 (9 blocks of 48 over the threads, each summing
+// its own gradients).
 TEST(GruSequence, LastHiddenOfATorchGruTrainsItsOwnWeights) {
   torch::manual_seed(23);
-  for (auto [I, H] : {std::pair<int64_t, int64_t>{4, 24}, {3, 32}, {32, 48}}) {
+  struct Case {
+    int64_t I, H, R;
+  };
+  for (auto [I, H, R] : {Case{4, 24, 10}, Case{3, 32, 10}, Case{32, 48, 10}, Case{3, 32, 400}}) {
     torch::nn::GRU gru(torch::nn::GRUOptions(I, H).batch_first(true));
     torch::nn::GRU copy(torch::nn::GRUOptions(I, H).batch_first(true));
     {
@@ -112,19 +119,25 @@ TEST(GruSequence, LastHiddenOfATorchGruTrainsItsOwnWeights) {
       for (size_t i = 0; i < 4; ++i)
         copy->all_weights()[i].copy_(gru->all_weights()[i]);
     }
-    auto x = torch::randn({10, 8, I});
+    auto x = torch::randn({R, 8, I});
     auto x1 = x.clone().requires_grad_(), x2 = x.clone().requires_grad_();
-    auto up = torch::randn({10, H});
+    auto up = torch::randn({R, H});
     auto ours = zoo::nn::gru_last_hidden(*gru, x1);
-    EXPECT_TRUE(graph_has(ours, "GruSequence") || graph_has(ours, "GruProjected"));
+    const bool packed = H % 16 == 0 && zoo::nn::kernel::packed_products_supported(false);
+    EXPECT_TRUE(graph_has(ours, packed ? "GruProjected" : "GruSequence"));
     (ours * up).sum().backward();
     (std::get<1>(copy(x2))[-1] * up).sum().backward();
-    const std::string at = "I " + std::to_string(I) + ", H " + std::to_string(H);
+    const std::string at =
+        "I " + std::to_string(I) + ", H " + std::to_string(H) + ", R " + std::to_string(R);
     EXPECT_LT(max_diff(ours, std::get<1>(copy(x2))[-1]), 2e-6) << at;
     EXPECT_LT(max_diff(x1.grad(), x2.grad()), 2e-5) << at;
+    // Weight gradients sum R x 8 terms: 5e-5 at 10 rows, in proportion beyond.
+    const double tolerance = 5e-5 * std::max(1.0, static_cast<double>(R) / 10.0);
+    auto weight_diff = [&](std::size_t i) {
+      return max_diff(gru->all_weights()[i].grad(), copy->all_weights()[i].grad());
+    };
     for (size_t i = 0; i < 4; ++i)
-      EXPECT_LT(max_diff(gru->all_weights()[i].grad(), copy->all_weights()[i].grad()), 5e-5)
-          << at << " weight " << i;
+      EXPECT_LT(weight_diff(i), tolerance) << at << " weight " << i;
     // Without a gradient for x (an input that is data): the weights' still match.
     for (auto& m : {gru, copy})
       for (auto& p : m->parameters())
@@ -132,8 +145,7 @@ TEST(GruSequence, LastHiddenOfATorchGruTrainsItsOwnWeights) {
     (zoo::nn::gru_last_hidden(*gru, x) * up).sum().backward();
     (std::get<1>(copy(x))[-1] * up).sum().backward();
     for (size_t i = 0; i < 4; ++i)
-      EXPECT_LT(max_diff(gru->all_weights()[i].grad(), copy->all_weights()[i].grad()), 5e-5)
-          << at << " weight " << i << " (x without gradient)";
+      EXPECT_LT(weight_diff(i), tolerance) << at << " weight " << i << " (x without gradient)";
   }
 }
 
@@ -187,6 +199,9 @@ TEST(GruSequence, LastHiddenTrainsUnderBf16Autocast) {
       out = zoo::nn::gru_last_hidden(*gru, x1);
       (out * up).sum().backward();
     }
+    EXPECT_TRUE(
+        !zoo::nn::kernel::packed_products_supported(precision == zoo::Precision::kBFloat16) ||
+        graph_has(out, "GruProjected"));
     return std::vector<torch::Tensor>{out.detach(), x1.grad(),
                                       gru->all_weights()[1].grad().clone()};
   };

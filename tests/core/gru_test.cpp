@@ -154,6 +154,7 @@ TEST(ProjectedGru, InferenceEqualsTheTrainingPath) {
     torch::NoGradGuard no_grad;
     auto inferred = p.ours(x);
     EXPECT_LT(max_diff(inferred.outputs, trained.detach()), 2e-6) << H;
+    EXPECT_LT(max_diff(inferred.outputs, std::get<0>(p.reference(x))), 1e-5) << H;  // torch's GRU
     EXPECT_TRUE(inferred.last.equal(inferred.outputs.select(1, 7))) << H;
     EXPECT_LT(max_diff(p.ours->unroll(x.select(1, 0), 5).outputs,
                        std::get<0>(p.reference(x.select(1, 0).unsqueeze(1).expand({11, 5, 6})))),

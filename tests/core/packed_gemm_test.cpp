@@ -142,7 +142,11 @@ TEST(PackedGemm, GruStepEqualsTheCellInTorchOps) {
             g.h = h.data_ptr<float>(), g.h_stride = H;
             g.out = out.data_ptr<float>(), g.out_stride = H;
             if (save) g.saved = saved.data_ptr<float>(), g.saved_stride = 4 * H;
-            zoo::nn::kernel::gru_rows_packed(g, packed, 0, R);
+            // Two calls over the rows, as two threads make them; no b_ih at
+            // H 48 (the caller's products then hold it: gi + 0).
+            if (H == 48) g.b_ih = nullptr, b_ih.zero_();
+            zoo::nn::kernel::gru_rows_packed(g, packed, 0, R / 2);
+            zoo::nn::kernel::gru_rows_packed(g, packed, R / 2, R);
 
             auto gif = gi.to(torch::kFloat) + b_ih;
             auto gh = torch::mm(operand(h, bf16), operand(w_hh, bf16).t()) + b_hh;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 
+#include "../../core/src/nn/packed_gemm.h"
 #include "op_profile.h"
 
 namespace {
@@ -92,8 +93,10 @@ TEST(OpProfile, CountsTheFlopsOfZoosPackedGruSteps) {
   OpProfile profile;
   zoo::nn::gru_last_hidden(*gru, x);
   auto ops = profile.stop();
+  if (!zoo::nn::kernel::packed_products_supported(false))
+    GTEST_SKIP() << "this CPU multiplies with LibTorch (no AVX-512)";
   const OpStat* step = find(ops, "zoo::gru_packed_step");
-  if (!step) GTEST_SKIP() << "this CPU multiplies with LibTorch (no AVX-512)";
+  ASSERT_NE(step, nullptr);
   EXPECT_EQ(step->calls, 7);
   EXPECT_EQ(step->flops, 7 * 2.0 * 5 * 32 * 96);
 }

@@ -13,23 +13,18 @@
 
 namespace zoo::nn {
 
+using internal::cpu_rows;
+using internal::records_grad;
 using internal::SerialWhenSmall;
 using internal::step_weight;
 
 namespace {
 
-bool records_grad(const torch::Tensor& t) {
-  return torch::GradMode::is_enabled() && t.requires_grad();
-}
-
 // The fused kernel takes CPU rows whose values are contiguous: float or bf16
 // gates (both the same), a float state.
 bool fusable(const torch::Tensor& gi, const torch::Tensor& gh, const torch::Tensor& h) {
-  auto rows_ok = [](const torch::Tensor& t) {
-    return t.device().is_cpu() && t.dim() == 2 && t.stride(1) == 1;
-  };
   const auto type = gi.scalar_type();
-  return rows_ok(gi) && rows_ok(gh) && rows_ok(h) && gh.scalar_type() == type &&
+  return cpu_rows(gi) && cpu_rows(gh) && cpu_rows(h) && gh.scalar_type() == type &&
          (type == torch::kFloat || type == torch::kBFloat16) && h.scalar_type() == torch::kFloat &&
          !records_grad(gi) && !records_grad(gh) && !records_grad(h);
 }
@@ -47,11 +42,8 @@ torch::Tensor gru_cell(const torch::Tensor& gi_in, const torch::Tensor& gh_in,
                        const torch::Tensor& h, const torch::Tensor& b_ih,
                        const torch::Tensor& b_hh) {
   const int64_t H = h.size(1);
-  auto bias_ok = [](const torch::Tensor& b) {
-    return !b.defined() || (b.scalar_type() == torch::kFloat && b.is_contiguous() &&
-                            !records_grad(b) && b.device().is_cpu());
-  };
-  if (!fusable(gi_in, gh_in, h) || !bias_ok(b_ih) || !bias_ok(b_hh)) {  // the differentiable path
+  if (!fusable(gi_in, gh_in, h) || !internal::kernel_bias(b_ih) ||
+      !internal::kernel_bias(b_hh)) {  // the differentiable path
     auto gi = b_ih.defined() ? gi_in + b_ih : gi_in;
     auto gh = b_hh.defined() ? gh_in + b_hh : gh_in;
     auto rz = torch::sigmoid(gi.narrow(1, 0, 2 * H) + gh.narrow(1, 0, 2 * H));
@@ -84,7 +76,8 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
       !x.device().is_cpu())
     return std::get<1>(gru.forward(x))[-1];
   const int64_t R = x.size(0), T = x.size(1), I = x.size(2), H = o.hidden_size();
-  auto w_ih = weights[0].t(), w_hh = weights[1].t();
+  auto w_ih = weights[0].t();
+  torch::Tensor w_hh;  // W_hh^T, cast for autocast when first needed
   if (any_records_grad({x, weights[0], weights[1], weights[2], weights[3]})) {  // training
     if (internal::projected_fits(x, weights)) return internal::gru_projected_last(x, weights);
     auto x_steps = x.transpose(0, 1).reshape({T * R, I});  // time-major
@@ -106,7 +99,6 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   auto h = torch::zeros({R, H}, x.options().dtype(torch::kFloat));
   const auto packed = internal::packed_recurrent_weight(weights[1]);
   if (!all_steps) w_ih = step_weight(weights[0]);
-  w_hh = torch::Tensor();  // cast for autocast when first needed
   SerialWhenSmall serial(R * 3 * H);
   for (int64_t t = 0; t < T; ++t) {
     const auto gi = all_steps ? gi_all[t] : torch::mm(x.select(1, t), w_ih);  // [R, 3H]
@@ -137,7 +129,8 @@ ProjectedGruImpl::ProjectedGruImpl(int64_t input_size, int64_t hidden) : hidden_
 ProjectedGruImpl::Output ProjectedGruImpl::run(const torch::Tensor& gi, const torch::Tensor& h0) {
   const int64_t T = gi.size(0), R = gi.size(1), H = hidden_size;
   torch::Tensor h = h0.defined() ? h0 : torch::zeros({R, H}, weight_hh.options());
-  if (any_records_grad({gi, h, weight_hh, bias_hh})) {  // training: one autograd node
+  const bool training = any_records_grad({gi, h, weight_hh, bias_hh});
+  if (training) {  // one autograd node
     auto h_float = h.to(torch::kFloat);
     if (internal::sequence_fits(gi, h_float, weight_hh, bias_hh)) {
       auto hs = internal::gru_sequence(gi, h_float, weight_hh, bias_hh);  // [T, R, H], [R, H]
@@ -145,7 +138,9 @@ ProjectedGruImpl::Output ProjectedGruImpl::run(const torch::Tensor& gi, const to
     }
   }
   SerialWhenSmall serial(R * 3 * H);
-  const auto packed = internal::packed_recurrent_weight(weight_hh);
+  // Inference only: the packed step records no gradient (a training call
+  // that gru_sequence does not take runs the torch ops below).
+  const auto packed = training ? std::nullopt : internal::packed_recurrent_weight(weight_hh);
   if (packed && T > 0 && internal::packed_step_fits(gi[0], h, {}, bias_hh)) {
     // Each step writes its state into the outputs, and reads it from there.
     auto all = torch::empty({R, T, H}, h.options());  // [R, T, H]

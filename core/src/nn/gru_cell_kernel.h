@@ -25,7 +25,7 @@ struct GruRows {
   int64_t h_stride = 0;
   float* out = nullptr;  // [rows, hidden], a row every out_stride values
   int64_t out_stride = 0;
-  // For training (gru_sequence): when set, r, z, n and gh_n + b_hh_n of each
+  // For training (gru_sequence, gru_projected): when set, r, z, n and gh_n + b_hh_n of each
   // row are kept here, 4H values a row, a row every saved_stride values.
   float* saved = nullptr;
   int64_t saved_stride = 0;

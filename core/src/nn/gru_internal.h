@@ -1,5 +1,6 @@
 #pragma once
-// Internal to libzoo_core's GRU (gru.cpp, gru_sequence.cpp).
+// Internal to libzoo_core's GRU (gru.cpp, gru_sequence.cpp, gru_projected.cpp,
+// packed_step.cpp).
 #include <cstdint>
 
 #include <optional>
@@ -11,6 +12,21 @@
 #include "packed_gemm.h"
 
 namespace zoo::nn::internal {
+
+// Whether an autograd graph records t's gradient (false for undefined t).
+inline bool records_grad(const torch::Tensor& t) {
+  return t.defined() && torch::GradMode::is_enabled() && t.requires_grad();
+}
+// CPU rows with contiguous values ([R, n], stride 1 along a row).
+inline bool cpu_rows(const torch::Tensor& t) {
+  return t.device().is_cpu() && t.dim() == 2 && t.stride(1) == 1;
+}
+// A bias the fused kernels read: undefined, or a contiguous float CPU
+// vector that records no gradient.
+inline bool kernel_bias(const torch::Tensor& b) {
+  return !b.defined() || (b.device().is_cpu() && b.scalar_type() == torch::kFloat &&
+                          b.is_contiguous() && !records_grad(b));
+}
 
 // One thread for the products and gate passes of a recurrent loop whose
 // steps are small (batch 1): waking the other threads for a [27, 128] x

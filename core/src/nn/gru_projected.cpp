@@ -20,14 +20,71 @@ namespace {
 using torch::autograd::AutogradContext;
 using torch::autograd::tensor_list;
 
-// Rows of the packed products and gate passes taken at a time per thread.
-int64_t row_grain(int64_t work_per_row) {
-  return std::max<int64_t>(48, (int64_t{1} << 20) / std::max<int64_t>(1, work_per_row));
-}
-
 // Rows a thread takes through all the stages of a step at a time: their
 // values stay in its cache between the stages.
 constexpr int64_t kBlock = 48;
+
+// One backward step's operands (all float, rows contiguous).
+struct BackwardStep {
+  int64_t T = 0, I = 0, H = 0;
+  const float* carry = nullptr;                // d h_t [R, H] from the later steps
+  const float* saved = nullptr;                // [R, 4H]: r, z, n, gh_n + b_hh_n
+  const float* h_prev = nullptr;               // [R, H]
+  const float* x_t = nullptr;                  // [R, I], rows T I apart
+  float* next = nullptr;                       // d h_{t-1} [R, H]
+  float* dx_t = nullptr;                       // [R, I] rows T I apart, or null: no input gradient
+  const kernel::PackedMatrix* w_hh = nullptr;  // W_hh [3H, H] as B
+  const kernel::PackedMatrix* w_ih = nullptr;  // W_ih [3H, I] as B (a wide input)
+  const float* w_ih_t = nullptr;               // W_ih^T [I, 3H] rows (a narrow input)
+};
+
+// Each thread's sums over its rows of the weight and bias gradients: W_hh's
+// [3H, H], W_ih's transposed [I, 3H], the biases' [4H] (GruRowsGrad::
+// bias_sums); added up once after the last step.
+struct GradientSums {
+  std::vector<torch::Tensor> w_hh, w_ih_t, bias;
+  GradientSums(int threads, int64_t I, int64_t H, const torch::TensorOptions& opts) {
+    for (int i = 0; i < threads; ++i) {
+      w_hh.push_back(torch::zeros({3 * H, H}, opts));
+      w_ih_t.push_back(torch::zeros({I, 3 * H}, opts));
+      bias.push_back(torch::zeros({4 * H}, opts));
+    }
+  }
+};
+
+// Rows [b, e) of a backward step, a block of kBlock rows at a time through
+// every stage while the block is in cache: the gate pass (and the bias
+// sums), d h_{t-1} = dh_direct + dgh W_hh, the sums dgh^T h_{t-1} and
+// x_t^T dgi (W_ih's gradient transposed: I rows of 3H lanes keep the lanes
+// busy where I is small), d x_t = dgi W_ih.
+void backward_rows(const BackwardStep& s, GradientSums& sums, int tid, int64_t b, int64_t e) {
+  const int64_t H = s.H, I = s.I, T = s.T;
+  std::vector<float> dgi(static_cast<std::size_t>(kBlock * 3 * H)), dgh(dgi.size());
+  for (int64_t r0 = b; r0 < e; r0 += kBlock) {
+    const int64_t rows = std::min(kBlock, e - r0);
+    kernel::GruRowsGrad g;
+    g.rows = rows, g.hidden = H;
+    g.g_carry = s.carry + r0 * H;
+    g.saved = s.saved + r0 * 4 * H, g.saved_stride = 4 * H;
+    g.h = s.h_prev + r0 * H, g.h_stride = H;
+    g.dgi = dgi.data(), g.dgi_stride = 3 * H;
+    g.dgh = dgh.data();
+    g.dh_direct = s.next + r0 * H;
+    g.bias_sums = sums.bias[tid].data_ptr<float>();
+    kernel::gru_rows_backward(g, 0, rows);
+    kernel::packed_gemm(dgh.data(), 3 * H, *s.w_hh, s.next + r0 * H, H, true, 0, rows);
+    kernel::sum_outer_products(dgh.data(), 3 * H, g.h, H, rows, 3 * H, H,
+                               sums.w_hh[tid].data_ptr<float>(), H);
+    kernel::sum_outer_products(s.x_t + r0 * T * I, T * I, dgi.data(), 3 * H, rows, I, 3 * H,
+                               sums.w_ih_t[tid].data_ptr<float>(), 3 * H);
+    if (!s.dx_t) continue;
+    if (s.w_ih_t)
+      kernel::narrow_product(dgi.data(), 3 * H, s.w_ih_t, 3 * H, 3 * H, I, s.dx_t + r0 * T * I,
+                             T * I, 0, rows);
+    else
+      kernel::packed_gemm(dgi.data(), 3 * H, *s.w_ih, s.dx_t + r0 * T * I, T * I, false, 0, rows);
+  }
+}
 
 struct GruProjected : torch::autograd::Function<GruProjected> {
   // x [R, T, I], w_ih [3H, I], w_hh [3H, H], b_ih, b_hh [3H] -> the last state [R, H]
@@ -39,6 +96,8 @@ struct GruProjected : torch::autograd::Function<GruProjected> {
     const auto x = x_in.contiguous();
     const int64_t R = x.size(0), T = x.size(1), I = x.size(2), H = w_hh.size(1);
     const auto packed_hh = packed_recurrent_weight(w_hh);  // bf16 under bf16 autocast
+    TORCH_CHECK(packed_hh,
+                "zoo: the GRU's training node needs the packed kernels (projected_fits)");
     const auto wi = w_ih.contiguous();
     const auto packed_ih =  // B = W_ih^T [I, 3H], in the recurrence's precision
         kernel::pack_matrix(wi.data_ptr<float>(), I, 3 * H, 1, I, packed_hh->bf16);
@@ -54,7 +113,7 @@ struct GruProjected : torch::autograd::Function<GruProjected> {
       float* out = hs[t].data_ptr<float>();
       float* keep = saved[t].data_ptr<float>();
       const float* h_in = h.data_ptr<float>();
-      at::parallel_for(0, R, row_grain(6 * H * (H + I)), [&](int64_t b, int64_t e) {
+      at::parallel_for(0, R, kernel::rows_per_task(6 * H * (H + I)), [&](int64_t b, int64_t e) {
         std::vector<float> gi(static_cast<std::size_t>(kBlock * 3 * H));  // x_t W_ih^T
         for (int64_t r0 = b; r0 < e; r0 += kBlock) {
           const int64_t rows = std::min(kBlock, e - r0);
@@ -97,65 +156,36 @@ struct GruProjected : torch::autograd::Function<GruProjected> {
     const auto packed_ih = narrow
                                ? kernel::PackedMatrix()
                                : kernel::pack_matrix(w_ih.data_ptr<float>(), 3 * H, I, I, 1, false);
-    torch::Tensor carry =
-        grads[0].defined() ? grads[0].to(torch::kFloat).contiguous() : torch::zeros({R, H}, opts);
+    torch::Tensor carry = grads[0].to(torch::kFloat).contiguous();  // d last [R, H]
     SerialWhenSmall serial(R * 3 * H);
-    // The weight and bias gradients, each thread summing its rows into its
-    // own copy (W_hh's [3H, H], W_ih's transposed [I, 3H], the biases' 4H:
-    // GruRowsGrad::bias_sums); added up after the last step.
     const int threads = at::get_num_threads();
-    std::vector<torch::Tensor> part_hh, part_ih_t, part_b;
-    for (int i = 0; i < threads; ++i) {
-      part_hh.push_back(torch::zeros({3 * H, H}, opts));
-      part_ih_t.push_back(torch::zeros({I, 3 * H}, opts));
-      part_b.push_back(torch::zeros({4 * H}, opts));
-    }
+    GradientSums sums(threads, I, H, opts);
+    BackwardStep s;
+    s.T = T, s.I = I, s.H = H, s.w_hh = &packed_hh;
+    if (narrow)
+      s.w_ih_t = w_ih_t.data_ptr<float>();
+    else
+      s.w_ih = &packed_ih;
     for (int64_t t = T - 1; t >= 0; --t) {
-      const torch::Tensor& h_prev = t > 0 ? hs[t - 1] : h0;  // [R, H]
-      auto& next = next_carry[t % 2];                        // d h_{t-1}
-      const float* x_t = x.data_ptr<float>() + t * I;        // rows T I apart
-      // Each block of rows through every stage while it is in cache: the
-      // gate pass, d h_{t-1} = dh_direct + dgh W_hh, the weight and bias
-      // gradients' sums, d x_t.
-      at::parallel_for(0, R, row_grain(16 * H * (H + I)), [&](int64_t b, int64_t e) {
+      auto& next = next_carry[t % 2];  // d h_{t-1}
+      s.carry = carry.data_ptr<float>(), s.next = next.data_ptr<float>();
+      s.saved = saved[t].data_ptr<float>();
+      s.h_prev = (t > 0 ? hs[t - 1] : h0).data_ptr<float>();
+      s.x_t = x.data_ptr<float>() + t * I;
+      s.dx_t = want_x ? dx.data_ptr<float>() + t * I : nullptr;
+      at::parallel_for(0, R, kernel::rows_per_task(16 * H * (H + I)), [&](int64_t b, int64_t e) {
+        // One chunk a thread (ATen's OpenMP loop), so each sums into its own copy.
         const int tid = at::get_thread_num();
-        std::vector<float> dgi(static_cast<std::size_t>(kBlock * 3 * H)), dgh(dgi.size());
-        for (int64_t r0 = b; r0 < e; r0 += kBlock) {
-          const int64_t rows = std::min(kBlock, e - r0);
-          float* carry_out = next.data_ptr<float>() + r0 * H;
-          kernel::GruRowsGrad g;
-          g.rows = rows, g.hidden = H;
-          g.g_carry = carry.data_ptr<float>() + r0 * H;
-          g.saved = saved[t].data_ptr<float>() + r0 * 4 * H, g.saved_stride = 4 * H;
-          g.h = h_prev.data_ptr<float>() + r0 * H, g.h_stride = H;
-          g.dgi = dgi.data(), g.dgi_stride = 3 * H;
-          g.dgh = dgh.data();
-          g.dh_direct = carry_out;
-          g.bias_sums = part_b[tid].data_ptr<float>();
-          kernel::gru_rows_backward(g, 0, rows);
-          kernel::packed_gemm(dgh.data(), 3 * H, packed_hh, carry_out, H, true, 0, rows);
-          // sum dgh^T h_{t-1}, and sum x_t^T dgi (W_ih's gradient transposed:
-          // I rows of 3H lanes keep the lanes busy where I is small)
-          kernel::sum_outer_products(dgh.data(), 3 * H, g.h, H, rows, 3 * H, H,
-                                     part_hh[tid].data_ptr<float>(), H);
-          kernel::sum_outer_products(x_t + r0 * T * I, T * I, dgi.data(), 3 * H, rows, I, 3 * H,
-                                     part_ih_t[tid].data_ptr<float>(), 3 * H);
-          if (!want_x) continue;
-          float* dx_t = dx.data_ptr<float>() + r0 * T * I + t * I;
-          if (narrow)
-            kernel::narrow_product(dgi.data(), 3 * H, w_ih_t.data_ptr<float>(), 3 * H, 3 * H, I,
-                                   dx_t, T * I, 0, rows);
-          else
-            kernel::packed_gemm(dgi.data(), 3 * H, packed_ih, dx_t, T * I, false, 0, rows);
-        }
+        TORCH_CHECK(tid < threads, "zoo: GRU backward ran on more threads than it counted");
+        backward_rows(s, sums, tid, b, e);
       });
       carry = next;
     }
-    auto dw_hh = part_hh[0], dw_ih_t = part_ih_t[0], sums = part_b[0];
+    auto dw_hh = sums.w_hh[0], dw_ih_t = sums.w_ih_t[0], bias = sums.bias[0];
     for (int i = 1; i < threads; ++i)
-      dw_hh += part_hh[i], dw_ih_t += part_ih_t[i], sums += part_b[i];
-    auto db_ih = sums.narrow(0, 0, 3 * H);                                          // [3H]
-    auto db_hh = torch::cat({sums.narrow(0, 0, 2 * H), sums.narrow(0, 3 * H, H)});  // [3H]
+      dw_hh += sums.w_hh[i], dw_ih_t += sums.w_ih_t[i], bias += sums.bias[i];
+    auto db_ih = bias.narrow(0, 0, 3 * H);                                          // [3H]
+    auto db_hh = torch::cat({bias.narrow(0, 0, 2 * H), bias.narrow(0, 3 * H, H)});  // [3H]
     return {dx, dw_ih_t.t().contiguous(), dw_hh, db_ih, db_hh};
   }
 };

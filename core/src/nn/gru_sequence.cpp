@@ -116,11 +116,10 @@ struct GruSequence : torch::autograd::Function<GruSequence> {
                        [&](int64_t b, int64_t e) { kernel::gru_rows_backward(g, b, e); });
       if (packed) {  // dh_direct += dgh W_hh in place
         RECORD_FUNCTION("zoo::packed_mm", std::vector<c10::IValue>({dgh, w}));  // for profiles
-        at::parallel_for(0, R, std::max<int64_t>(48, (int64_t{1} << 20) / (6 * H * H)),
-                         [&](int64_t b, int64_t e) {
-                           kernel::packed_gemm(dgh.data_ptr<float>(), 3 * H, *packed,
-                                               dh_direct.data_ptr<float>(), H, true, b, e);
-                         });
+        at::parallel_for(0, R, kernel::rows_per_task(6 * H * H), [&](int64_t b, int64_t e) {
+          kernel::packed_gemm(dgh.data_ptr<float>(), 3 * H, *packed, dh_direct.data_ptr<float>(), H,
+                              true, b, e);
+        });
         carry = dh_direct;  // d h_{t-1} [R, H]
       } else {
         carry = torch::addmm(dh_direct, dgh, w);  // d h_{t-1} [R, H]

@@ -3,6 +3,7 @@
 #include <ATen/Parallel.h>
 #include <ATen/autocast_mode.h>
 #include <ATen/record_function.h>
+#include <c10/core/impl/LocalDispatchKeySet.h>
 #include <torch/torch.h>
 
 #include "packed_gemm.h"
@@ -33,9 +34,7 @@ torch::Tensor packed_product(const torch::Tensor& a, const kernel::PackedMatrix&
   RECORD_FUNCTION("zoo::packed_mm", std::vector<c10::IValue>({a, shown}));
   const int64_t M = a.size(0), N = b.n;
   auto out = bias.defined() ? bias.expand({M, N}).contiguous() : torch::empty({M, N}, a.options());
-  const int64_t grain =
-      std::max<int64_t>(48, (int64_t{1} << 20) / std::max<int64_t>(1, 2 * b.k * N));
-  at::parallel_for(0, M, grain, [&](int64_t begin, int64_t end) {
+  at::parallel_for(0, M, kernel::rows_per_task(2 * b.k * N), [&](int64_t begin, int64_t end) {
     kernel::packed_gemm(a.data_ptr<float>(), b.k, b, out.data_ptr<float>(), N, bias.defined(),
                         begin, end);
   });
@@ -56,7 +55,10 @@ struct PackedLinear : torch::autograd::Function<PackedLinear> {
     ctx->saved_data["bias"] = b.numel() > 0;
     return packed_product(x, packed_transpose(wc), b.numel() > 0 ? b : torch::Tensor(), wc.t());
   }
+  // Once differentiable: the gradients are computed without a graph of
+  // their own (no second derivatives through this layer).
   static tensor_list backward(AutogradContext* ctx, tensor_list grads) {
+    c10::impl::ExcludeDispatchKeyGuard float_products(c10::DispatchKey::AutocastCPU);
     const auto v = ctx->get_saved_variables();
     const auto &x = v[0], &w = v[1];
     const auto gy = grads[0].to(torch::kFloat).contiguous();  // [M, N]

@@ -98,7 +98,7 @@ ZOO_AVX512 void tile_f32(const TileArgs& t) {
 
 template <int MR, int NR>
 ZOO_AVX512_BF16 void tile_bf16(const TileArgs& t) {
-  const int32_t* a = static_cast<const int32_t*>(t.a);  // a bf16 pair each
+  const auto* a = static_cast<const uint16_t*>(t.a);  // bf16 pairs
   const uint16_t* b = static_cast<const uint16_t*>(t.b);
   const int64_t panel = t.depth * 2 * kLanes;
   __m512 acc[MR][NR];
@@ -108,7 +108,9 @@ ZOO_AVX512_BF16 void tile_bf16(const TileArgs& t) {
     for (int q = 0; q < NR; ++q)
       bv[q] = (__m512bh)_mm512_loadu_si512(b + q * panel + p * 2 * kLanes);
     for (int i = 0; i < MR; ++i) {
-      const __m512bh av = (__m512bh)_mm512_set1_epi32(a[i * t.lda + p]);
+      int32_t pair;  // the two bf16 of A's row i at k = 2p, 2p + 1
+      std::memcpy(&pair, a + 2 * (i * t.lda + p), sizeof pair);
+      const __m512bh av = (__m512bh)_mm512_set1_epi32(pair);
       for (int q = 0; q < NR; ++q)
         acc[i][q] = _mm512_dpbf16_ps(acc[i][q], av, bv[q]);
     }
@@ -191,7 +193,7 @@ ChunkOperand chunk_operand(const float* a, int64_t lda, int64_t rows, const Pack
 
 // A row's offset in the chunk operand, in its own elements.
 const void* operand_row(const ChunkOperand& op, bool bf16, int64_t row) {
-  if (bf16) return static_cast<const int32_t*>(op.a) + row * op.lda;
+  if (bf16) return static_cast<const uint16_t*>(op.a) + 2 * row * op.lda;
   return static_cast<const float*>(op.a) + row * op.lda;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Matrix products against a weight packed once for many calls (internal to
-// libzoo_core; the GRU's recurrence uses them). Torch-free: rows of floats.
+// libzoo_core: the GRUs' recurrence and training node, zoo::nn::linear).
+// Torch-free: rows of floats. Outputs must not overlap inputs (A and h are
+// read again after parts of C / out are written).
 //
 // Why: a recurrent step multiplies a few rows by the same weight at every
 // step ([9..180, H] x [H, 3H] at batch 1). Debian's OpenBLAS picks its AVX2
@@ -21,6 +23,14 @@ namespace zoo::nn::kernel {
 // Whether this CPU runs the kernels below (bf16: also AVX512_BF16).
 bool packed_products_supported(bool bf16);
 
+// Rows a thread takes at a time (at::parallel_for's grain) for rows that
+// cost `work_per_row` flops: at least 48 (the kernels' own block of rows)
+// and about a MFLOP, so that waking another thread pays for itself.
+inline int64_t rows_per_task(int64_t work_per_row) {
+  const int64_t per_task = (int64_t{1} << 20) / (work_per_row > 0 ? work_per_row : 1);
+  return per_task > 48 ? per_task : 48;
+}
+
 // B [k, n] packed for C = A B: column panels of 16 (the last one padded
 // with zeros), in fp32 [panel][k][16] or, for bf16, the pairs of
 // consecutive k of each column side by side, [panel][ceil(k / 2)][16][2]
@@ -39,8 +49,8 @@ PackedMatrix pack_matrix(const float* b, int64_t k, int64_t n, int64_t stride_k,
 
 // W_hh^T of a GRU (w_hh [3H, H] row-major, torch's gate order r, z, n) with
 // its panels ordered r, z, n for each 16 hidden units, so that one tile of
-// the product holds all three gates of its units (gru_rows_packed).
-// Requires H % 16 == 0.
+// the product holds all three gates of its units (gru_rows_packed only:
+// packed_gemm would give its columns in that order). Requires H % 16 == 0.
 PackedMatrix pack_gru_weight(const float* w_hh, int64_t hidden, bool bf16);
 
 // Rows [begin, end) of C = A B, or C += A B when accumulate: A [rows, k]

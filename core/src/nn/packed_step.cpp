@@ -10,16 +10,6 @@
 namespace zoo::nn::internal {
 
 namespace {
-bool records_grad(const torch::Tensor& t) {
-  return t.defined() && torch::GradMode::is_enabled() && t.requires_grad();
-}
-bool float_vector(const torch::Tensor& b) {
-  return !b.defined() || (b.device().is_cpu() && b.scalar_type() == torch::kFloat &&
-                          b.is_contiguous() && !records_grad(b));
-}
-}  // namespace
-
-namespace {
 bool autocast_bf16() {
   return at::autocast::is_cpu_enabled() && at::autocast::get_autocast_cpu_dtype() == at::kBFloat16;
 }
@@ -41,13 +31,11 @@ std::optional<kernel::PackedMatrix> packed_recurrent_weight(const torch::Tensor&
 
 bool packed_step_fits(const torch::Tensor& gi, const torch::Tensor& h, const torch::Tensor& b_ih,
                       const torch::Tensor& b_hh) {
-  auto rows_ok = [](const torch::Tensor& t) {
-    return t.device().is_cpu() && t.dim() == 2 && t.stride(1) == 1 && !records_grad(t);
-  };
+  auto rows_ok = [](const torch::Tensor& t) { return cpu_rows(t) && !records_grad(t); };
   const auto type = gi.scalar_type();
   return rows_ok(gi) && rows_ok(h) && (type == torch::kFloat || type == torch::kBFloat16) &&
          h.scalar_type() == torch::kFloat && gi.size(0) == h.size(0) &&
-         gi.size(1) == 3 * h.size(1) && float_vector(b_ih) && float_vector(b_hh);
+         gi.size(1) == 3 * h.size(1) && kernel_bias(b_ih) && kernel_bias(b_hh);
 }
 
 void packed_step(const torch::Tensor& gi, const torch::Tensor& h, const kernel::PackedMatrix& w,
@@ -66,10 +54,8 @@ void packed_step(const torch::Tensor& gi, const torch::Tensor& h, const kernel::
   g.h = h.data_ptr<float>(), g.h_stride = h.stride(0);
   g.out = out, g.out_stride = out_stride;
   if (saved) g.saved = saved, g.saved_stride = 4 * H;
-  // A row costs 6 H^2 flops of product and the gate pass: chunks of at
-  // least 48 rows (the kernel's own block) and about 1 MFLOP.
-  const int64_t grain = std::max<int64_t>(48, (int64_t{1} << 20) / (6 * H * H));
-  at::parallel_for(0, R, grain,
+  // A row costs 6 H^2 flops of product, and the gate pass.
+  at::parallel_for(0, R, kernel::rows_per_task(6 * H * H),
                    [&](int64_t begin, int64_t end) { kernel::gru_rows_packed(g, w, begin, end); });
 }
 

@@ -26,8 +26,11 @@ torch::Tensor gru_cell(const torch::Tensor& gi, const torch::Tensor& gh, const t
 
 // The last hidden state [R, H] of a one-layer, one-direction, batch-first
 // torch GRU over x [R, T, I] from a zero state: std::get<1>(gru(x))[-1].
-// Without autograd: the inputs of all steps projected in one product, then
-// gru_cell per step (the parameters and checkpoints are the GRU's own).
+// Without autograd: the inputs projected in one product (step by step when
+// that is over 16 MB), then one fused step a step (the packed AVX-512 step
+// of core/src/nn/packed_step.cpp where the CPU has it, else gru_cell); with
+// autograd one node over all steps (core/src/nn/gru_projected.cpp, or
+// gru_sequence.cpp). The parameters and checkpoints are the GRU's own.
 torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x);
 
 struct ProjectedGruImpl : torch::nn::Module {
