@@ -1,10 +1,18 @@
 // ProjectedGru against torch's own GRU with the same weights; the fused
 // inference cell (gru_cell without autograd) and gru_last_hidden against the
 // GRU equations and torch's GRU.
+#include <functional>
+#include <set>
+#include <string>
+
+#include <ATen/record_function.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <zoo/nn/gru.h>
+#include <zoo/precision.h>
+
+#include "../../core/src/nn/packed_gemm.h"
 
 namespace {
 
@@ -122,19 +130,50 @@ TEST(FusedGruCell, AgreesWithTheDifferentiablePath) {
   EXPECT_LT(max_diff(fused, with_grad.detach()), 2e-6);
 }
 
+// The names of the ops recorded (RECORD_FUNCTION) on this thread inside f.
+thread_local std::set<std::string>* recorded = nullptr;
+std::set<std::string> ops_run(const std::function<void()>& f) {
+  std::set<std::string> names;
+  recorded = &names;
+  auto handle = at::addThreadLocalCallback(at::RecordFunctionCallback(
+      [](const at::RecordFunction& fn) -> std::unique_ptr<at::ObserverContext> {
+        if (recorded) recorded->insert(fn.name());
+        return nullptr;
+      }));
+  f();
+  at::removeCallback(handle);
+  recorded = nullptr;
+  return names;
+}
+
 // gru_last_hidden without autograd against torch's GRU, for inputs whose
 // projection fits the 16 MB of all steps at once and for one that does not
-// (2800 rows x 30 steps x 192 gates, projected step by step).
+// (2800 rows x 30 steps x 192 gates: each step's input projected inside the
+// packed step where the CPU has AVX-512, over both threads, else step by
+// step with LibTorch's product), and under bf16 autocast.
 TEST(GruLastHidden, MatchesTorchGruBothWaysOfProjecting) {
   torch::manual_seed(9);
+  const bool packed = zoo::nn::kernel::packed_products_supported(false);
   for (int64_t rows : {12, 2800}) {
     torch::nn::GRU gru(torch::nn::GRUOptions(3, 64).batch_first(true));
     auto x = torch::randn({rows, 30, 3});
     torch::NoGradGuard no_grad;
     auto expected = std::get<1>(gru(x))[-1];
-    auto ours = zoo::nn::gru_last_hidden(*gru, x);
+    torch::Tensor ours;
+    const auto ops = ops_run([&] { ours = zoo::nn::gru_last_hidden(*gru, x); });
     EXPECT_EQ(ours.sizes(), expected.sizes());
     EXPECT_LT(max_diff(ours, expected), 1e-5) << rows << " rows";
+    EXPECT_EQ(ops.count("zoo::gru_projected"), packed && rows == 2800 ? 1u : 0u) << rows;
+    if (rows != 2800) continue;
+    torch::Tensor bf16;
+    {
+      zoo::PrecisionScope scope(zoo::Precision::kBFloat16);
+      bf16 = zoo::nn::gru_last_hidden(*gru, x);
+    }
+    EXPECT_LT(max_diff(bf16, expected), 0.05);  // the state is within (-1, 1)
+    if (zoo::cpu_has_bf16()) {
+      EXPECT_GT(max_diff(bf16, expected), 0.0);  // bf16 products ran
+    }
   }
   // With autograd (gru_sequence_test.cpp compares the gradients): they reach the weights.
   torch::nn::GRU gru(torch::nn::GRUOptions(4, 8).batch_first(true));

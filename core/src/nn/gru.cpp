@@ -90,8 +90,12 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   // The inputs of all steps projected in one product, unless that is more
   // than 16 MB: then step by step, so the projection is still in cache when
   // the step reads it (RHINO's second stage: 11520 rows x 30 steps of 3H =
-  // 192 would be 265 MB, written and read back from memory).
+  // 192 would be 265 MB, written and read back from memory), inside the
+  // packed step where it applies (a [11520, 3] x [3, 192] product on its
+  // own runs at 9 GFLOP/s: it writes and reads 8.8 MB for 4 MFLOP).
   const bool all_steps = R * T * 3 * H * 4 <= (int64_t{16} << 20);
+  if (!all_steps && internal::projected_fits(x, weights))
+    return internal::gru_projected_inference(x, weights);  // [R, H]
   torch::Tensor gi_all;
   if (all_steps)  // time-major: a step's rows are one block
     gi_all =

@@ -79,6 +79,11 @@ void packed_step(const torch::Tensor& gi, const torch::Tensor& h, const kernel::
 // (float CPU tensors, the packed kernels, H a multiple of 16).
 bool projected_fits(const torch::Tensor& x, const std::vector<torch::Tensor>& w);
 torch::Tensor gru_projected_last(const torch::Tensor& x, const std::vector<torch::Tensor>& w);
+// The same state without autograd (w and x recording no gradient): each
+// step's input projected a block of rows at a time inside the step, so
+// that no [T, R, 3H] products are written to memory (named
+// zoo::gru_projected in op profiles too). Where projected_fits.
+torch::Tensor gru_projected_inference(const torch::Tensor& x, const std::vector<torch::Tensor>& w);
 
 // Whether gru_sequence takes these: CPU tensors, gi [T, R, 3H] float or
 // bf16 with contiguous gate values, float h0 [R, H], w_hh [3H, H], b_hh [3H].

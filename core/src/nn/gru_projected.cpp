@@ -86,6 +86,49 @@ void backward_rows(const BackwardStep& s, GradientSums& sums, int tid, int64_t b
   }
 }
 
+// A GRU's weights as the projected steps read them: W_hh packed for the
+// fused step (bf16 under bf16 autocast), B = W_ih^T [I, 3H] packed in the
+// same precision, the biases contiguous.
+struct ProjectedWeights {
+  kernel::PackedMatrix w_ih, w_hh;
+  torch::Tensor b_ih, b_hh;
+};
+ProjectedWeights pack_projected(const torch::Tensor& w_ih, const torch::Tensor& w_hh,
+                                const torch::Tensor& b_ih, const torch::Tensor& b_hh) {
+  auto packed_hh = packed_recurrent_weight(w_hh);
+  TORCH_CHECK(packed_hh, "zoo: the GRU's projected steps need the packed kernels (projected_fits)");
+  const auto wi = w_ih.detach().contiguous();
+  const int64_t I = wi.size(1), H = w_hh.size(1);
+  auto packed_ih = kernel::pack_matrix(wi.data_ptr<float>(), I, 3 * H, 1, I, packed_hh->bf16);
+  return {std::move(packed_ih), std::move(*packed_hh), b_ih.detach().contiguous(),
+          b_hh.detach().contiguous()};
+}
+
+// Step t of the GRU over x [R, T, I] (contiguous float): each block of rows'
+// inputs projected (x_t W_ih^T, into a block the step reads from cache),
+// then stepped from h_in [R, H] into out [R, H]; r, z, n, gh_n + b_hh_n
+// into keep [R, 4H] when given (for the backward).
+void projected_step(const torch::Tensor& x, int64_t t, const ProjectedWeights& w, const float* h_in,
+                    float* out, float* keep) {
+  const int64_t R = x.size(0), T = x.size(1), I = x.size(2), H = w.w_hh.n / 3;
+  const float* x_t = x.data_ptr<float>() + t * I;  // rows T I apart
+  at::parallel_for(0, R, kernel::rows_per_task(6 * H * (H + I)), [&](int64_t b, int64_t e) {
+    std::vector<float> gi(static_cast<std::size_t>(kBlock * 3 * H));  // x_t W_ih^T
+    for (int64_t r0 = b; r0 < e; r0 += kBlock) {
+      const int64_t rows = std::min(kBlock, e - r0);
+      kernel::packed_gemm(x_t + r0 * T * I, T * I, w.w_ih, gi.data(), 3 * H, false, 0, rows);
+      kernel::GruRows g;
+      g.rows = rows, g.hidden = H;
+      g.gi = gi.data(), g.gi_stride = 3 * H;
+      g.b_ih = w.b_ih.data_ptr<float>(), g.b_hh = w.b_hh.data_ptr<float>();
+      g.h = h_in + r0 * H, g.h_stride = H;
+      g.out = out + r0 * H, g.out_stride = H;
+      if (keep) g.saved = keep + r0 * 4 * H, g.saved_stride = 4 * H;
+      kernel::gru_rows_packed(g, w.w_hh, 0, rows);
+    }
+  });
+}
+
 struct GruProjected : torch::autograd::Function<GruProjected> {
   // x [R, T, I], w_ih [3H, I], w_hh [3H, H], b_ih, b_hh [3H] -> the last state [R, H]
   static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x_in,
@@ -94,42 +137,16 @@ struct GruProjected : torch::autograd::Function<GruProjected> {
     // x and w_hh give op profiles the node's shapes and FLOPs.
     RECORD_FUNCTION("zoo::gru_projected", std::vector<c10::IValue>({x_in, w_hh}));
     const auto x = x_in.contiguous();
-    const int64_t R = x.size(0), T = x.size(1), I = x.size(2), H = w_hh.size(1);
-    const auto packed_hh = packed_recurrent_weight(w_hh);  // bf16 under bf16 autocast
-    TORCH_CHECK(packed_hh,
-                "zoo: the GRU's training node needs the packed kernels (projected_fits)");
-    const auto wi = w_ih.contiguous();
-    const auto packed_ih =  // B = W_ih^T [I, 3H], in the recurrence's precision
-        kernel::pack_matrix(wi.data_ptr<float>(), I, 3 * H, 1, I, packed_hh->bf16);
+    const int64_t R = x.size(0), T = x.size(1), H = w_hh.size(1);
+    const auto w = pack_projected(w_ih, w_hh, b_ih, b_hh);
     auto opts = x.options();
     auto hs = torch::empty({T, R, H}, opts);
     auto saved = torch::empty({T, R, 4 * H}, opts);  // r, z, n, gh_n + b_hh_n
-    const auto bi = b_ih.contiguous(), bh = b_hh.contiguous();
-    torch::Tensor h = torch::zeros({R, H}, opts);
+    const auto h0 = torch::zeros({R, H}, opts);
     SerialWhenSmall serial(R * 3 * H);
-    for (int64_t t = 0; t < T; ++t) {
-      // Each block of rows: its inputs projected, then its step.
-      const float* x_t = x.data_ptr<float>() + t * I;  // rows T I apart
-      float* out = hs[t].data_ptr<float>();
-      float* keep = saved[t].data_ptr<float>();
-      const float* h_in = h.data_ptr<float>();
-      at::parallel_for(0, R, kernel::rows_per_task(6 * H * (H + I)), [&](int64_t b, int64_t e) {
-        std::vector<float> gi(static_cast<std::size_t>(kBlock * 3 * H));  // x_t W_ih^T
-        for (int64_t r0 = b; r0 < e; r0 += kBlock) {
-          const int64_t rows = std::min(kBlock, e - r0);
-          kernel::packed_gemm(x_t + r0 * T * I, T * I, packed_ih, gi.data(), 3 * H, false, 0, rows);
-          kernel::GruRows g;
-          g.rows = rows, g.hidden = H;
-          g.gi = gi.data(), g.gi_stride = 3 * H;
-          g.b_ih = bi.data_ptr<float>(), g.b_hh = bh.data_ptr<float>();
-          g.h = h_in + r0 * H, g.h_stride = H;
-          g.out = out + r0 * H, g.out_stride = H;
-          g.saved = keep + r0 * 4 * H, g.saved_stride = 4 * H;
-          kernel::gru_rows_packed(g, *packed_hh, 0, rows);
-        }
-      });
-      h = hs[t];  // [R, H]
-    }
+    for (int64_t t = 0; t < T; ++t)
+      projected_step(x, t, w, (t > 0 ? hs[t - 1] : h0).data_ptr<float>(), hs[t].data_ptr<float>(),
+                     saved[t].data_ptr<float>());
     ctx->save_for_backward({x, w_ih, w_hh, hs, saved});
     return hs[T - 1].clone();
   }
@@ -207,6 +224,20 @@ bool projected_fits(const torch::Tensor& x, const std::vector<torch::Tensor>& w)
 
 torch::Tensor gru_projected_last(const torch::Tensor& x, const std::vector<torch::Tensor>& w) {
   return GruProjected::apply(x, w[0], w[1], w[2], w[3]);
+}
+
+torch::Tensor gru_projected_inference(const torch::Tensor& x_in,
+                                      const std::vector<torch::Tensor>& w) {
+  RECORD_FUNCTION("zoo::gru_projected", std::vector<c10::IValue>({x_in, w[1]}));
+  const auto x = x_in.contiguous();
+  const int64_t R = x.size(0), T = x.size(1), H = w[1].size(1);
+  const auto packed = pack_projected(w[0], w[1], w[2], w[3]);
+  torch::Tensor states[2] = {torch::zeros({R, H}, x.options()), torch::empty({R, H}, x.options())};
+  SerialWhenSmall serial(R * 3 * H);
+  for (int64_t t = 0; t < T; ++t)  // from states[t % 2] into the other
+    projected_step(x, t, packed, states[t % 2].data_ptr<float>(),
+                   states[(t + 1) % 2].data_ptr<float>(), nullptr);
+  return states[T % 2];  // [R, H]
 }
 
 }  // namespace zoo::nn::internal

@@ -129,18 +129,21 @@ constexpr TileFn kTilesBf16[kTileRows][kTilePanels] = {
 #undef ZOO_TILE_ROW
 
 // C tile [MR, NR panels] += sum over `rows` rows of a[r, 0..MR)^T b[r, panels]
-// (sum_outer_products): A and B read in place, the last panel's columns
-// `last_mask` (B's loads masked too, so that no row is read past its end).
-template <int MR, int NR>
+// (sum_outer_products): A and B read in place; when Masked, the last
+// panel's columns `last_mask` only (B's loads masked too, so that no row is
+// read past its end). Full panels load B unmasked: with a masked load in
+// the loop GCC 12 stores all 24 accumulators to the stack every row (3x
+// slower, 60 against 190 GFLOP/s at RHINO's [192, 48] x [48, 64]).
+template <int MR, int NR, bool Masked>
 ZOO_AVX512 void tile_outer(const float* a, int64_t lda, const float* b, int64_t ldb, int64_t rows,
                            float* c, int64_t ldc, __mmask16 last_mask) {
   __m512 acc[MR][NR];
   load_tile<MR, NR>(acc, c, ldc, last_mask);
   for (int64_t r = 0; r < rows; ++r) {
     __m512 bv[NR];
-    for (int q = 0; q + 1 < NR; ++q)
-      bv[q] = _mm512_loadu_ps(b + r * ldb + q * kLanes);
-    bv[NR - 1] = _mm512_maskz_loadu_ps(last_mask, b + r * ldb + (NR - 1) * kLanes);
+    for (int q = 0; q < NR; ++q)
+      bv[q] = Masked && q + 1 == NR ? _mm512_maskz_loadu_ps(last_mask, b + r * ldb + q * kLanes)
+                                    : _mm512_loadu_ps(b + r * ldb + q * kLanes);
     for (int i = 0; i < MR; ++i) {
       const __m512 av = _mm512_set1_ps(a[r * lda + i]);
       for (int q = 0; q < NR; ++q)
@@ -151,11 +154,20 @@ ZOO_AVX512 void tile_outer(const float* a, int64_t lda, const float* b, int64_t 
 }
 using OuterFn = void (*)(const float*, int64_t, const float*, int64_t, int64_t, float*, int64_t,
                          __mmask16);
-#define ZOO_OUTER_ROW(m) \
-  { &tile_outer<m, 1>, &tile_outer<m, 2>, &tile_outer<m, 3>, &tile_outer<m, 4> }
-constexpr OuterFn kOuterTiles[kTileRows][kTilePanels] = {ZOO_OUTER_ROW(1), ZOO_OUTER_ROW(2),
-                                                         ZOO_OUTER_ROW(3), ZOO_OUTER_ROW(4),
-                                                         ZOO_OUTER_ROW(5), ZOO_OUTER_ROW(6)};
+#define ZOO_OUTER_ROW(m, masked)                                                     \
+  {                                                                                  \
+    &tile_outer<m, 1, masked>, &tile_outer<m, 2, masked>, &tile_outer<m, 3, masked>, \
+        &tile_outer<m, 4, masked>                                                    \
+  }
+#define ZOO_OUTER_TILES(masked)                                                      \
+  {                                                                                  \
+    ZOO_OUTER_ROW(1, masked), ZOO_OUTER_ROW(2, masked), ZOO_OUTER_ROW(3, masked),    \
+        ZOO_OUTER_ROW(4, masked), ZOO_OUTER_ROW(5, masked), ZOO_OUTER_ROW(6, masked) \
+  }
+// [masked][tile rows - 1][panels - 1]
+constexpr OuterFn kOuterTiles[2][kTileRows][kTilePanels] = {ZOO_OUTER_TILES(false),
+                                                            ZOO_OUTER_TILES(true)};
+#undef ZOO_OUTER_TILES
 #undef ZOO_OUTER_ROW
 
 // Rows of A as bf16 pairs, [rows][pairs] (k padded with a zero when odd).
@@ -363,8 +375,8 @@ void sum_outer_products(const float* a, int64_t lda, const float* b, int64_t ldb
       const auto mask = static_cast<__mmask16>((1u << (width - (panels - 1) * kLanes)) - 1u);
       for (int64_t i0 = 0; i0 < m; i0 += kTileRows) {
         const int64_t tile_rows = std::min(kTileRows, m - i0);
-        kOuterTiles[tile_rows - 1][panels - 1](a + r0 * lda + i0, lda, b + r0 * ldb + j0, ldb,
-                                               block, c + i0 * ldc + j0, ldc, mask);
+        kOuterTiles[mask != 0xffff][tile_rows - 1][panels - 1](
+            a + r0 * lda + i0, lda, b + r0 * ldb + j0, ldb, block, c + i0 * ldc + j0, ldc, mask);
       }
     }
   }
