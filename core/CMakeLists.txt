@@ -25,6 +25,7 @@ add_library(zoo_core SHARED
   src/nn/linear.cpp
   src/nn/lstm.cpp
   src/nn/rollout.cpp
+  src/nn/small_bmm.cpp
   src/plugin_loader.cpp
   src/precision.cpp
   src/prefetch.cpp

@@ -35,6 +35,7 @@ add_executable(zoo_core_tests
   precision_test.cpp
   prefetch_test.cpp
   registry_test.cpp
+  small_bmm_test.cpp
   schema_test.cpp
   text_test.cpp
   trainer_test.cpp)

@@ -1,11 +1,6 @@
 // ProjectedGru against torch's own GRU with the same weights; the fused
 // inference cell (gru_cell without autograd) and gru_last_hidden against the
 // GRU equations and torch's GRU.
-#include <functional>
-#include <set>
-#include <string>
-
-#include <ATen/record_function.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -13,6 +8,7 @@
 #include <zoo/precision.h>
 
 #include "../../core/src/nn/packed_gemm.h"
+#include "ops_run.h"
 
 namespace {
 
@@ -130,21 +126,7 @@ TEST(FusedGruCell, AgreesWithTheDifferentiablePath) {
   EXPECT_LT(max_diff(fused, with_grad.detach()), 2e-6);
 }
 
-// The names of the ops recorded (RECORD_FUNCTION) on this thread inside f.
-thread_local std::set<std::string>* recorded = nullptr;
-std::set<std::string> ops_run(const std::function<void()>& f) {
-  std::set<std::string> names;
-  recorded = &names;
-  auto handle = at::addThreadLocalCallback(at::RecordFunctionCallback(
-      [](const at::RecordFunction& fn) -> std::unique_ptr<at::ObserverContext> {
-        if (recorded) recorded->insert(fn.name());
-        return nullptr;
-      }));
-  f();
-  at::removeCallback(handle);
-  recorded = nullptr;
-  return names;
-}
+using zoo::testing::ops_run;
 
 // gru_last_hidden without autograd against torch's GRU, for inputs whose
 // projection fits the 16 MB of all steps at once and for one that does not

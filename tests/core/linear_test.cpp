@@ -9,6 +9,7 @@
 #include <zoo/precision.h>
 
 #include "../../core/src/nn/packed_gemm.h"
+#include "ops_run.h"
 
 namespace {
 
@@ -63,6 +64,47 @@ TEST(Linear, IsTorchsLinearForSmallProductsAndUnderAutocast) {
   auto ours = zoo::nn::linear(*layer, large);
   EXPECT_EQ(ours.scalar_type(), layer(large).scalar_type());
   EXPECT_TRUE(ours.equal(layer(large)));
+}
+
+}  // namespace
+
+namespace {
+
+// linear_relu_linear against torch's layers: the fused pass without
+// autograd (a narrow and a wide second layer, with and without biases,
+// rows that leave a block's remainder, both threads), the composition with
+// autograd (gradients reach every weight), and under autocast.
+TEST(LinearReluLinear, EqualsTorchsLayersFusedOrNot) {
+  torch::manual_seed(33);
+  for (int64_t out : {5, 40})
+    for (bool bias : {true, false}) {
+      SCOPED_TRACE("out " + std::to_string(out) + " bias " + std::to_string(bias));
+      torch::nn::Linear first(torch::nn::LinearOptions(64, 128).bias(bias));
+      torch::nn::Linear second(torch::nn::LinearOptions(128, out).bias(bias));
+      auto x = torch::randn({3, 337, 64});  // 1011 rows: 21 blocks of 48 and 3 rows
+      auto expected = second(torch::relu(first(x)));
+      torch::Tensor fused;
+      const auto ops = zoo::testing::ops_run([&] {
+        torch::NoGradGuard no_grad;
+        fused = zoo::nn::linear_relu_linear(*first, *second, x);
+      });
+      EXPECT_EQ(ops.count("zoo::packed_mlp"),
+                zoo::nn::kernel::packed_products_supported(false) ? 1u : 0u);
+      ASSERT_EQ(fused.sizes(), expected.sizes());
+      EXPECT_LT(max_diff(fused, expected), 1e-4);
+      auto trained = zoo::nn::linear_relu_linear(*first, *second, x);
+      ASSERT_TRUE(trained.requires_grad());
+      trained.sum().backward();
+      EXPECT_GT(first->weight.grad().abs().sum().item<double>(), 0.0);
+      EXPECT_GT(second->weight.grad().abs().sum().item<double>(), 0.0);
+      EXPECT_LT(max_diff(trained, expected), 1e-4);
+    }
+  torch::nn::Linear first(64, 128), second(128, 5);
+  auto x = torch::randn({400, 64});
+  torch::NoGradGuard no_grad;
+  zoo::PrecisionScope scope(
+      zoo::Precision::kBFloat16);  // torch's layers, in bf16 where the CPU has it
+  EXPECT_TRUE(zoo::nn::linear_relu_linear(*first, *second, x).equal(second(torch::relu(first(x)))));
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
 #include "zoo/nn/linear.h"
 
+#include <algorithm>
+#include <vector>
+
 #include <ATen/Parallel.h>
 #include <ATen/autocast_mode.h>
 #include <ATen/record_function.h>
@@ -33,10 +36,14 @@ torch::Tensor packed_product(const torch::Tensor& a, const kernel::PackedMatrix&
                              const torch::Tensor& bias, const torch::Tensor& shown) {
   RECORD_FUNCTION("zoo::packed_mm", std::vector<c10::IValue>({a, shown}));
   const int64_t M = a.size(0), N = b.n;
-  auto out = bias.defined() ? bias.expand({M, N}).contiguous() : torch::empty({M, N}, a.options());
+  auto out = torch::empty({M, N}, a.options());
+  const auto bias_values = bias.defined() ? bias.contiguous() : torch::Tensor();
   at::parallel_for(0, M, kernel::rows_per_task(2 * b.k * N), [&](int64_t begin, int64_t end) {
-    kernel::packed_gemm(a.data_ptr<float>(), b.k, b, out.data_ptr<float>(), N, bias.defined(),
-                        begin, end);
+    if (bias_values.defined())  // added inside the tiles, not by a copy of its own
+      kernel::packed_gemm_bias(a.data_ptr<float>(), b.k, b, bias_values.data_ptr<float>(),
+                               out.data_ptr<float>(), N, begin, end);
+    else
+      kernel::packed_gemm(a.data_ptr<float>(), b.k, b, out.data_ptr<float>(), N, false, begin, end);
   });
   return out;
 }
@@ -92,6 +99,81 @@ torch::Tensor linear(const torch::nn::LinearImpl& layer, const torch::Tensor& x)
     y = packed_product(x2d, packed_transpose(wc), b, wc.t());
   }
   return y.view(sizes);  // [..., out]
+}
+
+namespace {
+// Rows [b, e) of relu(x W1^T + b1) W2^T + b2, a block of rows at a time: the
+// hidden block stays in cache between the layers.
+struct TwoLayers {
+  const float* x = nullptr;  // [M, K]
+  int64_t K = 0, N1 = 0, N2 = 0;
+  kernel::PackedMatrix w1, w2;     // B = W1^T [K, N1], W2^T [N1, N2] (w2: when N2 > 16)
+  const float* w2_rows = nullptr;  // W2 [N2, N1] (N2 <= 16: one dot product a value)
+  const float *b1 = nullptr, *b2 = nullptr;
+  float* out = nullptr;  // [M, N2]
+};
+void two_layer_rows(const TwoLayers& l, int64_t b, int64_t e) {
+  constexpr int64_t kBlock = 48;
+  std::vector<float> hidden(static_cast<std::size_t>(kBlock * l.N1));
+  for (int64_t r0 = b; r0 < e; r0 += kBlock) {
+    const int64_t rows = std::min(kBlock, e - r0);
+    const float* x = l.x + r0 * l.K;
+    float* out = l.out + r0 * l.N2;
+    if (l.b1)
+      kernel::packed_gemm_bias(x, l.K, l.w1, l.b1, hidden.data(), l.N1, 0, rows);
+    else
+      kernel::packed_gemm(x, l.K, l.w1, hidden.data(), l.N1, false, 0, rows);
+    for (int64_t i = 0; i < rows * l.N1; ++i)
+      hidden[i] = std::max(hidden[i], 0.0f);
+    if (!l.w2_rows) {
+      if (l.b2)
+        kernel::packed_gemm_bias(hidden.data(), l.N1, l.w2, l.b2, out, l.N2, 0, rows);
+      else
+        kernel::packed_gemm(hidden.data(), l.N1, l.w2, out, l.N2, false, 0, rows);
+      continue;
+    }
+    kernel::narrow_product(hidden.data(), l.N1, l.w2_rows, l.N1, l.N1, l.N2, out, l.N2, 0, rows);
+    if (l.b2)
+      for (int64_t r = 0; r < rows; ++r)
+        for (int64_t j = 0; j < l.N2; ++j)
+          out[r * l.N2 + j] += l.b2[j];
+  }
+}
+}  // namespace
+
+torch::Tensor linear_relu_linear(const torch::nn::LinearImpl& first,
+                                 const torch::nn::LinearImpl& second, const torch::Tensor& x) {
+  const auto &w1 = first.weight, &b1 = first.bias, &w2 = second.weight, &b2 = second.bias;
+  const bool grad = torch::GradMode::is_enabled() &&
+                    (x.requires_grad() || w1.requires_grad() || w2.requires_grad() ||
+                     (b1.defined() && b1.requires_grad()) || (b2.defined() && b2.requires_grad()));
+  if (grad || !packable(x, w1, b1) || w2.dim() != 2 || w2.size(1) != w1.size(0) ||
+      w2.scalar_type() != torch::kFloat || !w2.device().is_cpu() ||
+      (b2.defined() && b2.scalar_type() != torch::kFloat))
+    return linear(second, linear(first, x).relu_());
+  RECORD_FUNCTION("zoo::packed_mlp", std::vector<c10::IValue>({x, w1, w2}));
+  const int64_t K = w1.size(1), N1 = w1.size(0), N2 = w2.size(0);
+  const auto x2d = x.reshape({-1, K}).contiguous();  // [M, K]
+  const int64_t M = x2d.size(0);
+  const auto w1c = w1.contiguous(), w2c = w2.contiguous();
+  const auto b1c = b1.defined() ? b1.contiguous() : torch::Tensor();
+  const auto b2c = b2.defined() ? b2.contiguous() : torch::Tensor();
+  TwoLayers l;
+  l.x = x2d.data_ptr<float>(), l.K = K, l.N1 = N1, l.N2 = N2;
+  l.w1 = packed_transpose(w1c);
+  if (N2 <= 16)
+    l.w2_rows = w2c.data_ptr<float>();
+  else
+    l.w2 = packed_transpose(w2c);
+  if (b1c.defined()) l.b1 = b1c.data_ptr<float>();
+  if (b2c.defined()) l.b2 = b2c.data_ptr<float>();
+  auto out = torch::empty({M, N2}, x2d.options());
+  l.out = out.data_ptr<float>();
+  at::parallel_for(0, M, kernel::rows_per_task(2 * N1 * (K + N2)),
+                   [&](int64_t b, int64_t e) { two_layer_rows(l, b, e); });
+  auto sizes = x.sizes().vec();
+  sizes.back() = N2;
+  return out.view(sizes);  // [..., N2]
 }
 
 }  // namespace zoo::nn

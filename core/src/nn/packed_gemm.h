@@ -59,6 +59,10 @@ PackedMatrix pack_gru_weight(const float* w_hh, int64_t hidden, bool bf16);
 // not rounded to bf16 as LibTorch's bf16 product is).
 void packed_gemm(const float* a, int64_t lda, const PackedMatrix& b, float* c, int64_t ldc,
                  bool accumulate, int64_t begin, int64_t end);
+// The same with C = A B + bias (bias [n] added to every row, inside the
+// tiles: no pass of its own over C).
+void packed_gemm_bias(const float* a, int64_t lda, const PackedMatrix& b, const float* bias,
+                      float* c, int64_t ldc, int64_t begin, int64_t end);
 
 // C [m, n] (ldc) += A^T B = sum over rows r of A[r]^T B[r], for A [rows, m]
 // and B [rows, n] float rows lda / ldb apart (a weight gradient summed over

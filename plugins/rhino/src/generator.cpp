@@ -1,5 +1,7 @@
 // The posterior distribution learner and the two-stage residual motion
 // generator (paper §3.3).
+#include <zoo/nn/linear.h>
+
 #include "components.h"
 #include "nets.h"
 
@@ -82,16 +84,26 @@ std::pair<torch::Tensor, torch::Tensor> ResidualStageImpl::heads(const Code& cod
                                                                  const torch::Tensor& encoding,
                                                                  int64_t K) {
   const int64_t A = code.agent.size(0), H = o.hidden;
-  auto pre = agent_in(code.agent).unsqueeze(1) + past_in(encoding);  // [A, 1 or K, 2H]
-  if (code.sample.defined()) pre = pre + sample_in(code.sample);     // [A, K, 2H]
+  auto pre = zoo::nn::linear(*agent_in, code.agent).unsqueeze(1) +
+             zoo::nn::linear(*past_in, encoding);  // [A, 1 or K, 2H]
+  if (code.sample.defined()) pre = pre + zoo::nn::linear(*sample_in, code.sample);  // [A, K, 2H]
   auto hidden = torch::relu(pre);
-  const int64_t rows = hidden.size(1);                // 1: the same for every sample, computed once
-  auto future = future_out(hidden.narrow(-1, 0, H));  // [A, rows, 2 F or 2 d]
-  if (o.curve_degree > 0) {  // control points [A, rows, d, 2] -> the curve at every frame
-    future = torch::matmul(curve, future.view({A, rows, o.curve_degree, 2}));
+  const int64_t rows = hidden.size(1);  // 1: the same for every sample, computed once
+  torch::Tensor future;  // [A, rows, 2 F]
+  if (o.curve_degree > 0) {
+    // The curve at every frame of the control points P = W h + b [d, 2]:
+    // B P = (B W) h + B b, one layer of the folded weight [2 F, H] (one
+    // product of inner width H instead of two, the second of width d).
+    const int64_t d = o.curve_degree;
+    auto w = torch::einsum("fi,ich->fch", {curve, future_out->weight.view({d, 2, H})});
+    auto b = torch::mm(curve, future_out->bias.view({d, 2}));  // [F, 2]
+    future = torch::linear(hidden.narrow(-1, 0, H), w.reshape({-1, H}), b.reshape({-1}));
+  } else {
+    future = zoo::nn::linear(*future_out, hidden.narrow(-1, 0, H));
   }
   future = future.view({A, rows, o.future_frames, 2});
-  auto past = past_out(hidden.narrow(-1, H, H)).view({A, rows, o.history_frames, 2});
+  auto past =
+      zoo::nn::linear(*past_out, hidden.narrow(-1, H, H)).view({A, rows, o.history_frames, 2});
   return {future.expand({A, K, o.future_frames, 2}), past.expand({A, K, o.history_frames, 2})};
 }
 

@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 
 #include <zoo/error.h>
+#include <zoo/nn/linear.h>
+#include <zoo/nn/small_bmm.h>
 
 #include "components.h"
 #include "nets.h"
@@ -39,26 +41,35 @@ torch::Tensor HypergraphEncoderNetImpl::forward(const torch::Tensor& x, const to
   std::vector<int64_t> sizes = o.scales;
   sizes.insert(sizes.begin(), 2);  // scale 0: pairwise
   const int64_t S1 = static_cast<int64_t>(sizes.size());
-  auto node = mask.to(x.scalar_type()).unsqueeze(-1);  // [B, V, 1]
-  auto v0 = in2(torch::relu(in1(x))) * node;           // [B, V, d] v = F_in(x) = q
+  auto node = mask.to(x.scalar_type()).unsqueeze(-1);           // [B, V, 1]
+  auto v0 = zoo::nn::linear_relu_linear(*in1, *in2, x) * node;  // [B, V, d] v = F_in(x) = q
   Topology t = infer_topology(v0.detach(), mask, sizes, o.remove_duplicates);
   auto H = t.incidence.view({B, V, S1, V});  // [B, node i, scale s, edge l]
   auto Hs = H.permute({0, 2, 1, 3});         // [B, s, i, l]
   auto edge = t.edge_mask.view({B, S1, V, 1}).to(x.scalar_type());
   const bool noise = is_training() || o.gumbel_at_eval;
 
+  // m [B, S1, i, l] x x [B, S1, l or i, d] for every window and scale, as
+  // one batch of small products (torch's bmm calls the BLAS once per product).
+  auto small_products = [&](const torch::Tensor& m, const torch::Tensor& x) {
+    return zoo::nn::small_bmm(m.reshape({B * S1, V, V}), x.reshape({B * S1, V, d}))
+        .view({B, S1, V, d});
+  };
+  auto per_edge = [&](const torch::Tensor& m, const torch::Tensor& x) {  // sum over i of m x
+    return small_products(m.transpose(2, 3), x);
+  };
   auto v = v0.unsqueeze(1).expand({B, S1, V, d});  // [B, S1, V, d] node states per scale
   for (int64_t it = 0; it < o.iterations; ++it) {
-    auto e = torch::einsum("bsil,bsid->bsld", {Hs, v});  // sum_{j in l} v_j  [B, S1, V, d]
+    auto e = per_edge(Hs, v);  // sum_{j in l} v_j  [B, S1, V, d]
     // w_j = F_w(v_j, sum_m v_m): one weight per member of each hyperedge
     auto w = torch::sigmoid(w_node(v) + w_edge(e).transpose(2, 3)) * Hs;  // [B, S1, i, l]
-    auto z = torch::einsum("bsil,bsid->bsld", {w, v});     // z_l = sum_j w_j v_j  [B, S1, V, d]
-    auto r = torch::sigmoid(f_r(z));                       // r_l = sigma(F_r(z_l))  [B, S1, V, 1]
-    auto c = gumbel_softmax(f_c(z), o.tau, noise);         // c_l  [B, S1, V, L]
-    auto fl = torch::relu(f_l(e)).view({B, S1, V, L, d});  // F_l(sum v_j) per category
-    auto u = r * (c.unsqueeze(-1) * fl).sum(3) * edge;     // u_l  [B, S1, V, d]
-    auto to_node = torch::einsum("bsil,bsld->bsid", {Hs, u});  // sum_{l ∋ i} u_l
-    v = v2(torch::relu(v1(torch::cat({v, to_node}, -1))));     // F_v([v_i, sum u_j])
+    auto z = per_edge(w, v);                        // z_l = sum_j w_j v_j  [B, S1, V, d]
+    auto r = torch::sigmoid(f_r(z));                // r_l = sigma(F_r(z_l))  [B, S1, V, 1]
+    auto c = gumbel_softmax(f_c(z), o.tau, noise);  // c_l  [B, S1, V, L]
+    auto fl = zoo::nn::linear(*f_l, e).relu_().view({B, S1, V, L, d});  // F_l(sum v_j) per category
+    auto u = r * (c.unsqueeze(-1) * fl).sum(3) * edge;                  // u_l  [B, S1, V, d]
+    auto to_node = small_products(Hs, u);  // sum_{l ∋ i} u_l  [B, S1, V, d]
+    v = zoo::nn::linear_relu_linear(*v1, *v2, torch::cat({v, to_node}, -1));  // F_v([v_i, sum u_j])
   }
   if (topology) *topology = t;
   return v.permute({0, 2, 1, 3}).reshape({B, V, S1 * d}) * node;  // [B, V, d * S1]

@@ -16,4 +16,13 @@ namespace zoo::nn {
 // to fp32 rounding (the sums are ordered differently).
 torch::Tensor linear(const torch::nn::LinearImpl& layer, const torch::Tensor& x);
 
+// second(relu(first(x))). Without autograd, where `first` takes the packed
+// kernels (as above), both layers run a block of rows at a time so that the
+// hidden values never go to memory (GIRAFFE's decoder output: 86,400 rows x
+// 128 a batch of 64, 44 MB written and read back otherwise). Otherwise (a
+// gradient recorded, autocast, small products) linear(second,
+// linear(first, x).relu_()).
+torch::Tensor linear_relu_linear(const torch::nn::LinearImpl& first,
+                                 const torch::nn::LinearImpl& second, const torch::Tensor& x);
+
 }  // namespace zoo::nn
