@@ -1,6 +1,7 @@
 // ProjectedGru against torch's own GRU with the same weights; the fused
 // inference cell (gru_cell without autograd) and gru_last_hidden against the
 // GRU equations and torch's GRU.
+#include <ATen/Parallel.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -164,10 +165,13 @@ TEST(GruLastHidden, MatchesTorchGruBothWaysOfProjecting) {
 }
 
 // H 40 runs the fused cell after LibTorch's product, H 48 the packed step
-// (packed_gemm.h) where the CPU has AVX-512.
+// (packed_gemm.h) where the CPU has AVX-512, H 128 on 11 rows that step
+// with its hidden units shared by the threads (packed_step.cpp).
 TEST(ProjectedGru, InferenceEqualsTheTrainingPath) {
   torch::manual_seed(10);
-  for (int64_t H : {40, 48}) {
+  const int threads = at::get_num_threads();
+  at::set_num_threads(2);  // the shared step needs a second thread
+  for (int64_t H : {40, 48, 128}) {
     Pair p(6, H);
     auto x = torch::randn({11, 8, 6});
     auto trained = p.ours(x).outputs;
@@ -182,6 +186,7 @@ TEST(ProjectedGru, InferenceEqualsTheTrainingPath) {
               1e-5)
         << H;
   }
+  at::set_num_threads(threads);
 }
 
 }  // namespace

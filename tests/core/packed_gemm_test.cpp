@@ -149,11 +149,18 @@ TEST(PackedGemm, GruStepEqualsTheCellInTorchOps) {
             g.h = h.data_ptr<float>(), g.h_stride = H;
             g.out = out.data_ptr<float>(), g.out_stride = H;
             if (save) g.saved = saved.data_ptr<float>(), g.saved_stride = 4 * H;
-            // Two calls over the rows, as two threads make them; no b_ih at
-            // H 48 (the caller's products then hold it: gi + 0).
+            // Two calls over the rows, as two threads make them (at H 128:
+            // over the hidden units, groups [0, 3) and [3, 8) of 16); no
+            // b_ih at H 48 (the caller's products then hold it: gi + 0).
             if (H == 48) g.b_ih = nullptr, b_ih.zero_();
-            zoo::nn::kernel::gru_rows_packed(g, packed, 0, R / 2);
-            zoo::nn::kernel::gru_rows_packed(g, packed, R / 2, R);
+            out.fill_(std::nanf("")), saved.fill_(std::nanf(""));  // every value written
+            if (H == 128) {
+              zoo::nn::kernel::gru_rows_packed(g, packed, 0, R, 0, 3);
+              zoo::nn::kernel::gru_rows_packed(g, packed, 0, R, 3, 8);
+            } else {
+              zoo::nn::kernel::gru_rows_packed(g, packed, 0, R / 2);
+              zoo::nn::kernel::gru_rows_packed(g, packed, R / 2, R);
+            }
 
             auto gif = gi.to(torch::kFloat) + b_ih;
             auto gh = torch::mm(operand(h, bf16), operand(w_hh, bf16).t()) + b_hh;

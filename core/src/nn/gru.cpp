@@ -103,7 +103,7 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   auto h = torch::zeros({R, H}, x.options().dtype(torch::kFloat));
   const auto packed = internal::packed_recurrent_weight(weights[1]);
   if (!all_steps) w_ih = step_weight(weights[0]);
-  SerialWhenSmall serial(R * 3 * H);
+  SerialWhenSmall serial(R * 3 * H, !packed);
   for (int64_t t = 0; t < T; ++t) {
     const auto gi = all_steps ? gi_all[t] : torch::mm(x.select(1, t), w_ih);  // [R, 3H]
     const auto b_ih = all_steps ? torch::Tensor() : weights[2];
@@ -141,10 +141,10 @@ ProjectedGruImpl::Output ProjectedGruImpl::run(const torch::Tensor& gi, const to
       return {hs.all.transpose(0, 1).contiguous(), hs.last};
     }
   }
-  SerialWhenSmall serial(R * 3 * H);
   // Inference only: the packed step records no gradient (a training call
   // that gru_sequence does not take runs the torch ops below).
   const auto packed = training ? std::nullopt : internal::packed_recurrent_weight(weight_hh);
+  SerialWhenSmall serial(R * 3 * H, !packed);
   if (packed && T > 0 && internal::packed_step_fits(gi[0], h, {}, bias_hh)) {
     // Each step writes its state into the outputs, and reads it from there.
     auto all = torch::empty({R, T, H}, h.options());  // [R, T, H]

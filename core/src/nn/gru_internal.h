@@ -32,11 +32,13 @@ inline bool kernel_bias(const torch::Tensor& b) {
 // steps are small (batch 1): waking the other threads for a [27, 128] x
 // [128, 384] product costs more than it saves (GIRAFFE at batch 1: 6.3 ms
 // with two threads, 4.7 ms with one). OpenBLAS and ATen's OpenMP loops read
-// the calling thread's OpenMP thread count.
+// the calling thread's OpenMP thread count. Not for loops of packed steps
+// (`applies` false): packed_step shares small steps out itself.
 class SerialWhenSmall {
  public:
-  explicit SerialWhenSmall(int64_t values_per_step)
-      : previous_(omp_get_max_threads()), active_(values_per_step < 32768 && previous_ > 1) {
+  explicit SerialWhenSmall(int64_t values_per_step, bool applies = true)
+      : previous_(omp_get_max_threads()),
+        active_(applies && values_per_step < 32768 && previous_ > 1) {
     if (active_) omp_set_num_threads(1);
   }
   ~SerialWhenSmall() {

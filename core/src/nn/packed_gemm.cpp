@@ -436,7 +436,8 @@ void narrow_product(const float* a, int64_t lda, const float* w, int64_t ldw, in
   narrow_rows(a, lda, w, ldw, k, n, c, ldc, begin, end);
 }
 
-void gru_rows_packed(const GruRows& in, const PackedMatrix& w, int64_t begin, int64_t end) {
+void gru_rows_packed(const GruRows& in, const PackedMatrix& w, int64_t begin, int64_t end,
+                     int64_t unit_begin, int64_t unit_end) {
   thread_local std::vector<uint16_t> scratch;
   const int64_t H = in.hidden;
   std::vector<float> zeros(in.b_ih && in.b_hh ? 0 : static_cast<std::size_t>(3 * H), 0.0f);
@@ -450,7 +451,8 @@ void gru_rows_packed(const GruRows& in, const PackedMatrix& w, int64_t begin, in
   for (int64_t m0 = begin; m0 < end; m0 += kChunk) {
     const int64_t rows = std::min(kChunk, end - m0);
     const ChunkOperand op = chunk_operand(g.h + m0 * g.h_stride, g.h_stride, rows, w, scratch);
-    for (int64_t u = 0; u < H / kLanes; ++u) {
+    const int64_t units = unit_end < 0 ? H / kLanes : unit_end;
+    for (int64_t u = unit_begin; u < units; ++u) {
       TileArgs t;
       t.lda = op.lda, t.b = panel_of(w, 3 * u), t.depth = depth;
       t.dst = gh, t.ldd = 3 * kLanes;

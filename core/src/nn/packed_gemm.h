@@ -79,7 +79,10 @@ void narrow_product(const float* a, int64_t lda, const float* w, int64_t ldw, in
 // Rows [begin, end) of the GRU step of `g` (gru_cell_kernel.h) with
 // gh = h W_hh^T computed here from the packed weight and used while it is
 // in registers (g.gh is not read; g.b_hh is added): the product and the
-// gate pass in one sweep over the rows.
-void gru_rows_packed(const GruRows& g, const PackedMatrix& w_hh, int64_t begin, int64_t end);
+// gate pass in one sweep over the rows. Only the hidden units of groups
+// [unit_begin, unit_end) of 16 when given (-1: to H / 16): each group's
+// outputs need only its own panels, so that threads can share few rows.
+void gru_rows_packed(const GruRows& g, const PackedMatrix& w_hh, int64_t begin, int64_t end,
+                     int64_t unit_begin = 0, int64_t unit_end = -1);
 
 }  // namespace zoo::nn::kernel

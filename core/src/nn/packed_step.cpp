@@ -10,6 +10,9 @@
 namespace zoo::nn::internal {
 
 namespace {
+// The least work of a step (flops) that its hidden units are shared out
+// for: below it the second thread costs more than it saves.
+constexpr int64_t kUnitSplitFlops = int64_t{1} << 19;
 bool autocast_bf16() {
   return at::autocast::is_cpu_enabled() && at::autocast::get_autocast_cpu_dtype() == at::kBFloat16;
 }
@@ -54,8 +57,18 @@ void packed_step(const torch::Tensor& gi, const torch::Tensor& h, const kernel::
   g.h = h.data_ptr<float>(), g.h_stride = h.stride(0);
   g.out = out, g.out_stride = out_stride;
   if (saved) g.saved = saved, g.saved_stride = 4 * H;
-  // A row costs 6 H^2 flops of product, and the gate pass.
-  at::parallel_for(0, R, kernel::rows_per_task(6 * H * H),
+  // A row costs 6 H^2 flops of product, and the gate pass. Fewer rows than
+  // two threads' blocks (batch 1: GIRAFFE's 27 decoder rows) are shared by
+  // hidden units instead, where the step is worth a second thread.
+  const int64_t rows_per_task = kernel::rows_per_task(6 * H * H), groups = H / 16;
+  if (R < 2 * rows_per_task && groups >= 2 && at::get_num_threads() > 1 &&
+      R * 6 * H * H >= kUnitSplitFlops) {
+    at::parallel_for(0, groups, 1, [&](int64_t begin, int64_t end) {
+      kernel::gru_rows_packed(g, w, 0, R, begin, end);
+    });
+    return;
+  }
+  at::parallel_for(0, R, rows_per_task,
                    [&](int64_t begin, int64_t end) { kernel::gru_rows_packed(g, w, begin, end); });
 }
 
