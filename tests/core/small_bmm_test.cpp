@@ -1,7 +1,7 @@
 // zoo::nn::small_bmm (core/src/nn/small_bmm.cpp) against torch::bmm: the
 // same products and gradients for contiguous, transposed and expanded
-// operands (the hypergraph's views), empty batches, and torch's own result
-// under autocast.
+// operands (the hypergraph's views), empty batches, fp32 under bf16
+// autocast, and torch's own for bf16 tensors.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -48,15 +48,20 @@ TEST(SmallBmm, EqualsTorchsBmmAndItsGradientsOnViews) {
   }
 }
 
-TEST(SmallBmm, EmptyBatchesAndAutocast) {
+TEST(SmallBmm, EmptyBatchesAutocastAndBf16Tensors) {
   auto none = zoo::nn::small_bmm(torch::randn({0, 3, 4}), torch::randn({0, 4, 5}));
   EXPECT_EQ(none.sizes(), (std::vector<int64_t>{0, 3, 5}));
   auto inner = zoo::nn::small_bmm(torch::randn({2, 3, 0}), torch::randn({2, 0, 5}));
   EXPECT_TRUE(inner.equal(torch::zeros({2, 3, 5})));
   auto a = torch::randn({4, 6, 7}), b = torch::randn({4, 7, 8});
-  zoo::PrecisionScope scope(
-      zoo::Precision::kBFloat16);  // torch's bmm, in bf16 where the CPU has it
-  EXPECT_TRUE(zoo::nn::small_bmm(a, b).equal(torch::bmm(a, b)));
+  const auto fp32 = torch::bmm(a, b);
+  zoo::PrecisionScope scope(zoo::Precision::kBFloat16);  // still fp32 products
+  const auto ours = zoo::nn::small_bmm(a, b);
+  EXPECT_EQ(ours.scalar_type(), torch::kFloat);
+  EXPECT_LT(max_diff(ours, fp32), 1e-5);
+  // bf16 tensors: torch's bmm
+  EXPECT_EQ(zoo::nn::small_bmm(a.to(torch::kBFloat16), b.to(torch::kBFloat16)).scalar_type(),
+            torch::kBFloat16);
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 #include "zoo/nn/small_bmm.h"
 
 #include <ATen/Parallel.h>
-#include <ATen/autocast_mode.h>
 #include <ATen/record_function.h>
 #include <torch/torch.h>
 
@@ -80,8 +79,7 @@ bool takes(const torch::Tensor& a, const torch::Tensor& b) {
   auto float_cpu = [](const torch::Tensor& t) {
     return t.device().is_cpu() && t.scalar_type() == torch::kFloat && t.dim() == 3;
   };
-  return float_cpu(a) && float_cpu(b) && a.size(0) == b.size(0) && a.size(2) == b.size(1) &&
-         !at::autocast::is_cpu_enabled();
+  return float_cpu(a) && float_cpu(b) && a.size(0) == b.size(0) && a.size(2) == b.size(1);
 }
 
 }  // namespace

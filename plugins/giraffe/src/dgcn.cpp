@@ -2,6 +2,7 @@
 // diffusion-convolution branches (observed graph -> H~_T, predicted future
 // graph -> H~_F), concatenated into H~.
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -31,12 +32,15 @@ DiffusionConvImpl::DiffusionConvImpl(int64_t in, int64_t out, int64_t order_, bo
 // eq. DGCN: Z = sum_k T_k(P_f) X W_f,k + T_k(P_b) X W_b,k + b
 torch::Tensor DiffusionConvImpl::forward(const torch::Tensor& x, const torch::Tensor& p_forward,
                                          const torch::Tensor& p_backward) {
-  auto tf = diffusion_terms(x, p_forward, order, chebyshev);   // K + 1 x [B, V, C_in]
-  auto tb = diffusion_terms(x, p_backward, order, chebyshev);  // K + 1 x [B, V, C_in]
-  auto z = bias.expand({x.size(0), x.size(1), bias.size(0)});  // [B, V, C_out]
-  for (int64_t k = 0; k <= order; ++k)
-    z = z + torch::matmul(tf[k], w_forward[k]) + torch::matmul(tb[k], w_backward[k]);
-  return z;
+  auto terms = diffusion_terms(x, p_forward, order, chebyshev);  // K + 1 x [B, V, C_in]
+  auto tb = diffusion_terms(x, p_backward, order, chebyshev);    // K + 1 x [B, V, C_in]
+  terms.insert(terms.end(), tb.begin(), tb.end());
+  std::vector<torch::Tensor> weights(w_forward.begin(), w_forward.end());
+  weights.insert(weights.end(), w_backward.begin(), w_backward.end());
+  // The 2 (K + 1) products as one: [T_0 X, ..., T_K X (forward), the same
+  // backward] [B, V, 2 (K + 1) C_in] x the weights stacked [2 (K + 1) C_in, C_out].
+  return torch::addmm(bias, torch::cat(terms, -1).flatten(0, 1), torch::cat(weights, 0))
+      .view({x.size(0), x.size(1), bias.size(0)});  // [B, V, C_out]
 }
 
 DgcnEncoderNetImpl::DgcnEncoderNetImpl(const GiraffeOptions& options) : o(options) {

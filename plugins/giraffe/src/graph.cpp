@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <zoo/nn/small_bmm.h>
+
 #include "components.h"
 #include "nets.h"
 
@@ -50,7 +52,7 @@ std::vector<torch::Tensor> diffusion_terms(const torch::Tensor& x, const torch::
                                            int64_t order, bool chebyshev) {
   std::vector<torch::Tensor> terms{x};  // each [B, V, C]
   for (int64_t k = 1; k <= order; ++k) {
-    auto next = torch::bmm(p, terms.back());
+    auto next = zoo::nn::small_bmm(p, terms.back());  // [B, V, V] x [B, V, C]
     if (chebyshev && k >= 2) next = 2.0 * next - terms[k - 2];
     terms.push_back(next);
   }
