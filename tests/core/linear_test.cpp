@@ -108,3 +108,30 @@ TEST(LinearReluLinear, EqualsTorchsLayersFusedOrNot) {
 }
 
 }  // namespace
+
+namespace {
+
+// linear(x, w, b) with a weight computed from a parameter (RHINO's folded
+// curve head): torch's values, and the gradient reaches the parameter.
+TEST(Linear, TakesAComputedWeightAndItsGradientFlowsBack) {
+  torch::manual_seed(34);
+  auto base = torch::randn({10, 64}).requires_grad_();
+  auto mix = torch::randn({100, 10});
+  auto b = torch::randn({100}).requires_grad_();
+  auto x = torch::randn({700, 64});
+  auto ours = zoo::nn::linear(x, torch::mm(mix, base), b);
+  ours.sum().backward();
+  auto ours_base = base.grad().clone(), ours_b = b.grad().clone();
+  base.mutable_grad() = torch::Tensor(), b.mutable_grad() = torch::Tensor();
+  auto theirs = torch::linear(x, torch::mm(mix, base), b);
+  theirs.sum().backward();
+  EXPECT_LT(max_diff(ours, theirs), 1e-4);
+  EXPECT_LT(max_diff(ours_base, base.grad()), 1e-2);  // sums of 700 rows
+  EXPECT_LT(max_diff(ours_b, b.grad()), 1e-3);
+  if (zoo::nn::kernel::packed_products_supported(false)) {
+    EXPECT_NE(ours.grad_fn()->next_edges().at(0).function->name().find("PackedLinear"),
+              std::string::npos);
+  }
+}
+
+}  // namespace

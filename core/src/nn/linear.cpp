@@ -83,8 +83,10 @@ struct PackedLinear : torch::autograd::Function<PackedLinear> {
 }  // namespace
 
 torch::Tensor linear(const torch::nn::LinearImpl& layer, const torch::Tensor& x) {
-  const auto& w = layer.weight;
-  const auto& b = layer.bias;
+  return linear(x, layer.weight, layer.bias);
+}
+
+torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
   if (!packable(x, w, b)) return torch::linear(x, w, b);
   auto sizes = x.sizes().vec();
   sizes.back() = w.size(0);

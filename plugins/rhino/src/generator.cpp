@@ -97,7 +97,7 @@ std::pair<torch::Tensor, torch::Tensor> ResidualStageImpl::heads(const Code& cod
     const int64_t d = o.curve_degree;
     auto w = torch::einsum("fi,ich->fch", {curve, future_out->weight.view({d, 2, H})});
     auto b = torch::mm(curve, future_out->bias.view({d, 2}));  // [F, 2]
-    future = torch::linear(hidden.narrow(-1, 0, H), w.reshape({-1, H}), b.reshape({-1}));
+    future = zoo::nn::linear(hidden.narrow(-1, 0, H), w.reshape({-1, H}), b.reshape({-1}));
   } else {
     future = zoo::nn::linear(*future_out, hidden.narrow(-1, 0, H));
   }

@@ -15,6 +15,9 @@ namespace zoo::nn {
 // the weight gradient by LibTorch). Otherwise torch::linear. The two agree
 // to fp32 rounding (the sums are ordered differently).
 torch::Tensor linear(const torch::nn::LinearImpl& layer, const torch::Tensor& x);
+// The same for a weight w [out, in] and bias b [out] (or undefined) of
+// one's own (a weight computed from parameters: its gradient flows back).
+torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b);
 
 // second(relu(first(x))). Without autograd, where `first` takes the packed
 // kernels (as above), both layers run a block of rows at a time so that the
