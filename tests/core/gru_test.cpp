@@ -130,24 +130,31 @@ TEST(FusedGruCell, AgreesWithTheDifferentiablePath) {
 using zoo::testing::ops_run;
 
 // gru_last_hidden without autograd against torch's GRU, for inputs whose
-// projection fits the 16 MB of all steps at once and for one that does not
-// (2800 rows x 30 steps x 192 gates: each step's input projected inside the
+// projection fits the 16 MB of all steps at once (a wide input: one product
+// first) and for ones whose products do not (2800 rows x 30 steps x 192
+// gates) or are narrow (3 inputs): each step's input projected inside the
 // packed step where the CPU has AVX-512, over both threads, else step by
-// step with LibTorch's product), and under bf16 autocast.
+// step with LibTorch's product; and under bf16 autocast.
 TEST(GruLastHidden, MatchesTorchGruBothWaysOfProjecting) {
   torch::manual_seed(9);
   const bool packed = zoo::nn::kernel::packed_products_supported(false);
-  for (int64_t rows : {12, 2800}) {
-    torch::nn::GRU gru(torch::nn::GRUOptions(3, 64).batch_first(true));
-    auto x = torch::randn({rows, 30, 3});
+  struct Case {
+    int64_t rows, inputs;
+  };
+  for (Case c : {Case{12, 3}, Case{12, 32}, Case{2800, 3}}) {
+    SCOPED_TRACE(std::to_string(c.rows) + " rows of " + std::to_string(c.inputs));
+    torch::nn::GRU gru(torch::nn::GRUOptions(c.inputs, 64).batch_first(true));
+    auto x = torch::randn({c.rows, 30, c.inputs});
     torch::NoGradGuard no_grad;
     auto expected = std::get<1>(gru(x))[-1];
     torch::Tensor ours;
     const auto ops = ops_run([&] { ours = zoo::nn::gru_last_hidden(*gru, x); });
     EXPECT_EQ(ours.sizes(), expected.sizes());
-    EXPECT_LT(max_diff(ours, expected), 1e-5) << rows << " rows";
-    EXPECT_EQ(ops.count("zoo::gru_projected"), packed && rows == 2800 ? 1u : 0u) << rows;
-    if (rows != 2800) continue;
+    EXPECT_LT(max_diff(ours, expected), 1e-5);
+    // Projected inside the step: more than 16 MB of products, or a narrow input.
+    const bool projected = packed && (c.rows == 2800 || c.inputs <= 16);
+    EXPECT_EQ(ops.count("zoo::gru_projected"), projected ? 1u : 0u);
+    if (c.rows != 2800) continue;
     torch::Tensor bf16;
     {
       zoo::PrecisionScope scope(zoo::Precision::kBFloat16);

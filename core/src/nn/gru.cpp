@@ -93,8 +93,10 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   // 192 would be 265 MB, written and read back from memory), inside the
   // packed step where it applies (a [11520, 3] x [3, 192] product on its
   // own runs at 9 GFLOP/s: it writes and reads 8.8 MB for 4 MFLOP).
+  // So is a narrow input's (I <= 16: RHINO's residual pasts, I = 3), whose
+  // product of its own is memory-bound at any size.
   const bool all_steps = R * T * 3 * H * 4 <= (int64_t{16} << 20);
-  if (!all_steps && internal::projected_fits(x, weights))
+  if ((!all_steps || I <= 16) && internal::projected_fits(x, weights))
     return internal::gru_projected_inference(x, weights);  // [R, H]
   torch::Tensor gi_all;
   if (all_steps)  // time-major: a step's rows are one block
