@@ -87,13 +87,16 @@ TEST(OpProfile, ListsOneOpPerInputShapes) {
 }
 
 // zoo's GRU steps on a packed weight (core/src/nn/packed_step.cpp) are
-// products too: counted as one op a step with the FLOPs of h W_hh^T.
+// products too: counted as one op a step with the FLOPs of h W_hh^T (a
+// wide input, projected first), or as one op for the sequence with the
+// FLOPs of both products (a narrow input, projected inside the steps).
 TEST(OpProfile, CountsTheFlopsOfZoosPackedGruSteps) {
   torch::NoGradGuard no_grad;
-  torch::nn::GRU gru(torch::nn::GRUOptions(3, 32).batch_first(true));
-  auto x = torch::randn({5, 7, 3});
+  torch::nn::GRU wide(torch::nn::GRUOptions(20, 32).batch_first(true));
+  torch::nn::GRU narrow(torch::nn::GRUOptions(3, 32).batch_first(true));
   OpProfile profile;
-  zoo::nn::gru_last_hidden(*gru, x);
+  zoo::nn::gru_last_hidden(*wide, torch::randn({5, 7, 20}));
+  zoo::nn::gru_last_hidden(*narrow, torch::randn({5, 7, 3}));
   auto ops = profile.stop();
   if (!zoo::nn::kernel::packed_products_supported(false))
     GTEST_SKIP() << "this CPU multiplies with LibTorch (no AVX-512)";
@@ -101,6 +104,10 @@ TEST(OpProfile, CountsTheFlopsOfZoosPackedGruSteps) {
   ASSERT_NE(step, nullptr);
   EXPECT_EQ(step->calls, 7);
   EXPECT_EQ(step->flops, 7 * 2.0 * 5 * 32 * 96);
+  const OpStat* projected = find(ops, "zoo::gru_projected");
+  ASSERT_NE(projected, nullptr);
+  EXPECT_EQ(projected->calls, 1);
+  EXPECT_EQ(projected->flops, 7 * 2.0 * 5 * 96 * (3 + 32));
 }
 
 TEST(OpProfile, OnlyOneAtATime) {
