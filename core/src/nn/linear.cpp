@@ -1,6 +1,7 @@
 #include "zoo/nn/linear.h"
 
 #include <algorithm>
+#include <initializer_list>
 #include <vector>
 
 #include <ATen/Parallel.h>
@@ -17,6 +18,14 @@ namespace {
 
 using torch::autograd::AutogradContext;
 using torch::autograd::tensor_list;
+
+// Whether autograd records a gradient for any of these (undefined ones do not).
+bool records_any_grad(std::initializer_list<torch::Tensor> tensors) {
+  if (!torch::GradMode::is_enabled()) return false;
+  for (const auto& t : tensors)
+    if (t.defined() && t.requires_grad()) return true;
+  return false;
+}
 
 bool packable(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
   auto float_cpu = [](const torch::Tensor& t) {
@@ -38,12 +47,11 @@ torch::Tensor packed_product(const torch::Tensor& a, const kernel::PackedMatrix&
   const int64_t M = a.size(0), N = b.n;
   auto out = torch::empty({M, N}, a.options());
   const auto bias_values = bias.defined() ? bias.contiguous() : torch::Tensor();
+  const float* b_data = bias_values.defined() ? bias_values.data_ptr<float>() : nullptr;
   at::parallel_for(0, M, kernel::rows_per_task(2 * b.k * N), [&](int64_t begin, int64_t end) {
-    if (bias_values.defined())  // added inside the tiles, not by a copy of its own
-      kernel::packed_gemm_bias(a.data_ptr<float>(), b.k, b, bias_values.data_ptr<float>(),
-                               out.data_ptr<float>(), N, begin, end);
-    else
-      kernel::packed_gemm(a.data_ptr<float>(), b.k, b, out.data_ptr<float>(), N, false, begin, end);
+    // The bias added inside the tiles, not by a copy of its own.
+    kernel::packed_gemm_bias(a.data_ptr<float>(), b.k, b, b_data, out.data_ptr<float>(), N, begin,
+                             end);
   });
   return out;
 }
@@ -91,10 +99,8 @@ torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& w, const torch
   auto sizes = x.sizes().vec();
   sizes.back() = w.size(0);
   const auto x2d = x.reshape({-1, w.size(1)}).contiguous();  // [M, K]
-  const bool grad = torch::GradMode::is_enabled() &&
-                    (x.requires_grad() || w.requires_grad() || (b.defined() && b.requires_grad()));
   torch::Tensor y;
-  if (grad) {
+  if (records_any_grad({x, w, b})) {
     y = PackedLinear::apply(x2d, w, b.defined() ? b : torch::empty({0}, w.options()));
   } else {
     const auto wc = w.contiguous();
@@ -121,17 +127,11 @@ void two_layer_rows(const TwoLayers& l, int64_t b, int64_t e) {
     const int64_t rows = std::min(kBlock, e - r0);
     const float* x = l.x + r0 * l.K;
     float* out = l.out + r0 * l.N2;
-    if (l.b1)
-      kernel::packed_gemm_bias(x, l.K, l.w1, l.b1, hidden.data(), l.N1, 0, rows);
-    else
-      kernel::packed_gemm(x, l.K, l.w1, hidden.data(), l.N1, false, 0, rows);
+    kernel::packed_gemm_bias(x, l.K, l.w1, l.b1, hidden.data(), l.N1, 0, rows);
     for (int64_t i = 0; i < rows * l.N1; ++i)
       hidden[i] = std::max(hidden[i], 0.0f);
     if (!l.w2_rows) {
-      if (l.b2)
-        kernel::packed_gemm_bias(hidden.data(), l.N1, l.w2, l.b2, out, l.N2, 0, rows);
-      else
-        kernel::packed_gemm(hidden.data(), l.N1, l.w2, out, l.N2, false, 0, rows);
+      kernel::packed_gemm_bias(hidden.data(), l.N1, l.w2, l.b2, out, l.N2, 0, rows);
       continue;
     }
     kernel::narrow_product(hidden.data(), l.N1, l.w2_rows, l.N1, l.N1, l.N2, out, l.N2, 0, rows);
@@ -146,11 +146,8 @@ void two_layer_rows(const TwoLayers& l, int64_t b, int64_t e) {
 torch::Tensor linear_relu_linear(const torch::nn::LinearImpl& first,
                                  const torch::nn::LinearImpl& second, const torch::Tensor& x) {
   const auto &w1 = first.weight, &b1 = first.bias, &w2 = second.weight, &b2 = second.bias;
-  const bool grad = torch::GradMode::is_enabled() &&
-                    (x.requires_grad() || w1.requires_grad() || w2.requires_grad() ||
-                     (b1.defined() && b1.requires_grad()) || (b2.defined() && b2.requires_grad()));
-  if (grad || !packable(x, w1, b1) || w2.dim() != 2 || w2.size(1) != w1.size(0) ||
-      w2.scalar_type() != torch::kFloat || !w2.device().is_cpu() ||
+  if (records_any_grad({x, w1, b1, w2, b2}) || !packable(x, w1, b1) || w2.dim() != 2 ||
+      w2.size(1) != w1.size(0) || w2.scalar_type() != torch::kFloat || !w2.device().is_cpu() ||
       (b2.defined() && b2.scalar_type() != torch::kFloat))
     return linear(second, linear(first, x).relu_());
   RECORD_FUNCTION("zoo::packed_mlp", std::vector<c10::IValue>({x, w1, w2}));

@@ -49,8 +49,8 @@ struct TileArgs {
   float* dst = nullptr;
   int64_t ldd = 0;
   bool accumulate = false;
-  const float* bias =
-      nullptr;  // when not accumulating: each row starts from it (the tile's columns)
+  // When not accumulating: each row starts from it (the tile's columns).
+  const float* bias = nullptr;
   __mmask16 last_mask = 0xffff;
 };
 using TileFn = void (*)(const TileArgs&);

@@ -60,7 +60,7 @@ PackedMatrix pack_gru_weight(const float* w_hh, int64_t hidden, bool bf16);
 void packed_gemm(const float* a, int64_t lda, const PackedMatrix& b, float* c, int64_t ldc,
                  bool accumulate, int64_t begin, int64_t end);
 // The same with C = A B + bias (bias [n] added to every row, inside the
-// tiles: no pass of its own over C).
+// tiles: no pass of its own over C); a null bias gives C = A B.
 void packed_gemm_bias(const float* a, int64_t lda, const PackedMatrix& b, const float* bias,
                       float* c, int64_t ldc, int64_t begin, int64_t end);
 
