@@ -15,12 +15,15 @@ namespace {
 std::optional<Precision> parse(const std::string& name) {
   if (name == "fp32") return Precision::kFloat32;
   if (name == "bf16") return Precision::kBFloat16;
+  if (name == "bf16-recurrent")
+    return cpu_has_bf16() ? Precision::kRecurrentBFloat16 : Precision::kFloat32;
   if (name == "auto") return cpu_has_bf16() ? Precision::kBFloat16 : Precision::kFloat32;
   return std::nullopt;
 }
 
 std::string expected(const std::string& name) {
-  return fmt::format("expected \"fp32\", \"bf16\" or \"auto\", got \"{}\"", name);
+  return fmt::format("expected \"fp32\", \"bf16\", \"bf16-recurrent\" or \"auto\", got \"{}\"",
+                     name);
 }
 
 }  // namespace
@@ -37,7 +40,15 @@ Precision precision_from_config(const Config& table, const std::string& key) {
 }
 
 std::string precision_name(Precision precision) {
-  return precision == Precision::kBFloat16 ? "bf16" : "fp32";
+  switch (precision) {
+    case Precision::kBFloat16:
+      return "bf16";
+    case Precision::kRecurrentBFloat16:
+      return "bf16-recurrent";
+    case Precision::kFloat32:
+      break;
+  }
+  return "fp32";
 }
 
 bool cpu_has_bf16() {
@@ -48,7 +59,20 @@ bool cpu_has_bf16() {
 #endif
 }
 
+namespace {
+thread_local int recurrent_scopes = 0;  // open PrecisionScopes of bf16-recurrent
+}  // namespace
+
+bool recurrent_products_bf16() {
+  return recurrent_scopes > 0 || (at::autocast::is_cpu_enabled() &&
+                                  at::autocast::get_autocast_cpu_dtype() == at::kBFloat16);
+}
+
 PrecisionScope::PrecisionScope(Precision precision) {
+  if (precision == Precision::kRecurrentBFloat16) {
+    recurrent_ = true;
+    ++recurrent_scopes;
+  }
   if (precision != Precision::kBFloat16) return;
   active_ = true;
   was_enabled_ = at::autocast::is_cpu_enabled();
@@ -59,6 +83,7 @@ PrecisionScope::PrecisionScope(Precision precision) {
 }
 
 PrecisionScope::~PrecisionScope() {
+  if (recurrent_) --recurrent_scopes;
   if (!active_) return;
   // The weights cast to bf16 are cached while any scope is open.
   if (at::autocast::decrement_nesting() == 0) at::autocast::clear_cache();

@@ -144,9 +144,10 @@ int run(const Command& self, const std::vector<std::string>& args) {
       "then profile --repeats more runs: self time and FLOPs per op kind")(
       "top", po::value<int>(&top)->default_value(top), "ops listed per profile")(
       "precision", po::value<std::string>(&precision_text),
-      "fp32, bf16 or auto: the matrix products at inference (default: [eval] precision, else "
-      "fp32)")("train-precision", po::value<std::string>(&train_precision_text),
-               "the same for the training step (default: [train] precision, else fp32)")(
+      "fp32, bf16, bf16-recurrent (the GRUs' products only) or auto: the matrix products at "
+      "inference (default: [eval] precision, else fp32)")(
+      "train-precision", po::value<std::string>(&train_precision_text),
+      "the same for the training step (default: [train] precision, else fp32)")(
       "by-shape", po::value<std::string>(&by_shape),
       "with --profile-ops: list this op once per input shapes (aten::mm)");
   add_common_options(desc, common);

@@ -25,7 +25,8 @@ int run(const Command& self, const std::vector<std::string>& args) {
       "split", po::value<std::string>(&split), "train, val or test (default test)")(
       "json", po::bool_switch(&json), "print one JSON object on stdout")(
       "precision", po::value<std::string>(&precision),
-      "fp32 or bf16 matrix products (default: [eval] precision, else fp32)")(
+      "fp32, bf16, bf16-recurrent (the GRUs' products only) or auto: the matrix products "
+      "(default: [eval] precision, else fp32)")(
       "nproc", po::value<int>(&nproc)->default_value(1),
       "ranks on this machine sharing the batches, --threads each (0: the cores / N); the "
       "scores equal one process's with as many threads");

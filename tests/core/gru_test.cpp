@@ -134,7 +134,7 @@ using zoo::testing::ops_run;
 // first) and for ones whose products do not (2800 rows x 30 steps x 192
 // gates) or are narrow (3 inputs): each step's input projected inside the
 // packed step where the CPU has AVX-512, over both threads, else step by
-// step with LibTorch's product; and under bf16 autocast.
+// step with LibTorch's product; under bf16 autocast and bf16-recurrent.
 TEST(GruLastHidden, MatchesTorchGruBothWaysOfProjecting) {
   torch::manual_seed(9);
   const bool packed = zoo::nn::kernel::packed_products_supported(false);
@@ -154,6 +154,18 @@ TEST(GruLastHidden, MatchesTorchGruBothWaysOfProjecting) {
     // Projected inside the step: more than 16 MB of products, or a narrow input.
     const bool projected = packed && (c.rows == 2800 || c.inputs <= 16);
     EXPECT_EQ(ops.count("zoo::gru_projected"), projected ? 1u : 0u);
+    // bf16-recurrent: the packed steps' products in bf16, the rest fp32.
+    torch::Tensor recurrent;
+    {
+      zoo::PrecisionScope scope(zoo::Precision::kRecurrentBFloat16);
+      EXPECT_EQ(torch::mm(x[0], x[0].t()).scalar_type(), torch::kFloat);  // no autocast
+      recurrent = zoo::nn::gru_last_hidden(*gru, x);
+    }
+    EXPECT_EQ(recurrent.scalar_type(), torch::kFloat);
+    EXPECT_LT(max_diff(recurrent, expected), 0.05);
+    if (zoo::cpu_has_bf16() && packed) {
+      EXPECT_GT(max_diff(recurrent, expected), 0.0);  // bf16 products ran
+    }
     if (c.rows != 2800) continue;
     torch::Tensor bf16;
     {
@@ -163,6 +175,8 @@ TEST(GruLastHidden, MatchesTorchGruBothWaysOfProjecting) {
     EXPECT_LT(max_diff(bf16, expected), 0.05);  // the state is within (-1, 1)
     if (zoo::cpu_has_bf16()) {
       EXPECT_GT(max_diff(bf16, expected), 0.0);  // bf16 products ran
+      // The projected steps are the GRU's only products: the same values.
+      EXPECT_TRUE(bf16.equal(recurrent));
     }
   }
   // With autograd (gru_sequence_test.cpp compares the gradients): they reach the weights.

@@ -12,13 +12,18 @@ TEST(Precision, NamesAndBadNames) {
   EXPECT_EQ(zoo::precision_from_name("fp32", "k"), zoo::Precision::kFloat32);
   EXPECT_EQ(zoo::precision_from_name("bf16", "k"), zoo::Precision::kBFloat16);
   EXPECT_EQ(zoo::precision_name(zoo::Precision::kBFloat16), "bf16");
+  EXPECT_EQ(zoo::precision_from_name("bf16-recurrent", "k"),
+            zoo::cpu_has_bf16() ? zoo::Precision::kRecurrentBFloat16 : zoo::Precision::kFloat32);
+  EXPECT_EQ(zoo::precision_name(zoo::Precision::kRecurrentBFloat16), "bf16-recurrent");
   EXPECT_EQ(zoo::precision_from_name("auto", "k"),
             zoo::cpu_has_bf16() ? zoo::Precision::kBFloat16 : zoo::Precision::kFloat32);
   try {
     zoo::precision_from_name("fp16", "--precision");
     FAIL() << "fp16 accepted";
   } catch (const zoo::Error& e) {
-    EXPECT_STREQ(e.what(), "--precision: expected \"fp32\", \"bf16\" or \"auto\", got \"fp16\"");
+    EXPECT_STREQ(e.what(),
+                 "--precision: expected \"fp32\", \"bf16\", \"bf16-recurrent\" or \"auto\", got "
+                 "\"fp16\"");
   }
 }
 
@@ -45,6 +50,29 @@ TEST(Precision, Bf16ScopeRunsProductsInBf16AndRestoresFp32) {
     EXPECT_EQ(torch::mm(a, b).scalar_type(), torch::kBFloat16);  // still in the outer scope
   }
   EXPECT_EQ(torch::mm(a, b).scalar_type(), torch::kFloat);
+}
+
+// bf16-recurrent leaves autocast off and says so to the recurrent kernels
+// (gru_test.cpp runs them); bf16 says so too. Nested scopes restore.
+TEST(Precision, RecurrentScopeLeavesOtherProductsInFp32) {
+  auto a = torch::randn({8, 16}), b = torch::randn({16, 4});
+  EXPECT_FALSE(zoo::recurrent_products_bf16());
+  {
+    zoo::PrecisionScope recurrent(zoo::Precision::kRecurrentBFloat16);
+    EXPECT_TRUE(zoo::recurrent_products_bf16());
+    EXPECT_EQ(torch::mm(a, b).scalar_type(), torch::kFloat);
+    {
+      zoo::PrecisionScope nested(zoo::Precision::kRecurrentBFloat16);
+      EXPECT_TRUE(zoo::recurrent_products_bf16());
+    }
+    EXPECT_TRUE(zoo::recurrent_products_bf16());
+  }
+  EXPECT_FALSE(zoo::recurrent_products_bf16());
+  {
+    zoo::PrecisionScope bf16(zoo::Precision::kBFloat16);
+    EXPECT_TRUE(zoo::recurrent_products_bf16());
+  }
+  EXPECT_FALSE(zoo::recurrent_products_bf16());
 }
 
 TEST(Precision, ToFloatConvertsEveryFloatingTensor) {

@@ -327,7 +327,8 @@ TEST(Trainer, OptionsFromConfigRejectBadValues) {
   EXPECT_EQ(bad("min_delta = -0.5\n"), "t.toml: train.min_delta: expected a number >= 0, got -0.5");
   EXPECT_EQ(bad("patience = 2.5\n"), "t.toml: train.patience: expected an integer, got a float");
   EXPECT_EQ(bad("precision = 'fp16'\n"),
-            "t.toml: train.precision: expected \"fp32\", \"bf16\" or \"auto\", got \"fp16\"");
+            "t.toml: train.precision: expected \"fp32\", \"bf16\", \"bf16-recurrent\" or \"auto\", "
+            "got \"fp16\"");
   EXPECT_EQ(bad("precision = 16\n"), "t.toml: train.precision: expected a string, got an integer");
   EXPECT_EQ(opts.precision, zoo::Precision::kFloat32);  // the default
   EXPECT_EQ(zoo::TrainOptions::from_config(

@@ -374,8 +374,10 @@ TEST(Pipeline, TrainThenEvalJson) {
   }
   Result flag = t.zoo(base + " --precision fp16");
   EXPECT_EQ(flag.code, 2);
-  EXPECT_NE(flag.err.find("--precision: expected \"fp32\", \"bf16\" or \"auto\", got \"fp16\""),
-            std::string::npos)
+  EXPECT_NE(
+      flag.err.find(
+          "--precision: expected \"fp32\", \"bf16\", \"bf16-recurrent\" or \"auto\", got \"fp16\""),
+      std::string::npos)
       << flag.err;
 }
 

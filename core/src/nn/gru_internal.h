@@ -52,8 +52,9 @@ class SerialWhenSmall {
   bool active_;
 };
 
-// W_hh [3H, H] packed for the fused step (packed_gemm.h), in bf16 under the
-// CPU's bf16 autocast (zoo::PrecisionScope) and fp32 otherwise; nullopt
+// W_hh [3H, H] packed for the fused step (packed_gemm.h), in bf16 inside a
+// zoo::PrecisionScope of bf16 or bf16-recurrent (recurrent_products_bf16)
+// and fp32 otherwise; nullopt
 // where the kernels do not apply (no AVX-512, not a float CPU weight, H not
 // a multiple of 16): the caller multiplies with LibTorch then.
 std::optional<kernel::PackedMatrix> packed_recurrent_weight(const torch::Tensor& w_hh);

@@ -1,11 +1,11 @@
 // The GRU step on a packed recurrent weight (gru_internal.h): where the
 // packed kernels apply and the step over the threads.
 #include <ATen/Parallel.h>
-#include <ATen/autocast_mode.h>
 #include <ATen/record_function.h>
 #include <torch/types.h>
 
 #include "gru_internal.h"
+#include "zoo/precision.h"
 
 namespace zoo::nn::internal {
 
@@ -13,9 +13,6 @@ namespace {
 // The least work of a step (flops) that its hidden units are shared out
 // for: below it the second thread costs more than it saves.
 constexpr int64_t kUnitSplitFlops = int64_t{1} << 19;
-bool autocast_bf16() {
-  return at::autocast::is_cpu_enabled() && at::autocast::get_autocast_cpu_dtype() == at::kBFloat16;
-}
 }  // namespace
 
 bool packed_recurrent_fits(const torch::Tensor& w_hh) {
@@ -23,13 +20,13 @@ bool packed_recurrent_fits(const torch::Tensor& w_hh) {
     return false;
   const int64_t H = w_hh.size(1);
   return H > 0 && H % 16 == 0 && w_hh.size(0) == 3 * H &&
-         kernel::packed_products_supported(autocast_bf16());
+         kernel::packed_products_supported(zoo::recurrent_products_bf16());
 }
 
 std::optional<kernel::PackedMatrix> packed_recurrent_weight(const torch::Tensor& w_hh) {
   if (!packed_recurrent_fits(w_hh)) return std::nullopt;
   const auto w = w_hh.detach().contiguous();
-  return kernel::pack_gru_weight(w.data_ptr<float>(), w.size(1), autocast_bf16());
+  return kernel::pack_gru_weight(w.data_ptr<float>(), w.size(1), zoo::recurrent_products_bf16());
 }
 
 bool packed_step_fits(const torch::Tensor& gi, const torch::Tensor& h, const torch::Tensor& b_ih,
