@@ -115,6 +115,10 @@ double matmul_flops(const std::string& op, const std::vector<std::vector<int64_t
                  N2 = static_cast<double>(shapes[2][0]);
     return 2.0 * rows * N1 * (K + N2);
   }
+  // A weight gradient summed over rows (core/src/nn/linear.cpp): a [M, N], b [M, K] -> [N, K].
+  if (op == "zoo::outer_sum" && shapes.size() >= 2 && shapes[0].size() == 2 &&
+      shapes[1].size() == 2)
+    return 2.0 * static_cast<double>(shapes[0][0] * shapes[0][1] * shapes[1][1]);
   if (op == "zoo::gru_packed_step" && !shapes.empty() && shapes[0].size() == 2)
     return 6.0 * static_cast<double>(shapes[0][0]) *
            static_cast<double>(shapes[0][1] * shapes[0][1]);

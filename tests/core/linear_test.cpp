@@ -17,40 +17,49 @@ double max_diff(const torch::Tensor& a, const torch::Tensor& b) {
   return (a.to(torch::kDouble) - b.to(torch::kDouble)).abs().max().item<double>();
 }
 
+// On one thread and on two (the weight gradient summed by each thread over
+// its rows, zoo::outer_sum, then added).
 TEST(Linear, EqualsTorchsLinearAndItsGradientsOnLargeProducts) {
   torch::manual_seed(31);
-  for (bool bias : {true, false}) {
-    torch::nn::Linear layer(torch::nn::LinearOptions(64, 130).bias(bias));
-    auto x = torch::randn({3, 200, 64});  // 600 rows x 64 x 130: the packed kernels' size
-    auto up = torch::randn({3, 200, 130});
-    auto x1 = x.clone().requires_grad_(), x2 = x.clone().requires_grad_();
-    auto ours = zoo::nn::linear(*layer, x1);
-    ASSERT_EQ(ours.sizes(), (std::vector<int64_t>{3, 200, 130}));
-    if (zoo::nn::kernel::packed_products_supported(false)) {  // the view of the packed product
-      const auto& edge = ours.grad_fn()->next_edges().at(0);
-      EXPECT_NE(edge.function->name().find("PackedLinear"), std::string::npos)
-          << edge.function->name();
+  const int threads = at::get_num_threads();
+  const bool packed = zoo::nn::kernel::packed_products_supported(false);
+  for (int t : {1, 2})
+    for (bool bias : {true, false}) {
+      SCOPED_TRACE(std::to_string(t) + " threads");
+      at::set_num_threads(t);
+      torch::nn::Linear layer(torch::nn::LinearOptions(64, 130).bias(bias));
+      auto x = torch::randn({3, 201, 64});  // 603 rows x 64 x 130: the packed kernels' size
+      auto up = torch::randn({3, 201, 130});
+      auto x1 = x.clone().requires_grad_(), x2 = x.clone().requires_grad_();
+      auto ours = zoo::nn::linear(*layer, x1);
+      ASSERT_EQ(ours.sizes(), (std::vector<int64_t>{3, 201, 130}));
+      if (packed) {  // the view of the packed product
+        const auto& edge = ours.grad_fn()->next_edges().at(0);
+        EXPECT_NE(edge.function->name().find("PackedLinear"), std::string::npos)
+            << edge.function->name();
+      }
+      const auto ops = zoo::testing::ops_run([&] { (ours.relu() * up).sum().backward(); });
+      EXPECT_EQ(ops.count("zoo::outer_sum"), packed ? 1u : 0u);
+      auto grads = [&] {
+        std::vector<torch::Tensor> g{layer->weight.grad().clone()};
+        if (bias) g.push_back(layer->bias.grad().clone());
+        for (auto& p : layer->parameters())
+          p.mutable_grad() = torch::Tensor();
+        return g;
+      };
+      auto ours_grads = grads();
+      auto theirs = layer(x2);
+      (theirs.relu() * up).sum().backward();
+      auto their_grads = grads();
+      EXPECT_LT(max_diff(ours, theirs), 1e-5) << bias;
+      EXPECT_LT(max_diff(x1.grad(), x2.grad()), 1e-4) << bias;
+      for (std::size_t i = 0; i < ours_grads.size(); ++i)
+        EXPECT_LT(max_diff(ours_grads[i], their_grads[i]), 1e-3) << bias << " " << i;
+      // Without autograd: the same values as with it.
+      torch::NoGradGuard no_grad;
+      EXPECT_LT(max_diff(zoo::nn::linear(*layer, x), ours.detach()), 1e-6) << bias;
     }
-    (ours.relu() * up).sum().backward();
-    auto grads = [&] {
-      std::vector<torch::Tensor> g{layer->weight.grad().clone()};
-      if (bias) g.push_back(layer->bias.grad().clone());
-      for (auto& p : layer->parameters())
-        p.mutable_grad() = torch::Tensor();
-      return g;
-    };
-    auto ours_grads = grads();
-    auto theirs = layer(x2);
-    (theirs.relu() * up).sum().backward();
-    auto their_grads = grads();
-    EXPECT_LT(max_diff(ours, theirs), 1e-5) << bias;
-    EXPECT_LT(max_diff(x1.grad(), x2.grad()), 1e-4) << bias;
-    for (std::size_t i = 0; i < ours_grads.size(); ++i)
-      EXPECT_LT(max_diff(ours_grads[i], their_grads[i]), 1e-3) << bias << " " << i;
-    // Without autograd: the same values as with it.
-    torch::NoGradGuard no_grad;
-    EXPECT_LT(max_diff(zoo::nn::linear(*layer, x), ours.detach()), 1e-6) << bias;
-  }
+  at::set_num_threads(threads);
 }
 
 TEST(Linear, IsTorchsLinearForSmallProductsAndUnderAutocast) {

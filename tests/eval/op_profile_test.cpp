@@ -30,6 +30,7 @@ TEST(OpProfile, CountsTwoMknPerProduct) {
   EXPECT_EQ(matmul_flops("aten::addmv", {{4}, {4, 5}, {5}}), 2.0 * 4 * 5);
   // zoo's own: the backward's product on a packed weight, the GRU step (h [R, H] x [H, 3H]).
   EXPECT_EQ(matmul_flops("zoo::packed_mm", {{4, 5}, {5, 6}}), 2.0 * 4 * 5 * 6);
+  EXPECT_EQ(matmul_flops("zoo::outer_sum", {{7, 5}, {7, 6}}), 2.0 * 7 * 5 * 6);
   EXPECT_EQ(matmul_flops("zoo::gru_packed_step", {{4, 16}, {4, 48}}), 2.0 * 4 * 16 * 48);
   EXPECT_EQ(matmul_flops("zoo::packed_mlp", {{2, 7, 8}, {16, 8}, {5, 16}}),
             2.0 * 14 * (8 * 16 + 16 * 5));  // 14 rows through both layers

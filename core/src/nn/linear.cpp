@@ -60,6 +60,23 @@ kernel::PackedMatrix packed_transpose(const torch::Tensor& w) {  // W [N, K] as 
   return kernel::pack_matrix(w.data_ptr<float>(), w.size(1), w.size(0), 1, w.size(1), false);
 }
 
+// sum over rows r of a[r]^T b[r] for a [M, N], b [M, K] (contiguous) ->
+// [N, K]: a weight gradient, each thread summing its rows into a copy of
+// its own (ATen's OpenMP loop gives each thread one range), added up after.
+torch::Tensor outer_product_sum(const torch::Tensor& a, const torch::Tensor& b) {
+  RECORD_FUNCTION("zoo::outer_sum", std::vector<c10::IValue>({a, b}));
+  const int64_t M = a.size(0), N = a.size(1), K = b.size(1);
+  const int threads = at::get_num_threads();
+  auto sums = torch::zeros({threads, N, K}, a.options());
+  at::parallel_for(0, M, kernel::rows_per_task(2 * N * K), [&](int64_t begin, int64_t end) {
+    const int tid = at::get_thread_num();
+    TORCH_CHECK(tid < threads, "zoo: a weight gradient ran on more threads than it counted");
+    kernel::sum_outer_products(a.data_ptr<float>() + begin * N, N, b.data_ptr<float>() + begin * K,
+                               K, end - begin, N, K, sums[tid].data_ptr<float>(), K);
+  });
+  return threads == 1 ? sums[0] : sums.sum(0);
+}
+
 struct PackedLinear : torch::autograd::Function<PackedLinear> {
   // x [M, K] contiguous, w [N, K], b [N] or [0] for none (autograd's
   // functions take no undefined inputs) -> [M, N]
@@ -82,7 +99,7 @@ struct PackedLinear : torch::autograd::Function<PackedLinear> {
       dx = packed_product(
           gy, kernel::pack_matrix(w.data_ptr<float>(), w.size(0), w.size(1), w.size(1), 1, false),
           {}, w);
-    if (ctx->needs_input_grad(1)) dw = torch::mm(gy.t(), x);  // [N, K]
+    if (ctx->needs_input_grad(1)) dw = outer_product_sum(gy, x);  // [N, K] = gy^T x
     if (ctx->saved_data["bias"].toBool() && ctx->needs_input_grad(2)) db = gy.sum(0);
     return {dx, dw, db};
   }
