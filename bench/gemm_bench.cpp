@@ -38,16 +38,18 @@ void bf16(benchmark::State& state) {
   product(state, torch::kBFloat16);
 }
 
-// C = A W^T on a weight packed before the loop, rows over the threads.
-void packed(benchmark::State& state, bool bf16) {
+// C = A W^T on a weight packed before the loop (or at every product:
+// `each_call`, as zoo::nn::linear does), rows over the threads.
+void packed(benchmark::State& state, bool bf16, bool each_call = false) {
   if (!zoo::nn::kernel::packed_products_supported(bf16)) {
     state.SkipWithError("this CPU has no AVX-512 (BF16)");
     return;
   }
   const int64_t m = state.range(0), k = state.range(1), n = state.range(2);
   auto a = torch::randn({m, k}), w = torch::randn({n, k}), out = torch::empty({m, n});
-  const auto b = zoo::nn::kernel::pack_matrix(w.data_ptr<float>(), k, n, 1, k, bf16);
+  auto b = zoo::nn::kernel::pack_matrix(w.data_ptr<float>(), k, n, 1, k, bf16);
   for (auto _ : state) {
+    if (each_call) b = zoo::nn::kernel::pack_matrix(w.data_ptr<float>(), k, n, 1, k, bf16);
     at::parallel_for(0, m, 48, [&](int64_t begin, int64_t end) {
       zoo::nn::kernel::packed_gemm(a.data_ptr<float>(), k, b, out.data_ptr<float>(), n, false,
                                    begin, end);
@@ -63,6 +65,9 @@ void packed_fp32(benchmark::State& state) {
 void packed_bf16(benchmark::State& state) {
   packed(state, true);
 }
+void packed_fp32_each_call(benchmark::State& state) {
+  packed(state, false, true);
+}
 
 // m x k x n: a large square product; GIRAFFE's decoder step at b 64 (1728
 // rows, hidden 128 -> 3 gates); RHINO's second-stage GRU step (11520 rows of
@@ -77,10 +82,23 @@ void shapes(benchmark::internal::Benchmark* b) {
       ->Args({86400, 128, 128})
       ->Unit(benchmark::kMicrosecond);
 }
+// Feed-forward layers of RHINO at b 1 (9 agents, 27 behaviour nodes, 108
+// hyperedge rows, 180 samples): the small products LibTorch runs there.
+void small_shapes(benchmark::internal::Benchmark* b) {
+  b->Args({9, 768, 128})
+      ->Args({9, 2048, 128})
+      ->Args({27, 259, 384})
+      ->Args({108, 128, 512})
+      ->Args({180, 64, 100})
+      ->Unit(benchmark::kMicrosecond);
+}
 BENCHMARK(fp32)->Apply(shapes);
 BENCHMARK(bf16)->Apply(shapes);
 BENCHMARK(packed_fp32)->Apply(shapes);
 BENCHMARK(packed_bf16)->Apply(shapes);
+BENCHMARK(fp32)->Apply(small_shapes);
+BENCHMARK(packed_fp32)->Apply(small_shapes);
+BENCHMARK(packed_fp32_each_call)->Apply(small_shapes);
 
 }  // namespace
 

@@ -93,7 +93,8 @@ double matmul_flops(const std::string& op, const std::vector<std::vector<int64_t
       n *= static_cast<double>(s);
     return n;
   };
-  if (op == "aten::mm" || op == "aten::bmm" || op == "zoo::packed_mm") return product(0, 1);
+  if (op == "aten::mm" || op == "aten::bmm" || op == "zoo::packed_mm" || op == "zoo::dot_products")
+    return product(0, 1);
   // zoo's GRU step on a packed weight (core/src/nn/packed_step.cpp): h [R, H] x W_hh^T [H, 3H].
   // The training node that projects each step (core/src/nn/gru_projected.cpp), inputs x [R, T,
   // I] and w_hh [3H, H]: per step x_t W_ih^T and h W_hh^T; its backward twice that (the input

@@ -1,7 +1,7 @@
 // zoo::nn::linear (core/src/nn/linear.cpp) against torch's Linear: the
 // same outputs and gradients of x, W and b on the packed kernels (large
 // fp32 products), with and without a bias, through leading dimensions; and
-// exactly torch's result where it does not take them (small, autocast).
+// exactly torch's result where it does not take them (tiny, autocast).
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -62,12 +62,41 @@ TEST(Linear, EqualsTorchsLinearAndItsGradientsOnLargeProducts) {
   at::set_num_threads(threads);
 }
 
-TEST(Linear, IsTorchsLinearForSmallProductsAndUnderAutocast) {
+// Without autograd: a tiny product is torch's own; a few rows (< 16) run
+// as dot products, 16 or more on the packed tiles; under autocast torch's
+// again. With autograd, 100 rows stay torch's (PackedLinear from 256).
+TEST(Linear, PicksItsKernelBySizeAndIsTorchsUnderAutocast) {
   torch::manual_seed(32);
-  torch::nn::Linear layer(64, 130);
+  const bool packed = zoo::nn::kernel::packed_products_supported(false);
+  torch::nn::Linear layer(64, 130), tiny(8, 4);
+  struct Case {
+    torch::nn::Linear layer;
+    int64_t rows;
+    const char* op;  // the zoo op that ran, or none
+  };
+  for (Case c : {Case{tiny, 10, ""}, Case{layer, 10, "zoo::dot_products"},
+                 Case{layer, 3, "zoo::dot_products"}, Case{layer, 100, "zoo::packed_mm"}}) {
+    SCOPED_TRACE(std::to_string(c.rows) + " rows, " + c.op);
+    torch::NoGradGuard no_grad;
+    auto x = torch::randn({c.rows, c.layer->weight.size(1)});
+    torch::Tensor ours;
+    const auto ops = zoo::testing::ops_run([&] { ours = zoo::nn::linear(*c.layer, x); });
+    const auto theirs = c.layer->forward(x);
+    if (std::string(c.op).empty() || !packed) {
+      EXPECT_TRUE(ours.equal(theirs));
+      continue;
+    }
+    EXPECT_EQ(ops.count(c.op), 1u);
+    EXPECT_LT(max_diff(ours, theirs), 1e-5);
+  }
+  {
+    auto x = torch::randn({100, 64});
+    torch::Tensor ours;
+    const auto ops = zoo::testing::ops_run([&] { ours = zoo::nn::linear(*layer, x); });
+    EXPECT_EQ(ops.count("zoo::packed_mm") + ops.count("zoo::dot_products"), 0u);
+    EXPECT_TRUE(ours.equal(layer(x)));
+  }
   torch::NoGradGuard no_grad;
-  auto small = torch::randn({10, 64});
-  EXPECT_TRUE(zoo::nn::linear(*layer, small).equal(layer(small)));
   auto large = torch::randn({600, 64});
   zoo::PrecisionScope bf16(zoo::Precision::kBFloat16);
   auto ours = zoo::nn::linear(*layer, large);

@@ -86,21 +86,30 @@ TEST(PackedGemm, SumsOuterProductsOverRows) {
       }
 }
 
-TEST(PackedGemm, NarrowProductIsADotProductPerValue) {
+// Rows [2, 2 + rows) of C: every remainder of the 3 x 8 blocks, with and
+// without a bias; the other rows and columns of C untouched.
+TEST(PackedGemm, DotProductsAreAWTransposed) {
   if (!packed_products_supported(false)) GTEST_SKIP() << "no AVX-512";
   torch::manual_seed(7);
   for (int64_t k : {5, 16, 37, 192})
-    for (int64_t n : {1, 3, 16}) {
-      SCOPED_TRACE("k " + std::to_string(k) + " n " + std::to_string(n));
-      auto a = torch::randn({9, k}), w = torch::randn({n, k});
-      auto c = torch::full({9, n + 2}, std::numeric_limits<float>::quiet_NaN());
-      zoo::nn::kernel::narrow_product(a.data_ptr<float>(), k, w.data_ptr<float>(), k, k, n,
-                                      c.data_ptr<float>(), n + 2, 2, 7);
-      auto ref = torch::mm(a.to(torch::kDouble), w.to(torch::kDouble).t());
-      EXPECT_LT(max_diff(c.slice(0, 2, 7).slice(1, 0, n), ref.slice(0, 2, 7)), 1e-5 * k);
-      EXPECT_TRUE(c.slice(0, 0, 2).isnan().all().item<bool>());
-      EXPECT_TRUE(c.slice(1, n).isnan().all().item<bool>());
-    }
+    for (int64_t n : {1, 3, 8, 16, 21})
+      for (int64_t rows : {1, 2, 3, 7})
+        for (bool with_bias : {false, true}) {
+          SCOPED_TRACE("k " + std::to_string(k) + " n " + std::to_string(n) + " rows " +
+                       std::to_string(rows) + (with_bias ? " bias" : ""));
+          auto a = torch::randn({9 + 2, k}), w = torch::randn({n, k}), bias = torch::randn({n});
+          auto c = torch::full({9 + 2, n + 2}, std::numeric_limits<float>::quiet_NaN());
+          zoo::nn::kernel::dot_products(a.data_ptr<float>(), k, w.data_ptr<float>(), k,
+                                        with_bias ? bias.data_ptr<float>() : nullptr, k, n,
+                                        c.data_ptr<float>(), n + 2, 2, 2 + rows);
+          auto ref = torch::mm(a.to(torch::kDouble), w.to(torch::kDouble).t());
+          if (with_bias) ref = ref + bias.to(torch::kDouble);
+          EXPECT_LT(max_diff(c.slice(0, 2, 2 + rows).slice(1, 0, n), ref.slice(0, 2, 2 + rows)),
+                    1e-5 * k);
+          EXPECT_TRUE(c.slice(0, 0, 2).isnan().all().item<bool>());
+          EXPECT_TRUE(c.slice(0, 2 + rows).isnan().all().item<bool>());
+          EXPECT_TRUE(c.slice(1, n).isnan().all().item<bool>());
+        }
 }
 
 TEST(PackedGemm, WritesOnlyItsRowsAndColumns) {

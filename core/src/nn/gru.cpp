@@ -1,4 +1,5 @@
 #include "zoo/nn/gru.h"
+#include "zoo/nn/linear.h"
 
 #include <cmath>
 #include <vector>
@@ -101,7 +102,7 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   torch::Tensor gi_all;
   if (all_steps)  // time-major: a step's rows are one block
     gi_all =
-        torch::addmm(weights[2], x.transpose(0, 1).reshape({T * R, I}), w_ih).view({T, R, 3 * H});
+        linear(x.transpose(0, 1).reshape({T * R, I}), weights[0], weights[2]).view({T, R, 3 * H});
   auto h = torch::zeros({R, H}, x.options().dtype(torch::kFloat));
   const auto packed = internal::packed_recurrent_weight(weights[1]);
   if (!all_steps) w_ih = step_weight(weights[0]);
@@ -171,14 +172,14 @@ ProjectedGruImpl::Output ProjectedGruImpl::forward(const torch::Tensor& x,
                                                    const torch::Tensor& h0) {
   const int64_t R = x.size(0), T = x.size(1);
   auto x_steps = x.transpose(0, 1).reshape({T * R, x.size(2)});  // time-major
-  auto gi = torch::addmm(bias_ih, x_steps, weight_ih.t())
+  auto gi = linear(x_steps, weight_ih, bias_ih)
                 .view({T, R, 3 * hidden_size});  // [T, R, 3H], one product for all steps
   return run(gi, h0);
 }
 
 ProjectedGruImpl::Output ProjectedGruImpl::unroll(const torch::Tensor& x, int64_t steps,
                                                   const torch::Tensor& h0) {
-  auto gi = torch::addmm(bias_ih, x, weight_ih.t());  // [R, 3H], once
+  auto gi = linear(x, weight_ih, bias_ih);  // [R, 3H], once
   return run(gi.unsqueeze(0).expand({steps, x.size(0), 3 * hidden_size}), h0);
 }
 

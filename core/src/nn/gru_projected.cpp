@@ -79,8 +79,8 @@ void backward_rows(const BackwardStep& s, GradientSums& sums, int tid, int64_t b
                                sums.w_ih_t[tid].data_ptr<float>(), 3 * H);
     if (!s.dx_t) continue;
     if (s.w_ih_t)
-      kernel::narrow_product(dgi.data(), 3 * H, s.w_ih_t, 3 * H, 3 * H, I, s.dx_t + r0 * T * I,
-                             T * I, 0, rows);
+      kernel::dot_products(dgi.data(), 3 * H, s.w_ih_t, 3 * H, nullptr, 3 * H, I,
+                           s.dx_t + r0 * T * I, T * I, 0, rows);
     else
       kernel::packed_gemm(dgi.data(), 3 * H, *s.w_ih, s.dx_t + r0 * T * I, T * I, false, 0, rows);
   }

@@ -27,16 +27,51 @@ bool records_any_grad(std::initializer_list<torch::Tensor> tensors) {
   return false;
 }
 
-bool packable(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
+// Which of zoo's kernels takes x W^T + b (float CPU tensors, no autocast,
+// AVX-512): none (LibTorch's product), the packed tiles (the weight packed
+// at the call), or dot products of the rows (few rows: packing the weight
+// would cost more than the product; gemm_bench's packed_fp32_each_call).
+// With autograd the packed tiles from 256 rows (PackedLinear's backward
+// sums its weight gradient over the rows); without, from 16.
+enum class Kernel { kTorch, kPacked, kDotProducts };
+Kernel kernel_for(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b,
+                  bool with_grad) {
   auto float_cpu = [](const torch::Tensor& t) {
     return t.device().is_cpu() && t.scalar_type() == torch::kFloat;
   };
   if (x.dim() < 1 || w.dim() != 2 || !float_cpu(x) || !float_cpu(w) ||
       (b.defined() && !float_cpu(b)))
-    return false;
-  if (at::autocast::is_cpu_enabled() || !kernel::packed_products_supported(false)) return false;
+    return Kernel::kTorch;
+  if (at::autocast::is_cpu_enabled() || !kernel::packed_products_supported(false))
+    return Kernel::kTorch;
   const int64_t K = w.size(1), N = w.size(0), M = K > 0 ? x.numel() / K : 0;
-  return x.size(-1) == K && M >= 256 && M * N * K >= (int64_t{1} << 22);
+  if (x.size(-1) != K || M == 0) return Kernel::kTorch;
+  if (with_grad)
+    return M >= 256 && M * N * K >= (int64_t{1} << 22) ? Kernel::kPacked : Kernel::kTorch;
+  if (M >= 16) return M * N * K >= (int64_t{1} << 16) ? Kernel::kPacked : Kernel::kTorch;
+  return N * K >= (int64_t{1} << 12) ? Kernel::kDotProducts : Kernel::kTorch;
+}
+bool packable(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
+  return kernel_for(x, w, b, true) == Kernel::kPacked;
+}
+
+// x [M, K] (contiguous) W^T (+ b) for a few rows: W's rows shared out over
+// the threads in blocks of columns, each column a dot product per row.
+torch::Tensor dot_product_rows(const torch::Tensor& x, const torch::Tensor& w,
+                               const torch::Tensor& b) {
+  const auto wc = w.contiguous();
+  RECORD_FUNCTION("zoo::dot_products", std::vector<c10::IValue>({x, wc.t()}));
+  const int64_t M = x.size(0), K = x.size(1), N = wc.size(0);
+  auto out = torch::empty({M, N}, x.options());
+  const auto bias = b.defined() ? b.contiguous() : torch::Tensor();
+  const float* b_data = bias.defined() ? bias.data_ptr<float>() : nullptr;
+  const int64_t columns_per_task = std::max<int64_t>(8, (int64_t{1} << 17) / (2 * M * K));
+  at::parallel_for(0, N, columns_per_task, [&](int64_t begin, int64_t end) {
+    kernel::dot_products(x.data_ptr<float>(), K, wc.data_ptr<float>() + begin * K, K,
+                         b_data ? b_data + begin : nullptr, K, end - begin,
+                         out.data_ptr<float>() + begin, N, 0, M);
+  });
+  return out;
 }
 
 // a [M, K] (contiguous) x the packed B [K, N] (+ bias [N]) -> [M, N], rows
@@ -112,13 +147,17 @@ torch::Tensor linear(const torch::nn::LinearImpl& layer, const torch::Tensor& x)
 }
 
 torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
-  if (!packable(x, w, b)) return torch::linear(x, w, b);
+  const bool with_grad = records_any_grad({x, w, b});
+  const Kernel kernel = kernel_for(x, w, b, with_grad);
+  if (kernel == Kernel::kTorch) return torch::linear(x, w, b);
   auto sizes = x.sizes().vec();
   sizes.back() = w.size(0);
   const auto x2d = x.reshape({-1, w.size(1)}).contiguous();  // [M, K]
   torch::Tensor y;
-  if (records_any_grad({x, w, b})) {
+  if (with_grad) {
     y = PackedLinear::apply(x2d, w, b.defined() ? b : torch::empty({0}, w.options()));
+  } else if (kernel == Kernel::kDotProducts) {
+    y = dot_product_rows(x2d, w, b);
   } else {
     const auto wc = w.contiguous();
     y = packed_product(x2d, packed_transpose(wc), b, wc.t());
@@ -151,11 +190,8 @@ void two_layer_rows(const TwoLayers& l, int64_t b, int64_t e) {
       kernel::packed_gemm_bias(hidden.data(), l.N1, l.w2, l.b2, out, l.N2, 0, rows);
       continue;
     }
-    kernel::narrow_product(hidden.data(), l.N1, l.w2_rows, l.N1, l.N1, l.N2, out, l.N2, 0, rows);
-    if (l.b2)
-      for (int64_t r = 0; r < rows; ++r)
-        for (int64_t j = 0; j < l.N2; ++j)
-          out[r * l.N2 + j] += l.b2[j];
+    kernel::dot_products(hidden.data(), l.N1, l.w2_rows, l.N1, l.b2, l.N1, l.N2, out, l.N2, 0,
+                         rows);
   }
 }
 }  // namespace

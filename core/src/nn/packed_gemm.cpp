@@ -13,7 +13,9 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
+#include <utility>
 
 // GCC 12 warns of the _mm512_undefined_* operands inside its own intrinsic
 // headers wherever they are inlined (GCC bug 105593, fixed in GCC 13).
@@ -411,29 +413,57 @@ void sum_outer_products(const float* a, int64_t lda, const float* b, int64_t ldb
 }
 
 namespace {
-ZOO_AVX512 void narrow_rows(const float* a, int64_t lda, const float* w, int64_t ldw, int64_t k,
-                            int64_t n, float* c, int64_t ldc, int64_t begin, int64_t end) {
+// Rows [r, r + R) x columns [j, j + C) of C = A W^T (+ bias): R x C dot
+// products of length k side by side in registers, reduced at the end.
+template <int R, int C>
+ZOO_AVX512 void dot_tile(const float* a, int64_t lda, const float* w, int64_t ldw,
+                         const float* bias, int64_t k, float* c, int64_t ldc) {
   const int64_t full = k / kLanes * kLanes;
   const auto tail = static_cast<__mmask16>((1u << (k - full)) - 1u);
-  for (int64_t r = begin; r < end; ++r) {
-    const float* row = a + r * lda;
-    for (int64_t j = 0; j < n; ++j) {
-      const float* col = w + j * ldw;
-      __m512 acc = _mm512_setzero_ps();
-      for (int64_t i = 0; i < full; i += kLanes)
-        acc = _mm512_fmadd_ps(_mm512_loadu_ps(row + i), _mm512_loadu_ps(col + i), acc);
-      if (tail)
-        acc = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(tail, row + full),
-                              _mm512_maskz_loadu_ps(tail, col + full), acc);
-      c[r * ldc + j] = _mm512_reduce_add_ps(acc);
+  __m512 acc[R][C];
+  for (int i = 0; i < R; ++i)
+    for (int j = 0; j < C; ++j)
+      acc[i][j] = _mm512_setzero_ps();
+  const int64_t steps_end = tail ? full + kLanes : full;
+  for (int64_t at = 0; at < steps_end; at += kLanes) {
+    const auto mask = at < full ? static_cast<__mmask16>(0xffff) : tail;
+    __m512 wv[C];
+    for (int j = 0; j < C; ++j)
+      wv[j] = _mm512_maskz_loadu_ps(mask, w + j * ldw + at);
+    for (int i = 0; i < R; ++i) {
+      const __m512 av = _mm512_maskz_loadu_ps(mask, a + i * lda + at);
+      for (int j = 0; j < C; ++j)
+        acc[i][j] = _mm512_fmadd_ps(av, wv[j], acc[i][j]);
     }
   }
+  for (int i = 0; i < R; ++i)
+    for (int j = 0; j < C; ++j)
+      c[i * ldc + j] = _mm512_reduce_add_ps(acc[i][j]) + (bias ? bias[j] : 0.0f);
 }
+
+constexpr int kDotRows = 3, kDotColumns = 8;  // 24 accumulators
+using DotTile = void (*)(const float*, int64_t, const float*, int64_t, const float*, int64_t,
+                         float*, int64_t);
+template <int R, std::size_t... C>
+constexpr std::array<DotTile, sizeof...(C)> dot_row_of(std::index_sequence<C...>) {
+  return {&dot_tile<R, static_cast<int>(C) + 1>...};
+}
+const std::array<std::array<DotTile, kDotColumns>, kDotRows> kDotTiles = {
+    dot_row_of<1>(std::make_index_sequence<kDotColumns>()),
+    dot_row_of<2>(std::make_index_sequence<kDotColumns>()),
+    dot_row_of<3>(std::make_index_sequence<kDotColumns>())};
 }  // namespace
 
-void narrow_product(const float* a, int64_t lda, const float* w, int64_t ldw, int64_t k, int64_t n,
-                    float* c, int64_t ldc, int64_t begin, int64_t end) {
-  narrow_rows(a, lda, w, ldw, k, n, c, ldc, begin, end);
+void dot_products(const float* a, int64_t lda, const float* w, int64_t ldw, const float* bias,
+                  int64_t k, int64_t n, float* c, int64_t ldc, int64_t begin, int64_t end) {
+  for (int64_t r = begin; r < end; r += kDotRows) {
+    const int64_t rows = std::min<int64_t>(kDotRows, end - r);
+    for (int64_t j = 0; j < n; j += kDotColumns) {
+      const int64_t columns = std::min<int64_t>(kDotColumns, n - j);
+      kDotTiles[rows - 1][columns - 1](a + r * lda, lda, w + j * ldw, ldw,
+                                       bias ? bias + j : nullptr, k, c + r * ldc + j, ldc);
+    }
+  }
 }
 
 void gru_rows_packed(const GruRows& in, const PackedMatrix& w, int64_t begin, int64_t end,

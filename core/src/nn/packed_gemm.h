@@ -70,11 +70,14 @@ void packed_gemm_bias(const float* a, int64_t lda, const PackedMatrix& b, const 
 void sum_outer_products(const float* a, int64_t lda, const float* b, int64_t ldb, int64_t rows,
                         int64_t m, int64_t n, float* c, int64_t ldc);
 
-// Rows [begin, end) of C = A W^T for a narrow C (n <= 16 columns, where a
-// tile of 16 lanes would be mostly idle): one dot product of length k per
-// value. A [rows, k] (lda), W [n, k] row-major (ldw), C (ldc). fp32.
-void narrow_product(const float* a, int64_t lda, const float* w, int64_t ldw, int64_t k, int64_t n,
-                    float* c, int64_t ldc, int64_t begin, int64_t end);
+// Rows [begin, end) of C = A W^T (+ bias [n] when not null) by dot
+// products of A's and W's rows, a block of 3 rows x 8 columns at a time:
+// no packing, for a narrow C (n <= 16 columns, where a tile of 16 lanes
+// would be mostly idle) or for a few rows (where packing the weight costs
+// more than the product). A [rows, k] (lda), W [n, k] row-major (ldw), C
+// (ldc). fp32.
+void dot_products(const float* a, int64_t lda, const float* w, int64_t ldw, const float* bias,
+                  int64_t k, int64_t n, float* c, int64_t ldc, int64_t begin, int64_t end);
 
 // Rows [begin, end) of the GRU step of `g` (gru_cell_kernel.h) with
 // gh = h W_hh^T computed here from the packed weight and used while it is

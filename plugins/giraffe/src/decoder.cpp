@@ -29,9 +29,9 @@ MultiModalDecoderImpl::MultiModalDecoderImpl(int64_t in, const GiraffeOptions& o
 torch::Tensor MultiModalDecoderImpl::intention(const torch::Tensor& h, const Batch& batch) {
   // Two MLP layers to the latent, the lateral head, the feasibility mask as
   // -inf logits, the softmax (eq. M^).
-  auto z = torch::relu(int2(torch::relu(int1(h))));                       // [B, N, latent]
-  auto logits = lateral(z).masked_fill(~batch.lane_feasible, -INFINITY);  // [B, N, 3]
-  return torch::softmax(logits, -1);                                      // [B, N, 3]
+  auto z = zoo::nn::linear(*int2, zoo::nn::linear(*int1, h).relu_()).relu_();  // [B, N, latent]
+  auto logits = lateral(z).masked_fill(~batch.lane_feasible, -INFINITY);       // [B, N, 3]
+  return torch::softmax(logits, -1);                                           // [B, N, 3]
 }
 
 torch::Tensor MultiModalDecoderImpl::decode(const torch::Tensor& h, const torch::Tensor& p,

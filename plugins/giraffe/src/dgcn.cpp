@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <zoo/error.h>
+#include <zoo/nn/linear.h>
 
 #include "components.h"
 #include "nets.h"
@@ -80,7 +81,8 @@ Encoding DgcnEncoderNetImpl::forward(const Batch& batch, const torch::Tensor& ad
   // Future branch: A^F_ij = sigmoid(MLP([H_i; H_j])) among present agents.
   auto hi = h_last.unsqueeze(2).expand({B, N, N, o.hidden});
   auto hj = h_last.unsqueeze(1).expand({B, N, N, o.hidden});
-  auto logits = pair2(torch::relu(pair1(torch::cat({hi, hj}, -1)))).squeeze(-1);  // [B, N, N]
+  auto logits =
+      pair2(zoo::nn::linear(*pair1, torch::cat({hi, hj}, -1)).relu_()).squeeze(-1);  // [B, N, N]
   auto eye = torch::eye(N, h.options()).unsqueeze(0);
   auto pair = present.unsqueeze(2) * present.unsqueeze(1) * (1.0 - eye);  // [B, N, N]
   auto a_f = torch::sigmoid(logits) * pair;                               // [B, N, N]

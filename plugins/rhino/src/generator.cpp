@@ -8,6 +8,17 @@
 namespace zoo::rhino {
 
 namespace {
+// x through the Linear and ReLU layers of `mlp` (their parameters and names
+// as torch's Sequential keeps them), the products on zoo::nn::linear.
+torch::Tensor run_mlp(torch::nn::Sequential& mlp, torch::Tensor x) {
+  for (auto& layer : *mlp) {
+    if (auto* l = layer.ptr()->as<torch::nn::Linear>())
+      x = zoo::nn::linear(*l, x);
+    else
+      x = torch::relu(x);
+  }
+  return x;
+}
 torch::nn::Sequential mlp(int64_t in, int64_t width, int64_t layers) {
   torch::nn::Sequential s;
   for (int64_t i = 0; i < layers; ++i) {
@@ -47,14 +58,14 @@ PosteriorDistributionLearnerImpl::PosteriorDistributionLearnerImpl(int64_t futur
 // eq. posterior: mu = F_mu([V_F, V_T]), log sigma^2 = F_sigma([V_F, V_T])
 PosteriorDistributionLearnerImpl::Gaussian PosteriorDistributionLearnerImpl::posterior(
     const torch::Tensor& v_f, const torch::Tensor& v_t) {
-  auto h = post->forward(torch::cat({v_f, v_t}, -1));  // [A, w]
-  return {mu(h), logvar(h).clamp(-10.0, 10.0)};        // [A, Z] each
+  auto h = run_mlp(post, torch::cat({v_f, v_t}, -1));                                // [A, w]
+  return {zoo::nn::linear(*mu, h), zoo::nn::linear(*logvar, h).clamp(-10.0, 10.0)};  // [A, Z] each
 }
 
 PosteriorDistributionLearnerImpl::Gaussian PosteriorDistributionLearnerImpl::prior(
     const torch::Tensor& v_t) {
-  auto h = pri->forward(v_t);
-  return {prior_mu(h), prior_logvar(h).clamp(-10.0, 10.0)};
+  auto h = run_mlp(pri, v_t);
+  return {zoo::nn::linear(*prior_mu, h), zoo::nn::linear(*prior_logvar, h).clamp(-10.0, 10.0)};
 }
 
 ResidualStageImpl::ResidualStageImpl(int64_t sample_width, int64_t agent_width,
@@ -89,7 +100,7 @@ std::pair<torch::Tensor, torch::Tensor> ResidualStageImpl::heads(const Code& cod
   if (code.sample.defined()) pre = pre + zoo::nn::linear(*sample_in, code.sample);  // [A, K, 2H]
   auto hidden = torch::relu(pre);
   const int64_t rows = hidden.size(1);  // 1: the same for every sample, computed once
-  torch::Tensor future;  // [A, rows, 2 F]
+  torch::Tensor future;                 // [A, rows, 2 F]
   if (o.curve_degree > 0) {
     // The curve at every frame of the control points P = W h + b [d, 2]:
     // B P = (B W) h + B b, one layer of the folded weight [2 F, H] (one
