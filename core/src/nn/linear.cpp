@@ -51,6 +51,7 @@ Kernel kernel_for(const torch::Tensor& x, const torch::Tensor& w, const torch::T
   if (M >= 16) return M * N * K >= (int64_t{1} << 16) ? Kernel::kPacked : Kernel::kTorch;
   return N * K >= (int64_t{1} << 12) ? Kernel::kDotProducts : Kernel::kTorch;
 }
+// The packed tiles at autograd's sizes (linear_relu_linear fuses from there).
 bool packable(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
   return kernel_for(x, w, b, true) == Kernel::kPacked;
 }

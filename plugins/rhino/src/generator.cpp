@@ -8,14 +8,14 @@
 namespace zoo::rhino {
 
 namespace {
-// x through the Linear and ReLU layers of `mlp` (their parameters and names
-// as torch's Sequential keeps them), the products on zoo::nn::linear.
+// x through the layers of `mlp` (their parameters and names as torch's
+// Sequential keeps them), its Linear layers' products on zoo::nn::linear.
 torch::Tensor run_mlp(torch::nn::Sequential& mlp, torch::Tensor x) {
   for (auto& layer : *mlp) {
     if (auto* l = layer.ptr()->as<torch::nn::Linear>())
       x = zoo::nn::linear(*l, x);
     else
-      x = torch::relu(x);
+      x = layer.forward(x);
   }
   return x;
 }
