@@ -15,6 +15,7 @@
 namespace zoo::nn {
 
 using internal::cpu_rows;
+using internal::records_any_grad;
 using internal::records_grad;
 using internal::SerialWhenSmall;
 using internal::step_weight;
@@ -28,13 +29,6 @@ bool fusable(const torch::Tensor& gi, const torch::Tensor& gh, const torch::Tens
   return cpu_rows(gi) && cpu_rows(gh) && cpu_rows(h) && gh.scalar_type() == type &&
          (type == torch::kFloat || type == torch::kBFloat16) && h.scalar_type() == torch::kFloat &&
          !records_grad(gi) && !records_grad(gh) && !records_grad(h);
-}
-
-// Whether the forward records a gradient for any of these.
-bool any_records_grad(std::initializer_list<torch::Tensor> tensors) {
-  for (const auto& t : tensors)
-    if (records_grad(t)) return true;
-  return false;
 }
 
 }  // namespace
@@ -79,7 +73,7 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   const int64_t R = x.size(0), T = x.size(1), I = x.size(2), H = o.hidden_size();
   auto w_ih = weights[0].t();
   torch::Tensor w_hh;  // W_hh^T, cast for autocast when first needed
-  if (any_records_grad({x, weights[0], weights[1], weights[2], weights[3]})) {  // training
+  if (records_any_grad({x, weights[0], weights[1], weights[2], weights[3]})) {  // training
     if (internal::projected_fits(x, weights)) return internal::gru_projected_last(x, weights);
     auto x_steps = x.transpose(0, 1).reshape({T * R, I});  // time-major
     auto gi = torch::addmm(weights[2], x_steps, w_ih).view({T, R, 3 * H});
@@ -136,7 +130,7 @@ ProjectedGruImpl::ProjectedGruImpl(int64_t input_size, int64_t hidden) : hidden_
 ProjectedGruImpl::Output ProjectedGruImpl::run(const torch::Tensor& gi, const torch::Tensor& h0) {
   const int64_t T = gi.size(0), R = gi.size(1), H = hidden_size;
   torch::Tensor h = h0.defined() ? h0 : torch::zeros({R, H}, weight_hh.options());
-  const bool training = any_records_grad({gi, h, weight_hh, bias_hh});
+  const bool training = records_any_grad({gi, h, weight_hh, bias_hh});
   if (training) {  // one autograd node
     auto h_float = h.to(torch::kFloat);
     if (internal::sequence_fits(gi, h_float, weight_hh, bias_hh)) {

@@ -10,13 +10,10 @@
 #include <torch/types.h>
 
 #include "packed_gemm.h"
+#include "records_grad.h"
 
 namespace zoo::nn::internal {
 
-// Whether an autograd graph records t's gradient (false for undefined t).
-inline bool records_grad(const torch::Tensor& t) {
-  return t.defined() && torch::GradMode::is_enabled() && t.requires_grad();
-}
 // CPU rows with contiguous values ([R, n], stride 1 along a row).
 inline bool cpu_rows(const torch::Tensor& t) {
   return t.device().is_cpu() && t.dim() == 2 && t.stride(1) == 1;

@@ -1,7 +1,6 @@
 #include "zoo/nn/linear.h"
 
 #include <algorithm>
-#include <initializer_list>
 #include <vector>
 
 #include <ATen/Parallel.h>
@@ -11,21 +10,15 @@
 #include <torch/torch.h>
 
 #include "packed_gemm.h"
+#include "records_grad.h"
 
 namespace zoo::nn {
 
 namespace {
 
+using internal::records_any_grad;
 using torch::autograd::AutogradContext;
 using torch::autograd::tensor_list;
-
-// Whether autograd records a gradient for any of these (undefined ones do not).
-bool records_any_grad(std::initializer_list<torch::Tensor> tensors) {
-  if (!torch::GradMode::is_enabled()) return false;
-  for (const auto& t : tensors)
-    if (t.defined() && t.requires_grad()) return true;
-  return false;
-}
 
 // Which of zoo's kernels takes x W^T + b (float CPU tensors, no autocast,
 // AVX-512): none (LibTorch's product), the packed tiles (the weight packed
