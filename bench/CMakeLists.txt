@@ -11,8 +11,13 @@ set_target_properties(zoo_datasets_bench PROPERTIES
 
 # The matrix-product ceiling of this machine (fp32 and bf16), for the models'
 # profiles: build/bench/zoo_gemm_bench --threads 2
+# at::parallel_for is a header template: its OpenMP pragma takes effect only
+# in code compiled with -fopenmp, as libzoo_core is. Without it the packed
+# rows below ran on one thread whatever --threads said.
 find_package(Torch REQUIRED)
+find_package(OpenMP REQUIRED)
 add_executable(zoo_gemm_bench gemm_bench.cpp)
-target_link_libraries(zoo_gemm_bench PRIVATE zoo::core ${TORCH_LIBRARIES} benchmark::benchmark)
+target_link_libraries(zoo_gemm_bench PRIVATE zoo::core ${TORCH_LIBRARIES} benchmark::benchmark
+  OpenMP::OpenMP_CXX)
 set_target_properties(zoo_gemm_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench
   BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
