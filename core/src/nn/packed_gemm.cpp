@@ -18,8 +18,10 @@
 #include <utility>
 
 // GCC 12 warns of the _mm512_undefined_* operands inside its own intrinsic
-// headers wherever they are inlined (GCC bug 105593, fixed in GCC 13).
+// headers wherever they are inlined (GCC bug 105593, fixed in GCC 13): as
+// "may be used" or, in _mm512_reduce_add_ps's extracts, as "is used".
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 
 #define ZOO_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,fma")))
 #define ZOO_AVX512_BF16 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,fma,avx512bf16")))
@@ -233,28 +235,6 @@ const void* panel_of(const PackedMatrix& b, int64_t p) {
 
 // ---- the GRU's gates on a tile (gru_rows_packed) ----
 
-ZOO_AVX512 inline __m512 exp16(__m512 x) {  // gru_cell_kernel.cpp's exp, 16 lanes
-  x = _mm512_min_ps(_mm512_max_ps(x, _mm512_set1_ps(-87.0f)), _mm512_set1_ps(88.0f));
-  const __m512 shift = _mm512_set1_ps(12582912.0f);
-  const __m512 n = _mm512_sub_ps(_mm512_fmadd_ps(x, _mm512_set1_ps(1.44269504f), shift), shift);
-  __m512 f = _mm512_fnmadd_ps(n, _mm512_set1_ps(0.693145752f), x);
-  f = _mm512_fnmadd_ps(n, _mm512_set1_ps(1.42860677e-6f), f);
-  __m512 p = _mm512_set1_ps(1.0f / 720.0f);
-  for (const float c : {1.0f / 120.0f, 1.0f / 24.0f, 1.0f / 6.0f, 0.5f, 1.0f, 1.0f})
-    p = _mm512_fmadd_ps(p, f, _mm512_set1_ps(c));
-  const __m512i bits =
-      _mm512_slli_epi32(_mm512_add_epi32(_mm512_cvtps_epi32(n), _mm512_set1_epi32(127)), 23);
-  return _mm512_mul_ps(p, _mm512_castsi512_ps(bits));
-}
-ZOO_AVX512 inline __m512 sigmoid16(__m512 x) {
-  const __m512 one = _mm512_set1_ps(1.0f);
-  return _mm512_div_ps(one, _mm512_add_ps(one, exp16(_mm512_sub_ps(_mm512_setzero_ps(), x))));
-}
-ZOO_AVX512 inline __m512 tanh16(__m512 x) {
-  const __m512 one = _mm512_set1_ps(1.0f);
-  const __m512 e = exp16(_mm512_mul_ps(x, _mm512_set1_ps(-2.0f)));
-  return _mm512_sub_ps(_mm512_div_ps(_mm512_set1_ps(2.0f), _mm512_add_ps(one, e)), one);
-}
 ZOO_AVX512 inline __m512 load_gate(const void* gi, bool bf16, int64_t i) {
   if (!bf16) return _mm512_loadu_ps(static_cast<const float*>(gi) + i);
   const __m256i h = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(
@@ -273,32 +253,76 @@ ZOO_AVX512 inline __m512 pre_activation(const void* gi, const GruRows& g, const 
   return _mm512_add_ps(x, y);
 }
 
-// Units [j, j + 16) of `rows` rows from `row0`, their gh (r, z, n, without
-// b_hh) in gh rows of 3 x 16 values.
-ZOO_AVX512 void gates(const GruRows& g, int64_t j, int64_t row0, int64_t rows, const float* gh) {
+// e^x of N vectors at once (gru_cell_kernel.cpp's exp: a range reduction
+// and a degree-6 polynomial), each step over all N before the next: one
+// row's gates alone are a chain of dependent steps, about 150 cycles, that
+// the CPU cannot overlap (N rows' chains side by side ran the gate pass
+// 1.8x faster on the Intel Xeon of docs/results; the same values).
+template <int N>
+ZOO_AVX512 __attribute__((always_inline)) inline void exp_n(__m512 (&x)[N]) {
+  const __m512 shift = _mm512_set1_ps(12582912.0f);
+  __m512 n[N], f[N];
+  for (int i = 0; i < N; ++i) {
+    x[i] = _mm512_min_ps(_mm512_max_ps(x[i], _mm512_set1_ps(-87.0f)), _mm512_set1_ps(88.0f));
+    n[i] = _mm512_sub_ps(_mm512_fmadd_ps(x[i], _mm512_set1_ps(1.44269504f), shift), shift);
+    f[i] = _mm512_fnmadd_ps(n[i], _mm512_set1_ps(0.693145752f), x[i]);
+    f[i] = _mm512_fnmadd_ps(n[i], _mm512_set1_ps(1.42860677e-6f), f[i]);
+    x[i] = _mm512_set1_ps(1.0f / 720.0f);
+  }
+  constexpr float kCoefficients[] = {1.0f / 120.0f, 1.0f / 24.0f, 1.0f / 6.0f, 0.5f, 1.0f, 1.0f};
+  for (const float c : kCoefficients)
+    for (int i = 0; i < N; ++i)
+      x[i] = _mm512_fmadd_ps(x[i], f[i], _mm512_set1_ps(c));
+  for (int i = 0; i < N; ++i) {
+    const __m512i bits =
+        _mm512_slli_epi32(_mm512_add_epi32(_mm512_cvtps_epi32(n[i]), _mm512_set1_epi32(127)), 23);
+    x[i] = _mm512_mul_ps(x[i], _mm512_castsi512_ps(bits));
+  }
+}
+
+// Units [j, j + 16) of MR rows from `row0`, their gh (r, z, n, without
+// b_hh) in gh rows of 3 x 16 values; each stage over all MR rows at once.
+template <int MR>
+ZOO_AVX512 void gates(const GruRows& g, int64_t j, int64_t row0, const float* gh) {
   const int64_t H = g.hidden;
   const int64_t gi_size = g.bf16 ? 2 : 4;
-  for (int64_t i = 0; i < rows; ++i) {
-    const int64_t row = row0 + i;
-    const void* gi = static_cast<const char*>(g.gi) + row * g.gi_stride * gi_size;
-    const float* h = g.h + row * g.h_stride;
-    const float* ghr = gh + i * 3 * kLanes;
-    const __m512 r = sigmoid16(pre_activation(gi, g, ghr, 0, j));
-    const __m512 z = sigmoid16(pre_activation(gi, g, ghr, 1, j));
-    const __m512 ghn =
-        _mm512_add_ps(_mm512_loadu_ps(ghr + 2 * kLanes), _mm512_loadu_ps(g.b_hh + 2 * H + j));
+  const __m512 one = _mm512_set1_ps(1.0f);
+  const void* gi[MR];
+  for (int i = 0; i < MR; ++i)
+    gi[i] = static_cast<const char*>(g.gi) + (row0 + i) * g.gi_stride * gi_size;
+  __m512 r[MR], z[MR], n[MR], ghn[MR];
+  for (int i = 0; i < MR; ++i) {  // sigmoid(x) = 1 / (1 + e^-x)
+    r[i] = _mm512_sub_ps(_mm512_setzero_ps(), pre_activation(gi[i], g, gh + i * 3 * kLanes, 0, j));
+    z[i] = _mm512_sub_ps(_mm512_setzero_ps(), pre_activation(gi[i], g, gh + i * 3 * kLanes, 1, j));
+  }
+  exp_n<MR>(r);
+  exp_n<MR>(z);
+  for (int i = 0; i < MR; ++i) {
+    r[i] = _mm512_div_ps(one, _mm512_add_ps(one, r[i]));
+    z[i] = _mm512_div_ps(one, _mm512_add_ps(one, z[i]));
+    ghn[i] = _mm512_add_ps(_mm512_loadu_ps(gh + i * 3 * kLanes + 2 * kLanes),
+                           _mm512_loadu_ps(g.b_hh + 2 * H + j));
     const __m512 gin =
-        _mm512_add_ps(load_gate(gi, g.bf16, 2 * H + j), _mm512_loadu_ps(g.b_ih + 2 * H + j));
-    const __m512 n = tanh16(_mm512_fmadd_ps(r, ghn, gin));
-    const __m512 out = _mm512_fmadd_ps(z, _mm512_sub_ps(_mm512_loadu_ps(h + j), n), n);
+        _mm512_add_ps(load_gate(gi[i], g.bf16, 2 * H + j), _mm512_loadu_ps(g.b_ih + 2 * H + j));
+    n[i] = _mm512_mul_ps(_mm512_fmadd_ps(r[i], ghn[i], gin), _mm512_set1_ps(-2.0f));
+  }
+  exp_n<MR>(n);  // tanh(x) = 2 / (1 + e^-2x) - 1
+  for (int i = 0; i < MR; ++i) {
+    const int64_t row = row0 + i;
+    n[i] = _mm512_sub_ps(_mm512_div_ps(_mm512_set1_ps(2.0f), _mm512_add_ps(one, n[i])), one);
+    const float* h = g.h + row * g.h_stride;
+    const __m512 out = _mm512_fmadd_ps(z[i], _mm512_sub_ps(_mm512_loadu_ps(h + j), n[i]), n[i]);
     _mm512_storeu_ps(g.out + row * g.out_stride + j, out);
     if (g.saved) {
       float* s = g.saved + row * g.saved_stride + j;
-      _mm512_storeu_ps(s, r), _mm512_storeu_ps(s + H, z);
-      _mm512_storeu_ps(s + 2 * H, n), _mm512_storeu_ps(s + 3 * H, ghn);
+      _mm512_storeu_ps(s, r[i]), _mm512_storeu_ps(s + H, z[i]);
+      _mm512_storeu_ps(s + 2 * H, n[i]), _mm512_storeu_ps(s + 3 * H, ghn[i]);
     }
   }
 }
+using GatesFn = void (*)(const GruRows&, int64_t, int64_t, const float*);
+constexpr GatesFn kGates[kTileRows] = {&gates<1>, &gates<2>, &gates<3>,
+                                       &gates<4>, &gates<5>, &gates<6>};
 
 }  // namespace
 
@@ -490,7 +514,7 @@ void gru_rows_packed(const GruRows& in, const PackedMatrix& w, int64_t begin, in
         const int64_t tile_rows = std::min(kTileRows, rows - r0);
         t.a = operand_row(op, w.bf16, r0);
         tiles[tile_rows - 1][2](t);
-        gates(g, u * kLanes, m0 + r0, tile_rows, gh);
+        kGates[tile_rows - 1](g, u * kLanes, m0 + r0, gh);
       }
     }
   }
