@@ -149,7 +149,11 @@ TEST(PackedGemm, GruStepEqualsTheCellInTorchOps) {
             auto h = torch::randn({R, H});
             auto gi = torch::randn({R, 3 * H}).to(gi_bf16 ? torch::kBFloat16 : torch::kFloat);
             auto out = torch::empty({R, H});
-            auto saved = torch::empty({R, 4 * H});
+            // At H 48 the saved rows start off a 64-byte line (the kernel's
+            // unaligned stores; elsewhere it streams them past the cache).
+            auto saved =
+                H == 48 ? torch::empty({R * 4 * H + 1}).narrow(0, 1, R * 4 * H).view({R, 4 * H})
+                        : torch::empty({R, 4 * H});
             auto packed = zoo::nn::kernel::pack_gru_weight(w_hh.data_ptr<float>(), H, bf16);
             zoo::nn::kernel::GruRows g;
             g.rows = R, g.hidden = H, g.bf16 = gi_bf16;

@@ -315,8 +315,16 @@ ZOO_AVX512 void gates(const GruRows& g, int64_t j, int64_t row0, const float* gh
     _mm512_storeu_ps(g.out + row * g.out_stride + j, out);
     if (g.saved) {
       float* s = g.saved + row * g.saved_stride + j;
-      _mm512_storeu_ps(s, r[i]), _mm512_storeu_ps(s + H, z[i]);
-      _mm512_storeu_ps(s + 2 * H, n[i]), _mm512_storeu_ps(s + 3 * H, ghn[i]);
+      // Past the cache where aligned (H is a multiple of 16): read again only
+      // by the backward, long after (RHINO's second stage saves 350 MB a
+      // batch of 64; its training forward ran 10-25 % faster, docs/results).
+      if (reinterpret_cast<uintptr_t>(s) % 64 == 0) {
+        _mm512_stream_ps(s, r[i]), _mm512_stream_ps(s + H, z[i]);
+        _mm512_stream_ps(s + 2 * H, n[i]), _mm512_stream_ps(s + 3 * H, ghn[i]);
+      } else {
+        _mm512_storeu_ps(s, r[i]), _mm512_storeu_ps(s + H, z[i]);
+        _mm512_storeu_ps(s + 2 * H, n[i]), _mm512_storeu_ps(s + 3 * H, ghn[i]);
+      }
     }
   }
 }
@@ -518,6 +526,7 @@ void gru_rows_packed(const GruRows& in, const PackedMatrix& w, int64_t begin, in
       }
     }
   }
+  if (g.saved) _mm_sfence();  // the streamed stores visible before the caller's next step
 }
 
 }  // namespace zoo::nn::kernel
