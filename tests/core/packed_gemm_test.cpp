@@ -3,7 +3,9 @@
 // depths, widths that are not multiples of 16), a weight read in either
 // orientation, accumulation, a range of rows leaving the others untouched,
 // and the GRU step fused with its gates against the cell written in torch
-// ops, float and bf16 gates, with and without the values kept for training.
+// ops, float and bf16 gates, with and without the values kept for training;
+// a narrow input projected in the gate pass and a zero state left out of
+// the product, each against the step given those operands in memory.
 // Skipped on CPUs without AVX-512 (the kernels are not called there).
 #include <cmath>
 #include <limits>
@@ -186,6 +188,65 @@ TEST(PackedGemm, GruStepEqualsTheCellInTorchOps) {
             }
           }
   }
+}
+
+// The step's two shortcuts change no value: a narrow input's x W_ih^T formed
+// in the gate pass (GruRows::x) against gi from packed_gemm, and a zero
+// state (h null, its product skipped) against a state of zeros in memory.
+TEST(PackedGemm, GruStepShortcutsGiveTheSameValues) {
+  if (!packed_products_supported(false)) GTEST_SKIP() << "no AVX-512";
+  torch::manual_seed(6);
+  for (int64_t H : {16, 64})
+    for (int64_t R : {7, 50})
+      for (int64_t I : {1, 3, 8}) {
+        SCOPED_TRACE("H " + std::to_string(H) + " R " + std::to_string(R) + " I " +
+                     std::to_string(I));
+        auto w_hh = torch::randn({3 * H, H}) / std::sqrt(static_cast<double>(H));
+        auto w_ih = torch::randn({3 * H, I});
+        auto b_ih = torch::randn({3 * H}), b_hh = torch::randn({3 * H});
+        auto x = torch::randn({R, I + 2});  // rows I + 2 apart, as a step's inputs are T I apart
+        auto h = torch::randn({R, H});
+        auto packed = zoo::nn::kernel::pack_gru_weight(w_hh.data_ptr<float>(), H, false);
+        auto packed_ih =
+            zoo::nn::kernel::pack_matrix(w_ih.data_ptr<float>(), I, 3 * H, 1, I, false);
+        auto w_ih_t = w_ih.t().contiguous();
+        auto gi = torch::empty({R, 3 * H});
+        zoo::nn::kernel::packed_gemm(x.data_ptr<float>(), I + 2, packed_ih, gi.data_ptr<float>(),
+                                     3 * H, false, 0, R);
+        // One step into out and saved: from gi in memory or the input in place,
+        // from h, zeros in memory or no state.
+        auto step = [&](bool fused, const float* state) {
+          auto out = torch::full({R, H}, std::nanf("")), saved = torch::full({R, 4 * H}, 0.5f);
+          zoo::nn::kernel::GruRows g;
+          g.rows = R, g.hidden = H;
+          if (fused)
+            g.x = x.data_ptr<float>(), g.x_stride = I + 2, g.inputs = I,
+            g.w_ih_t = w_ih_t.data_ptr<float>();
+          else
+            g.gi = gi.data_ptr(), g.gi_stride = 3 * H;
+          g.b_ih = b_ih.data_ptr<float>(), g.b_hh = b_hh.data_ptr<float>();
+          g.h = state, g.h_stride = H;
+          g.out = out.data_ptr<float>(), g.out_stride = H;
+          g.saved = saved.data_ptr<float>(), g.saved_stride = 4 * H;
+          zoo::nn::kernel::gru_rows_packed(g, packed, 0, R / 2);
+          zoo::nn::kernel::gru_rows_packed(g, packed, R / 2, R);
+          return torch::cat({out, saved}, 1);
+        };
+        auto zeros = torch::zeros({R, H});
+        EXPECT_TRUE(
+            torch::equal(step(true, h.data_ptr<float>()), step(false, h.data_ptr<float>())));
+        EXPECT_TRUE(torch::equal(step(false, nullptr), step(false, zeros.data_ptr<float>())));
+        EXPECT_TRUE(torch::equal(step(true, nullptr), step(false, zeros.data_ptr<float>())));
+        // And the step is the GRU's (x W_ih^T from torch's product): the
+        // shortcuts are not both wrong the same way.
+        auto gif = torch::mm(x.narrow(1, 0, I), w_ih.t()) + b_ih;
+        auto gh = torch::mm(h, w_hh.t()) + b_hh;
+        auto r = torch::sigmoid(gif.narrow(1, 0, H) + gh.narrow(1, 0, H));
+        auto z = torch::sigmoid(gif.narrow(1, H, H) + gh.narrow(1, H, H));
+        auto n = torch::tanh(gif.narrow(1, 2 * H, H) + r * gh.narrow(1, 2 * H, H));
+        EXPECT_LT(max_diff(step(true, h.data_ptr<float>()).narrow(1, 0, H), (1 - z) * n + z * h),
+                  2e-5);
+      }
 }
 
 }  // namespace

@@ -106,7 +106,8 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
     const auto b_ih = all_steps ? torch::Tensor() : weights[2];
     if (packed && internal::packed_step_fits(gi, h, b_ih, weights[3])) {
       auto next = torch::empty({R, H}, h.options());
-      internal::packed_step(gi, h, *packed, b_ih, weights[3], next.data_ptr<float>(), H);
+      internal::packed_step(gi, h, *packed, b_ih, weights[3], next.data_ptr<float>(), H, nullptr,
+                            t == 0);
       h = next;  // [R, H]
     } else {
       if (!w_hh.defined()) w_hh = step_weight(weights[1]);
@@ -147,7 +148,8 @@ ProjectedGruImpl::Output ProjectedGruImpl::run(const torch::Tensor& gi, const to
     auto all = torch::empty({R, T, H}, h.options());  // [R, T, H]
     for (int64_t t = 0; t < T; ++t) {
       auto out = all.select(1, t);
-      internal::packed_step(gi[t], h, *packed, {}, bias_hh, out.data_ptr<float>(), T * H);
+      internal::packed_step(gi[t], h, *packed, {}, bias_hh, out.data_ptr<float>(), T * H, nullptr,
+                            t == 0 && !h0.defined());
       h = out;  // [R, H], rows T H apart
     }
     return {all, h.contiguous()};

@@ -21,7 +21,7 @@ struct GruRows {
   bool bf16 = false;            // gi and gh hold bf16 bit patterns (uint16), else float
   const float* b_ih = nullptr;  // [3H] or null
   const float* b_hh = nullptr;  // [3H] or null
-  const float* h = nullptr;
+  const float* h = nullptr;     // gru_rows_packed: null for a zero state (its product skipped)
   int64_t h_stride = 0;
   float* out = nullptr;  // [rows, hidden], a row every out_stride values
   int64_t out_stride = 0;
@@ -29,8 +29,15 @@ struct GruRows {
   // row are kept here, 4H values a row, a row every saved_stride values.
   float* saved = nullptr;
   int64_t saved_stride = 0;
+  // gru_rows_packed only: a narrow fp32 input read in place instead of gi.
+  // When x is set, gi = x W_ih^T is formed in the gate pass from the row's
+  // `inputs` values (a row every x_stride) and w_ih_t = W_ih^T [inputs, 3H]
+  // (rows contiguous), in the order of packed_gemm's tile (the same sums).
+  const float* x = nullptr;
+  int64_t x_stride = 0, inputs = 0;
+  const float* w_ih_t = nullptr;
 };
-// Rows [begin, end) of `g`.
+// Rows [begin, end) of `g` (gi given; x unset).
 void gru_rows(const GruRows& g, int64_t begin, int64_t end);
 
 // The GRU step's backward for rows [begin, end), from the values gru_rows

@@ -66,10 +66,11 @@ bool packed_step_fits(const torch::Tensor& gi, const torch::Tensor& h, const tor
 // One GRU step, h' = cell(gi + b_ih, h W_hh^T + b_hh, h), with the product
 // from the packed weight fused with the gates, its rows over the threads:
 // into out [R, H] (rows out_stride apart), and r, z, n, gh_n + b_hh_n into
-// saved [R, 4H] when given (for gru_sequence's backward).
+// saved [R, 4H] when given (for gru_sequence's backward). zero_state: h is
+// known to be zeros (a sequence's first step), its product is skipped.
 void packed_step(const torch::Tensor& gi, const torch::Tensor& h, const kernel::PackedMatrix& w,
                  const torch::Tensor& b_ih, const torch::Tensor& b_hh, float* out,
-                 int64_t out_stride, float* saved = nullptr);
+                 int64_t out_stride, float* saved = nullptr, bool zero_state = false);
 
 // The last hidden state [R, H] of a GRU over x [R, T, I] from a zero
 // state, for training: one autograd node that projects each step's input

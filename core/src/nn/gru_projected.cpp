@@ -36,6 +36,7 @@ struct BackwardStep {
   const kernel::PackedMatrix* w_hh = nullptr;  // W_hh [3H, H] as B
   const kernel::PackedMatrix* w_ih = nullptr;  // W_ih [3H, I] as B (a wide input)
   const float* w_ih_t = nullptr;               // W_ih^T [I, 3H] rows (a narrow input)
+  bool first = false;  // step 0: h_{t-1} is the zero state (no d h_{t-1}, no W_hh term)
 };
 
 // Each thread's sums over its rows of the weight and bias gradients: W_hh's
@@ -72,9 +73,11 @@ void backward_rows(const BackwardStep& s, GradientSums& sums, int tid, int64_t b
     g.dh_direct = s.next + r0 * H;
     g.bias_sums = sums.bias[tid].data_ptr<float>();
     kernel::gru_rows_backward(g, 0, rows);
-    kernel::packed_gemm(dgh.data(), 3 * H, *s.w_hh, s.next + r0 * H, H, true, 0, rows);
-    kernel::sum_outer_products(dgh.data(), 3 * H, g.h, H, rows, 3 * H, H,
-                               sums.w_hh[tid].data_ptr<float>(), H);
+    if (!s.first) {
+      kernel::packed_gemm(dgh.data(), 3 * H, *s.w_hh, s.next + r0 * H, H, true, 0, rows);
+      kernel::sum_outer_products(dgh.data(), 3 * H, g.h, H, rows, 3 * H, H,
+                                 sums.w_hh[tid].data_ptr<float>(), H);
+    }
     kernel::sum_outer_products(s.x_t + r0 * T * I, T * I, dgi.data(), 3 * H, rows, I, 3 * H,
                                sums.w_ih_t[tid].data_ptr<float>(), 3 * H);
     if (!s.dx_t) continue;
@@ -86,12 +89,21 @@ void backward_rows(const BackwardStep& s, GradientSums& sums, int tid, int64_t b
   }
 }
 
+// Inputs this narrow (RHINO's residual stages: I = 3) are projected inside
+// the gate pass in fp32 (GruRows::x), not into a gi block first: the
+// [48, I] x [I, 3H] product of a block is mostly the tile's loads and
+// stores, and its 36 KiB gi block (H 64) does not fit a 32 KiB L1 beside
+// the step's other operands. Same values either way (packed_gemm_test).
+constexpr int64_t kFusedInputs = 8;
+
 // A GRU's weights as the projected steps read them: W_hh packed for the
 // fused step (bf16 under bf16 autocast), B = W_ih^T [I, 3H] packed in the
-// same precision, the biases contiguous.
+// same precision, or its rows as they are for a narrow fp32 input
+// (w_ih_t, kFusedInputs), the biases contiguous.
 struct ProjectedWeights {
   kernel::PackedMatrix w_ih, w_hh;
-  torch::Tensor b_ih, b_hh;
+  torch::Tensor w_ih_t, b_ih, b_hh;
+  bool fused() const { return w_ih_t.defined(); }
 };
 ProjectedWeights pack_projected(const torch::Tensor& w_ih, const torch::Tensor& w_hh,
                                 const torch::Tensor& b_ih, const torch::Tensor& b_hh) {
@@ -99,29 +111,40 @@ ProjectedWeights pack_projected(const torch::Tensor& w_ih, const torch::Tensor& 
   TORCH_CHECK(packed_hh, "zoo: the GRU's projected steps need the packed kernels (projected_fits)");
   const auto wi = w_ih.detach().contiguous();
   const int64_t I = wi.size(1), H = w_hh.size(1);
-  auto packed_ih = kernel::pack_matrix(wi.data_ptr<float>(), I, 3 * H, 1, I, packed_hh->bf16);
-  return {std::move(packed_ih), std::move(*packed_hh), b_ih.detach().contiguous(),
-          b_hh.detach().contiguous()};
+  ProjectedWeights w;
+  if (!packed_hh->bf16 && I <= kFusedInputs)
+    w.w_ih_t = wi.t().contiguous();  // [I, 3H]
+  else
+    w.w_ih = kernel::pack_matrix(wi.data_ptr<float>(), I, 3 * H, 1, I, packed_hh->bf16);
+  w.w_hh = std::move(*packed_hh);
+  w.b_ih = b_ih.detach().contiguous(), w.b_hh = b_hh.detach().contiguous();
+  return w;
 }
 
 // Step t of the GRU over x [R, T, I] (contiguous float): each block of rows'
-// inputs projected (x_t W_ih^T, into a block the step reads from cache),
-// then stepped from h_in [R, H] into out [R, H]; r, z, n, gh_n + b_hh_n
-// into keep [R, 4H] when given (for the backward).
+// inputs projected (x_t W_ih^T, into a block the step reads from cache, or
+// in the gate pass for a narrow input), then stepped from h_in [R, H] into
+// out [R, H]; r, z, n, gh_n + b_hh_n into keep [R, 4H] when given (for the
+// backward). h_in null: a zero state (the first step).
 void projected_step(const torch::Tensor& x, int64_t t, const ProjectedWeights& w, const float* h_in,
                     float* out, float* keep) {
   const int64_t R = x.size(0), T = x.size(1), I = x.size(2), H = w.w_hh.n / 3;
   const float* x_t = x.data_ptr<float>() + t * I;  // rows T I apart
   at::parallel_for(0, R, kernel::rows_per_task(6 * H * (H + I)), [&](int64_t b, int64_t e) {
-    std::vector<float> gi(static_cast<std::size_t>(kBlock * 3 * H));  // x_t W_ih^T
+    std::vector<float> gi(w.fused() ? 0 : static_cast<std::size_t>(kBlock * 3 * H));  // x_t W_ih^T
     for (int64_t r0 = b; r0 < e; r0 += kBlock) {
       const int64_t rows = std::min(kBlock, e - r0);
-      kernel::packed_gemm(x_t + r0 * T * I, T * I, w.w_ih, gi.data(), 3 * H, false, 0, rows);
       kernel::GruRows g;
       g.rows = rows, g.hidden = H;
-      g.gi = gi.data(), g.gi_stride = 3 * H;
+      if (w.fused()) {
+        g.x = x_t + r0 * T * I, g.x_stride = T * I, g.inputs = I;
+        g.w_ih_t = w.w_ih_t.data_ptr<float>();
+      } else {
+        kernel::packed_gemm(x_t + r0 * T * I, T * I, w.w_ih, gi.data(), 3 * H, false, 0, rows);
+        g.gi = gi.data(), g.gi_stride = 3 * H;
+      }
       g.b_ih = w.b_ih.data_ptr<float>(), g.b_hh = w.b_hh.data_ptr<float>();
-      g.h = h_in + r0 * H, g.h_stride = H;
+      if (h_in) g.h = h_in + r0 * H, g.h_stride = H;
       g.out = out + r0 * H, g.out_stride = H;
       if (keep) g.saved = keep + r0 * 4 * H, g.saved_stride = 4 * H;
       kernel::gru_rows_packed(g, w.w_hh, 0, rows);
@@ -142,11 +165,10 @@ struct GruProjected : torch::autograd::Function<GruProjected> {
     auto opts = x.options();
     auto hs = torch::empty({T, R, H}, opts);
     auto saved = torch::empty({T, R, 4 * H}, opts);  // r, z, n, gh_n + b_hh_n
-    const auto h0 = torch::zeros({R, H}, opts);
     SerialWhenSmall serial(R * 3 * H);
     for (int64_t t = 0; t < T; ++t)
-      projected_step(x, t, w, (t > 0 ? hs[t - 1] : h0).data_ptr<float>(), hs[t].data_ptr<float>(),
-                     saved[t].data_ptr<float>());
+      projected_step(x, t, w, t > 0 ? hs[t - 1].data_ptr<float>() : nullptr,
+                     hs[t].data_ptr<float>(), saved[t].data_ptr<float>());
     ctx->save_for_backward({x, w_ih, w_hh, hs, saved});
     return hs[T - 1].clone();
   }
@@ -188,6 +210,7 @@ struct GruProjected : torch::autograd::Function<GruProjected> {
       s.carry = carry.data_ptr<float>(), s.next = next.data_ptr<float>();
       s.saved = saved[t].data_ptr<float>();
       s.h_prev = (t > 0 ? hs[t - 1] : h0).data_ptr<float>();
+      s.first = t == 0;
       s.x_t = x.data_ptr<float>() + t * I;
       s.dx_t = want_x ? dx.data_ptr<float>() + t * I : nullptr;
       at::parallel_for(0, R, kernel::rows_per_task(16 * H * (H + I)), [&](int64_t b, int64_t e) {
@@ -232,10 +255,10 @@ torch::Tensor gru_projected_inference(const torch::Tensor& x_in,
   const auto x = x_in.contiguous();
   const int64_t R = x.size(0), T = x.size(1), H = w[1].size(1);
   const auto packed = pack_projected(w[0], w[1], w[2], w[3]);
-  torch::Tensor states[2] = {torch::zeros({R, H}, x.options()), torch::empty({R, H}, x.options())};
+  torch::Tensor states[2] = {torch::empty({R, H}, x.options()), torch::empty({R, H}, x.options())};
   SerialWhenSmall serial(R * 3 * H);
-  for (int64_t t = 0; t < T; ++t)  // from states[t % 2] into the other
-    projected_step(x, t, packed, states[t % 2].data_ptr<float>(),
+  for (int64_t t = 0; t < T; ++t)  // from states[t % 2] (zeros at t = 0) into the other
+    projected_step(x, t, packed, t > 0 ? states[t % 2].data_ptr<float>() : nullptr,
                    states[(t + 1) % 2].data_ptr<float>(), nullptr);
   return states[T % 2];  // [R, H]
 }

@@ -242,12 +242,29 @@ ZOO_AVX512 inline __m512 load_gate(const void* gi, bool bf16, int64_t i) {
   return _mm512_castsi512_ps(_mm512_slli_epi32(_mm512_cvtepu16_epi32(h), 16));
 }
 
+// x W_ih^T of `row` at gate `gate`'s units [j, j + 16): read from gi, or
+// formed from the row's narrow input (GruRows::x) as packed_gemm's tile
+// forms it (zeros, then one FMA an input in order: the same values).
+ZOO_AVX512 inline __m512 input_product(const GruRows& g, int64_t row, int64_t gate, int64_t j) {
+  const int64_t col = gate * g.hidden + j;
+  if (!g.x) {
+    const char* gi = static_cast<const char*>(g.gi) + row * g.gi_stride * (g.bf16 ? 2 : 4);
+    return load_gate(gi, g.bf16, col);
+  }
+  const float* x = g.x + row * g.x_stride;
+  __m512 acc = _mm512_setzero_ps();
+  for (int64_t k = 0; k < g.inputs; ++k)
+    acc = _mm512_fmadd_ps(_mm512_set1_ps(x[k]), _mm512_loadu_ps(g.w_ih_t + k * 3 * g.hidden + col),
+                          acc);
+  return acc;
+}
+
 // gi + b_ih + gh + b_hh of gate r (0) or z (1) at units [j, j + 16).
-ZOO_AVX512 inline __m512 pre_activation(const void* gi, const GruRows& g, const float* gh,
+ZOO_AVX512 inline __m512 pre_activation(const GruRows& g, int64_t row, const float* gh,
                                         int64_t gate, int64_t j) {
   const int64_t H = g.hidden;
   const __m512 x =
-      _mm512_add_ps(load_gate(gi, g.bf16, gate * H + j), _mm512_loadu_ps(g.b_ih + gate * H + j));
+      _mm512_add_ps(input_product(g, row, gate, j), _mm512_loadu_ps(g.b_ih + gate * H + j));
   const __m512 y =
       _mm512_add_ps(_mm512_loadu_ps(gh + gate * kLanes), _mm512_loadu_ps(g.b_hh + gate * H + j));
   return _mm512_add_ps(x, y);
@@ -285,15 +302,13 @@ ZOO_AVX512 __attribute__((always_inline)) inline void exp_n(__m512 (&x)[N]) {
 template <int MR>
 ZOO_AVX512 void gates(const GruRows& g, int64_t j, int64_t row0, const float* gh) {
   const int64_t H = g.hidden;
-  const int64_t gi_size = g.bf16 ? 2 : 4;
   const __m512 one = _mm512_set1_ps(1.0f);
-  const void* gi[MR];
-  for (int i = 0; i < MR; ++i)
-    gi[i] = static_cast<const char*>(g.gi) + (row0 + i) * g.gi_stride * gi_size;
   __m512 r[MR], z[MR], n[MR], ghn[MR];
   for (int i = 0; i < MR; ++i) {  // sigmoid(x) = 1 / (1 + e^-x)
-    r[i] = _mm512_sub_ps(_mm512_setzero_ps(), pre_activation(gi[i], g, gh + i * 3 * kLanes, 0, j));
-    z[i] = _mm512_sub_ps(_mm512_setzero_ps(), pre_activation(gi[i], g, gh + i * 3 * kLanes, 1, j));
+    r[i] =
+        _mm512_sub_ps(_mm512_setzero_ps(), pre_activation(g, row0 + i, gh + i * 3 * kLanes, 0, j));
+    z[i] =
+        _mm512_sub_ps(_mm512_setzero_ps(), pre_activation(g, row0 + i, gh + i * 3 * kLanes, 1, j));
   }
   exp_n<MR>(r);
   exp_n<MR>(z);
@@ -303,15 +318,15 @@ ZOO_AVX512 void gates(const GruRows& g, int64_t j, int64_t row0, const float* gh
     ghn[i] = _mm512_add_ps(_mm512_loadu_ps(gh + i * 3 * kLanes + 2 * kLanes),
                            _mm512_loadu_ps(g.b_hh + 2 * H + j));
     const __m512 gin =
-        _mm512_add_ps(load_gate(gi[i], g.bf16, 2 * H + j), _mm512_loadu_ps(g.b_ih + 2 * H + j));
+        _mm512_add_ps(input_product(g, row0 + i, 2, j), _mm512_loadu_ps(g.b_ih + 2 * H + j));
     n[i] = _mm512_mul_ps(_mm512_fmadd_ps(r[i], ghn[i], gin), _mm512_set1_ps(-2.0f));
   }
   exp_n<MR>(n);  // tanh(x) = 2 / (1 + e^-2x) - 1
   for (int i = 0; i < MR; ++i) {
     const int64_t row = row0 + i;
     n[i] = _mm512_sub_ps(_mm512_div_ps(_mm512_set1_ps(2.0f), _mm512_add_ps(one, n[i])), one);
-    const float* h = g.h + row * g.h_stride;
-    const __m512 out = _mm512_fmadd_ps(z[i], _mm512_sub_ps(_mm512_loadu_ps(h + j), n[i]), n[i]);
+    const __m512 h = g.h ? _mm512_loadu_ps(g.h + row * g.h_stride + j) : _mm512_setzero_ps();
+    const __m512 out = _mm512_fmadd_ps(z[i], _mm512_sub_ps(h, n[i]), n[i]);
     _mm512_storeu_ps(g.out + row * g.out_stride + j, out);
     if (g.saved) {
       float* s = g.saved + row * g.saved_stride + j;
@@ -510,6 +525,15 @@ void gru_rows_packed(const GruRows& in, const PackedMatrix& w, int64_t begin, in
   const auto& tiles = w.bf16 ? kTilesBf16 : kTilesF32;
   const int64_t depth = w.bf16 ? (w.k + 1) / 2 : w.k;
   float gh[kTileRows * 3 * kLanes];  // a tile's r, z, n products
+  if (!g.h) {  // a zero state: its products are +0 exactly, as the tiles would sum them
+    std::fill(std::begin(gh), std::end(gh), 0.0f);
+    const int64_t units = unit_end < 0 ? H / kLanes : unit_end;
+    for (int64_t u = unit_begin; u < units; ++u)
+      for (int64_t r0 = begin; r0 < end; r0 += kTileRows)
+        kGates[std::min(kTileRows, end - r0) - 1](g, u * kLanes, r0, gh);
+    if (g.saved) _mm_sfence();
+    return;
+  }
   for (int64_t m0 = begin; m0 < end; m0 += kChunk) {
     const int64_t rows = std::min(kChunk, end - m0);
     const ChunkOperand op = chunk_operand(g.h + m0 * g.h_stride, g.h_stride, rows, w, scratch);

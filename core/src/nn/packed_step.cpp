@@ -40,7 +40,7 @@ bool packed_step_fits(const torch::Tensor& gi, const torch::Tensor& h, const tor
 
 void packed_step(const torch::Tensor& gi, const torch::Tensor& h, const kernel::PackedMatrix& w,
                  const torch::Tensor& b_ih, const torch::Tensor& b_hh, float* out,
-                 int64_t out_stride, float* saved) {
+                 int64_t out_stride, float* saved, bool zero_state) {
   // Named in op profiles (zoo bench --profile-ops) as an op of its own.
   // Its inputs h [R, H] and gi give the profile its shapes and FLOPs.
   RECORD_FUNCTION("zoo::gru_packed_step", std::vector<c10::IValue>({h, gi}));
@@ -51,7 +51,7 @@ void packed_step(const torch::Tensor& gi, const torch::Tensor& h, const kernel::
   g.bf16 = gi.scalar_type() == torch::kBFloat16;
   if (b_ih.defined()) g.b_ih = b_ih.data_ptr<float>();
   if (b_hh.defined()) g.b_hh = b_hh.data_ptr<float>();
-  g.h = h.data_ptr<float>(), g.h_stride = h.stride(0);
+  if (!zero_state) g.h = h.data_ptr<float>(), g.h_stride = h.stride(0);
   g.out = out, g.out_stride = out_stride;
   if (saved) g.saved = saved, g.saved_stride = 4 * H;
   // A row costs 6 H^2 flops of product, and the gate pass. Fewer rows than
