@@ -202,6 +202,9 @@ TEST(ProjectedGru, InferenceEqualsTheTrainingPath) {
     EXPECT_LT(max_diff(inferred.outputs, trained.detach()), 2e-6) << H;
     EXPECT_LT(max_diff(inferred.outputs, std::get<0>(p.reference(x))), 1e-5) << H;  // torch's GRU
     EXPECT_TRUE(inferred.last.equal(inferred.outputs.select(1, 7))) << H;
+    if (H != 40 && zoo::nn::kernel::packed_products_supported(false)) {  // time-major storage
+      EXPECT_TRUE(inferred.outputs.transpose(0, 1).is_contiguous()) << H;
+    }
     EXPECT_LT(max_diff(p.ours->unroll(x.select(1, 0), 5).outputs,
                        std::get<0>(p.reference(x.select(1, 0).unsqueeze(1).expand({11, 5, 6})))),
               1e-5)

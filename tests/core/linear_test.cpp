@@ -145,6 +145,27 @@ TEST(LinearReluLinear, EqualsTorchsLayersFusedOrNot) {
   EXPECT_TRUE(zoo::nn::linear_relu_linear(*first, *second, x).equal(second(torch::relu(first(x)))));
 }
 
+// A [A, B, in] view of a dense [B, A, in] (ProjectedGru's time-major
+// states) is read in place: the values of its contiguous copy, row for row,
+// returned as the same kind of view.
+TEST(LinearReluLinear, ReadsATimeMajorViewInPlace) {
+  torch::manual_seed(34);
+  torch::nn::Linear first(64, 128), second(128, 5);
+  torch::NoGradGuard no_grad;
+  auto storage = torch::randn({9, 113, 64});  // [B, A, in]
+  auto view = storage.transpose(0, 1);        // [A, B, in]
+  ASSERT_FALSE(view.is_contiguous());
+  auto in_place = zoo::nn::linear_relu_linear(*first, *second, view);
+  auto copied = zoo::nn::linear_relu_linear(*first, *second, view.contiguous());
+  ASSERT_EQ(in_place.sizes(), copied.sizes());
+  EXPECT_TRUE(in_place.equal(copied));
+  EXPECT_TRUE(in_place.transpose(0, 1).is_contiguous());
+  zoo::PrecisionScope bf16(
+      zoo::Precision::kBFloat16);  // torch's layers, in bf16 where the CPU has it
+  EXPECT_TRUE(zoo::nn::linear_relu_linear(*first, *second, view)
+                  .equal(zoo::nn::linear_relu_linear(*first, *second, view.contiguous())));
+}
+
 }  // namespace
 
 namespace {

@@ -144,15 +144,19 @@ ProjectedGruImpl::Output ProjectedGruImpl::run(const torch::Tensor& gi, const to
   const auto packed = training ? std::nullopt : internal::packed_recurrent_weight(weight_hh);
   SerialWhenSmall serial(R * 3 * H, !packed);
   if (packed && T > 0 && internal::packed_step_fits(gi[0], h, {}, bias_hh)) {
-    // Each step writes its state into the outputs, and reads it from there.
-    auto all = torch::empty({R, T, H}, h.options());  // [R, T, H]
+    // Each step writes its state into the outputs, and reads it from there:
+    // time-major, so a step's rows are contiguous. (In [R, T, H] its rows
+    // were T H apart, 25.6 KiB at GIRAFFE's decoder, a multiple of 1 KiB
+    // that maps them onto a fraction of the cache sets: on the Intel box of
+    // docs/results that step ran 1.1-1.2x slower, its gate pass 2x.)
+    auto all = torch::empty({T, R, H}, h.options());  // [T, R, H]
     for (int64_t t = 0; t < T; ++t) {
-      auto out = all.select(1, t);
-      internal::packed_step(gi[t], h, *packed, {}, bias_hh, out.data_ptr<float>(), T * H, nullptr,
+      auto out = all[t];
+      internal::packed_step(gi[t], h, *packed, {}, bias_hh, out.data_ptr<float>(), H, nullptr,
                             t == 0 && !h0.defined());
-      h = out;  // [R, H], rows T H apart
+      h = out;  // [R, H]
     }
-    return {all, h.contiguous()};
+    return {all.transpose(0, 1), h};
   }
   std::vector<torch::Tensor> outputs;
   outputs.reserve(static_cast<std::size_t>(T));

@@ -192,6 +192,11 @@ void two_layer_rows(const TwoLayers& l, int64_t b, int64_t e) {
 
 torch::Tensor linear_relu_linear(const torch::nn::LinearImpl& first,
                                  const torch::nn::LinearImpl& second, const torch::Tensor& x) {
+  // The rows in storage order: a [A, B, K] view of a dense [B, A, K] is
+  // computed as that [B, A, K] (each row on its own: the same values, on
+  // every path below) and returned as the same kind of view.
+  if (x.dim() == 3 && !x.is_contiguous() && x.transpose(0, 1).is_contiguous())
+    return linear_relu_linear(first, second, x.transpose(0, 1)).transpose(0, 1);
   const auto &w1 = first.weight, &b1 = first.bias, &w2 = second.weight, &b2 = second.bias;
   if (records_any_grad({x, w1, b1, w2, b2}) || !packable(x, w1, b1) || w2.dim() != 2 ||
       w2.size(1) != w1.size(0) || w2.scalar_type() != torch::kFloat || !w2.device().is_cpu() ||

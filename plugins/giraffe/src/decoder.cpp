@@ -46,7 +46,8 @@ torch::Tensor MultiModalDecoderImpl::decode(const torch::Tensor& h, const torch:
   // the same input at every step, so the GRU projects it once.
   auto one_hot = torch::one_hot(mode, kModes).to(h.scalar_type());              // [R, 3]
   auto decoded = gru->unroll(torch::cat({w_hid * h, one_hot}, -1), F).outputs;  // [R, F, Hd]
-  // The two largest products of the model (R F rows): on zoo's packed kernels in fp32.
+  // The two largest products of the model (R F rows): on zoo's packed kernels
+  // in fp32, reading the states in the GRU's (time-major) storage order.
   auto raw = zoo::nn::linear_relu_linear(*out1, *out2, decoded);            // [R, F, 5]
   auto mean = anchor + (raw.slice(-1, 0, 2) * o.position_scale).cumsum(1);  // [R, F, 2]
   auto sigma = raw.slice(-1, 2, 4).clamp(-8.0, 8.0).exp() * o.position_scale;

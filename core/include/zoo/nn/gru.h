@@ -37,8 +37,12 @@ struct ProjectedGruImpl : torch::nn::Module {
   ProjectedGruImpl(int64_t input_size, int64_t hidden_size);
 
   struct Output {
-    torch::Tensor outputs;  // [R, T, H] hidden state after each step
-    torch::Tensor last;     // [R, H]    hidden state after the last step
+    // [R, T, H] hidden state after each step. Without autograd (the packed
+    // steps) a view of time-major storage: outputs.transpose(0, 1) is a
+    // contiguous [T, R, H], each step's rows side by side (rows T H apart
+    // alias in the caches). zoo::nn::linear_relu_linear reads it in place.
+    torch::Tensor outputs;
+    torch::Tensor last;  // [R, H]    hidden state after the last step
   };
   // x [R, T, input_size], h0 [R, H] (zeros when undefined)
   Output forward(const torch::Tensor& x, const torch::Tensor& h0 = {});

@@ -24,7 +24,9 @@ torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& w, const torch
 // hidden values never go to memory (GIRAFFE's decoder output: 86,400 rows x
 // 128 a batch of 64, 44 MB written and read back otherwise). Otherwise (a
 // gradient recorded, autocast, small products) linear(second,
-// linear(first, x).relu_()).
+// linear(first, x).relu_()). A [A, B, in] view of a dense [B, A, in]
+// (ProjectedGru's time-major states) is read in place, on either path, and
+// [A, B, out] returned as the same kind of view.
 torch::Tensor linear_relu_linear(const torch::nn::LinearImpl& first,
                                  const torch::nn::LinearImpl& second, const torch::Tensor& x);
 
