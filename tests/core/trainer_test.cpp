@@ -187,6 +187,36 @@ TEST(Trainer, ResumeErrors) {
   EXPECT_EQ(e.rfind(junk.string() + ": not a zoo checkpoint", 0), 0u) << e;
 }
 
+namespace {
+// One parameter 'b' of a given width: a checkpoint of one width does not
+// fit a model of another (LibTorch's load alone would resize it).
+class WidthModel : public zoo::Model {
+ public:
+  explicit WidthModel(int64_t width) : net_(std::make_shared<torch::nn::Module>()) {
+    net_->register_parameter("b", torch::zeros({width}));
+  }
+  std::string name() const override { return "width"; }
+  std::shared_ptr<torch::nn::Module> module() override { return net_; }
+  zoo::Prediction predict(const zoo::Batch&, const zoo::PredictOptions&) override { return {}; }
+
+ private:
+  std::shared_ptr<torch::nn::Module> net_;
+};
+}  // namespace
+
+TEST(Trainer, ACheckpointOfOtherShapesIsOneLineNamingTheParameter) {
+  zoo::test::TempDir dir;
+  WidthModel two(2), three(3);
+  zoo::Trainer::save_model(two, dir.path / "two.pt", "h");
+  const std::string e = error_of([&] { zoo::Trainer::load_model(three, dir.path / "two.pt"); });
+  EXPECT_EQ(e, (dir.path / "two.pt").string() +
+                   ": does not fit model 'width': 'b' is [2] in the checkpoint, [3] in the model "
+                   "this config builds (trained with another config or --profile?)");
+  WidthModel same(2);
+  zoo::Trainer::load_model(same, dir.path / "two.pt");  // the same shapes load
+  EXPECT_EQ(same.module()->named_parameters()["b"].sizes(), (std::vector<int64_t>{2}));
+}
+
 TEST(Trainer, SaveModelWritesACheckpointThatLoadModelReads) {
   zoo::test::TempDir dir;
   TinyModel trained, fresh;
