@@ -278,28 +278,29 @@ void load_model_archive(Model& model, torch::serialize::InputArchive& archive,
   // LibTorch's load resizes a parameter to the stored tensor's shape
   // (set_), so a checkpoint of another config (another --profile, another
   // width) would load and fail later in a product: compare the shapes.
-  std::vector<std::pair<std::string, std::vector<int64_t>>> shapes;
-  for (const auto& item : model.module()->named_parameters())
-    shapes.emplace_back(item.key(), item.value().sizes().vec());
-  for (const auto& item : model.module()->named_buffers())
-    shapes.emplace_back(item.key(), item.value().sizes().vec());
+  auto shapes = [&model] {
+    std::vector<std::pair<std::string, std::vector<int64_t>>> out;
+    for (const auto& item : model.module()->named_parameters())
+      out.emplace_back(item.key(), item.value().sizes().vec());
+    for (const auto& item : model.module()->named_buffers())
+      out.emplace_back(item.key(), item.value().sizes().vec());
+    return out;
+  };
+  const auto built = shapes();
   try {
     model.module()->load(model_archive);
   } catch (const std::exception& e) {
     throw Error(fmt::format("{}: does not fit model '{}' ({})", file.string(), model.name(),
                             std::string(e.what()).substr(0, std::string(e.what()).find('\n'))));
   }
-  auto params = model.module()->named_parameters();
-  auto buffers = model.module()->named_buffers();
-  for (const auto& [name, expected] : shapes) {
-    const auto* t = params.find(name);
-    if (!t) t = buffers.find(name);
-    if (t && t->sizes().vec() == expected) continue;
+  const auto loaded = shapes();  // the same names in the same order
+  for (std::size_t i = 0; i < built.size(); ++i) {
+    if (loaded[i].second == built[i].second) continue;
     throw Error(fmt::format(
         "{}: does not fit model '{}': '{}' is [{}] in the checkpoint, [{}] in the model this "
         "config builds (trained with another config or --profile?)",
-        file.string(), model.name(), name, t ? fmt::format("{}", fmt::join(t->sizes(), ", ")) : "",
-        fmt::join(expected, ", ")));
+        file.string(), model.name(), built[i].first, fmt::join(loaded[i].second, ", "),
+        fmt::join(built[i].second, ", ")));
   }
 }
 
