@@ -21,13 +21,6 @@ struct Dim {
   int64_t size;  // -1: any size (still printed)
 };
 
-std::string shape_string(const at::Tensor& t) {
-  std::vector<std::string> parts;
-  for (int64_t s : t.sizes())
-    parts.push_back(std::to_string(s));
-  return "[" + join(parts, ", ") + "]";
-}
-
 std::string expected_string(const std::vector<Dim>& dims) {
   std::vector<std::string> parts;
   for (const Dim& d : dims) {
@@ -50,8 +43,8 @@ void check(const char* what, const at::Tensor& t, at::ScalarType dtype,
     ok = dims[i].size < 0 || t.size(i) == dims[i].size;
   }
   if (!ok) {
-    throw Error(
-        fmt::format("{}: expected shape {}, got {}", what, expected_string(dims), shape_string(t)));
+    throw Error(fmt::format("{}: expected shape {}, got {}", what, expected_string(dims),
+                            shape_text(t.sizes().vec())));
   }
 }
 
@@ -199,7 +192,7 @@ void Prediction::validate(const Batch& batch) const {
     if (!t.defined() || t.dim() < 2 || t.size(0) != B || t.size(1) != N)
       throw Error(what + ": expected leading shape [B=" + std::to_string(B) +
                   ", N=" + std::to_string(N) + ", ...], got " +
-                  (t.defined() ? shape_string(t) : std::string("an undefined tensor")));
+                  (t.defined() ? shape_text(t.sizes().vec()) : std::string("an undefined tensor")));
   }
 }
 

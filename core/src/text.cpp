@@ -53,6 +53,13 @@ std::string join(const std::vector<std::string>& parts, std::string_view separat
   return out;
 }
 
+std::string shape_text(const std::vector<int64_t>& sizes) {
+  std::vector<std::string> parts;
+  for (int64_t s : sizes)
+    parts.push_back(std::to_string(s));
+  return "[" + join(parts, ", ") + "]";
+}
+
 std::string either_of(const std::vector<std::string>& choices) {
   std::vector<std::string> quoted;
   for (const std::string& c : choices)

@@ -1,7 +1,6 @@
 #include "zoo/trainer.h"
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <torch/torch.h>
 #include <unistd.h>
 
@@ -297,10 +296,10 @@ void load_model_archive(Model& model, torch::serialize::InputArchive& archive,
   for (std::size_t i = 0; i < built.size(); ++i) {
     if (loaded[i].second == built[i].second) continue;
     throw Error(fmt::format(
-        "{}: does not fit model '{}': '{}' is [{}] in the checkpoint, [{}] in the model this "
+        "{}: does not fit model '{}': '{}' is {} in the checkpoint, {} in the model this "
         "config builds (trained with another config or --profile?)",
-        file.string(), model.name(), built[i].first, fmt::join(loaded[i].second, ", "),
-        fmt::join(built[i].second, ", ")));
+        file.string(), model.name(), built[i].first, shape_text(loaded[i].second),
+        shape_text(built[i].second)));
   }
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 // Small string helpers shared by the registry, the config and the CLI.
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +19,9 @@ std::string closest_match(std::string_view name, const std::vector<std::string>&
 std::string fnv1a_hex(std::string_view data);
 
 std::string join(const std::vector<std::string>& parts, std::string_view separator);
+
+// A tensor's sizes for messages: "[64, 9, 50, 2]" (t.sizes().vec()).
+std::string shape_text(const std::vector<int64_t>& sizes);
 
 // What a choice key takes, for messages and tables: "'a' or 'b'", or
 // "one of 'a', 'b', 'c'".

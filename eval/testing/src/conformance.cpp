@@ -12,6 +12,7 @@
 
 #include <zoo/error.h>
 #include <zoo/select.h>
+#include <zoo/text.h>
 #include <zoo/trainer.h>
 
 namespace zoo::check {
@@ -104,13 +105,6 @@ std::string contract_problem(const Prediction& p, const Batch& b) {
       return "gaussian |rho| >= 1 for a predicted agent";
   }
   return "";
-}
-
-std::string shape(const at::Tensor& t) {
-  std::vector<std::string> d;
-  for (int64_t s : t.sizes())
-    d.push_back(std::to_string(s));
-  return "[" + fmt::format("{}", fmt::join(d, ", ")) + "]";
 }
 
 // A property's measurement; passed = within its bound.
@@ -268,7 +262,8 @@ Measured prediction(Model& model, const Batch& b, uint64_t seed) {
   std::string problem = contract_problem(p, b);
   std::vector<std::string> fields;
   for (auto [name, field] : kFields)
-    if ((p.*field).defined()) fields.push_back(fmt::format("{} {}", name, shape(p.*field)));
+    if ((p.*field).defined())
+      fields.push_back(fmt::format("{} {}", name, zoo::shape_text((p.*field).sizes().vec())));
   if (problem.empty() && samples_of(p)) {
     const int64_t K = predict(model, b, seed, 5).samples.size(2);
     if (K != 5) problem = fmt::format("PredictOptions::samples = 5 gave K = {}", K);
