@@ -34,7 +34,14 @@ add_library(zoo_core SHARED
   src/schema.cpp
   src/window_spec.cpp
   src/text.cpp
-  src/trainer.cpp
+  src/train/checkpoint.cpp
+  src/train/hooks.cpp
+  src/train/interrupt.cpp
+  src/train/optimizers.cpp
+  src/train/options.cpp
+  src/train/schedules.cpp
+  src/train/step.cpp
+  src/train/trainer.cpp
   src/zip_check.cpp)
 add_library(zoo::core ALIAS zoo_core)
 # The fused GRU cell's loops vectorise only when float comparisons may not

@@ -24,7 +24,8 @@ check::CheckInputs check_inputs(std::function<std::shared_ptr<Model>(uint64_t)> 
                                 const Config& model_config, Batch batch, const WindowSpec& window,
                                 const std::string& checkpoint, uint64_t seed,
                                 const std::string& device) {
-  const int64_t epochs = TrainOptions::from_config(model_config.table("train")).epochs;
+  const int64_t epochs =
+      model_config.table("train").get_int_at_least("epochs", 1, TrainOptions{}.epochs);
   model_config.mark_used("train"), model_config.mark_used("eval");
   check::CheckInputs in;
   in.build = std::move(build);

@@ -75,9 +75,10 @@ void info(const CommonOptions& common, const std::string& line) {
 }
 
 Session::Session(const CommonOptions& common) {
-  // The built-in readers and metrics first: a plugin cannot shadow them.
+  // The built-in components first: a plugin cannot shadow them.
   data::register_builtin_readers(registries);
   eval::register_builtin_metrics(registries);
+  register_builtin_training(registries);
   loader.load_search_path(common.plugin_dirs);
 }
 

@@ -191,8 +191,9 @@ int run(const Command& self, const std::vector<std::string>& args) {
   auto model = build_model(session, config, window, common.seed, common.device);
   // The config's own precisions unless a flag says otherwise.
   if (precision_text.empty()) precision = precision_from_config(config.table("eval"), "precision");
-  if (train_precision_text.empty())
-    train_precision = TrainOptions::from_config(config.table("train")).precision;
+  const TrainOptions train_options =
+      TrainOptions::from_config(config.table("train"), &session.registries);
+  if (train_precision_text.empty()) train_precision = train_options.precision;
   if (common.device != "cpu") precision = train_precision = Precision::kFloat32;  // CPU only
   config.mark_used("train"), config.mark_used("eval"), config.mark_used("dataset");
   config.check_unused();
@@ -216,17 +217,13 @@ int run(const Command& self, const std::vector<std::string>& args) {
     if (profile_ops) t.inference_profile = profile_ms(repeats, by_shape, infer);
     if (model->trainable() && module) {
       module->train();
-      torch::optim::Adam optimizer(module->parameters(), torch::optim::AdamOptions(1e-3));
+      // The trainer's own step: the config's optimizer, clipping and precision.
+      TrainOptions step_options = train_options;
+      step_options.precision = train_precision;
+      TrainStep step(*model, step_options);
       auto train = [&] {
-        optimizer.zero_grad();
-        LossTerms terms;
-        {
-          PrecisionScope scope(train_precision);
-          terms = model->loss(batch);
-        }
-        terms.at("total").backward();
-        optimizer.step();
-        if (cuda) terms.at("total").item<double>();
+        step.forward_backward(batch, 0, 0);  // reads the loss: waits for a device
+        step.apply();
       };
       t.train_ms = median_ms(warmup, repeats, train);
       if (profile_ops) t.train_profile = profile_ms(repeats, by_shape, train);

@@ -119,7 +119,7 @@ RunPlan read_plan(const Config& c, const WindowSpec& window, uint64_t seed,
   RunPlan plan;
   plan.seed = seed;
   Config train = c.table("train");
-  plan.train = TrainOptions::from_config(train);
+  plan.train = TrainOptions::from_config(train, &registries);
   plan.train_loader = loader_options(train, 64, seed, true);
   plan.val_max_windows = train.get_int("val_max_windows", 0);
   if (plan.val_max_windows < 0) train.fail("val_max_windows", "expected 0 (all) or more");

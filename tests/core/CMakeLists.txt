@@ -31,6 +31,7 @@ add_executable(zoo_core_tests
   linear_test.cpp
   loader_test.cpp
   nn_test.cpp
+  optimizer_test.cpp
   packed_gemm_test.cpp
   precision_test.cpp
   prefetch_test.cpp

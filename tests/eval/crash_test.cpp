@@ -38,9 +38,10 @@ constexpr int kKilled = 128 + SIGKILL;  // what sh reports for a command killed 
 struct Training {
   Tiny t;
   fs::path experiment;
-  explicit Training(int epochs = 3) {
+  // `train_tables`: more of the model's [train] (its optimizer, schedule).
+  explicit Training(int epochs = 3, const std::string& train_tables = "") {
     t.dir.write("crash-vlstm.toml", "extends = \"tiny-vlstm.toml\"\n[train]\nepochs = " +
-                                        std::to_string(epochs) + "\n");
+                                        std::to_string(epochs) + "\n" + train_tables);
     experiment = t.dir.write("crash-exp.toml", R"([experiment]
 name = "crash"
 dataset = "tiny-data.toml"
@@ -118,6 +119,25 @@ TEST(Crash, KilledTrainingResumesToTheUninterruptedMetrics) {
     EXPECT_TRUE(fs::exists(out / "report.md")) << point;
     expect_nothing_half_written(out);  // the killed writer's temporary file is gone too
   }
+}
+
+// The same with AdamW and a cosine schedule after a warm-up: their state
+// (the optimizer's moments, the rate from the curve) survives a kill. (The
+// lr_decay of the vlstm.toml this extends is superseded by the schedule.)
+TEST(Crash, KilledAdamwCosineTrainingResumesToTheUninterruptedMetrics) {
+  Training x(3,
+             "[train.optimizer]\nname = \"adamw\"\n[train.schedule]\nname = "
+             "\"cosine\"\nwarmup_epochs = 0.5\n");
+  const fs::path reference = x.out("reference");
+  Result r = x.zoo(x.train(reference));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string expected = slurp(reference / "v/metrics.json");
+  ASSERT_FALSE(expected.empty());
+  const fs::path out = x.out("killed");
+  ASSERT_EQ(x.zoo(x.train(out), "ZOO_CRASH_AT=train-batch:6").code, kKilled);
+  Result resumed = x.zoo(x.train(out));
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(slurp(out / "v/metrics.json"), expected);
 }
 
 // SIGKILL at random times of a run (seeded): whatever it hit, the same

@@ -19,6 +19,7 @@
 #include "zoo/graph_builder.h"
 #include "zoo/metric.h"
 #include "zoo/model.h"
+#include "zoo/optimizer.h"
 #include "zoo/reader.h"
 #include "zoo/schema.h"
 #include "zoo/window_spec.h"
@@ -136,16 +137,20 @@ struct Registries {
   Registry<Generator> generators{"generator"};
   Registry<Metric> metrics{"metric"};
   Registry<Model> models{"model"};
-  Registry<Reader> readers{"reader"};  // dataset formats (dataset.format)
+  Registry<Reader> readers{"reader"};           // dataset formats (dataset.format)
+  Registry<Optimizer> optimizers{"optimizer"};  // [train.optimizer] (zoo/optimizer.h)
+  Registry<LrSchedule> schedules{"schedule"};   // [train.schedule]
 
   // Calls f(registry) for each kind, in the order above.
   template <class F>
   void for_each(F&& f) {
     f(graph_builders), f(encoders), f(generators), f(metrics), f(models), f(readers);
+    f(optimizers), f(schedules);
   }
   template <class F>
   void for_each(F&& f) const {
     f(graph_builders), f(encoders), f(generators), f(metrics), f(models), f(readers);
+    f(optimizers), f(schedules);
   }
 
   // Moves every entry of `other` in, all or nothing: a name already present

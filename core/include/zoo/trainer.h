@@ -1,7 +1,10 @@
 #pragma once
-// Trainer: Adam with step decay, gradient clipping, a validation pass per
-// epoch, best/last checkpoints written atomically, resume, and Ctrl-C that
-// saves a checkpoint and stops cleanly (DESIGN §8).
+// Trainer: the epoch loop (zoo/train_loop.h) with its hooks: the optimizer
+// and learning-rate schedule of [train.optimizer] / [train.schedule]
+// (zoo/optimizer.h; Adam with step decay by default), gradient clipping, a
+// validation pass per epoch and early stopping, best/last checkpoints
+// written atomically, resume, and Ctrl-C that saves a checkpoint and stops
+// cleanly (DESIGN §8, core/src/train/README.md).
 //
 // Determinism: the trainer draws nothing itself; the BatchSource shuffles
 // with (seed, epoch), and the caller seeds torch before building the model.
@@ -11,18 +14,22 @@
 #include <filesystem>
 #include <iosfwd>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "zoo/batch.h"
 #include "zoo/config.h"
 #include "zoo/model.h"
+#include "zoo/optimizer.h"
 #include "zoo/precision.h"
+#include "zoo/train_loop.h"
 #include "zoo/window_spec.h"
 
 namespace zoo {
 
 class ProcessGroup;  // zoo/distributed.h
+struct Registries;   // zoo/registry.h
 
 // Where training batches come from (datasets/ implements it over windows).
 class BatchSource {
@@ -48,6 +55,10 @@ struct TrainOptions {
   int64_t lr_step = 1;      // ... applied every lr_step epochs
   double grad_clip = 10.0;  // max gradient norm; 0 = off
   double weight_decay = 0.0;
+  // [train.optimizer] and [train.schedule]; null: Adam with weight_decay,
+  // and the step schedule of lr_decay and lr_step.
+  std::shared_ptr<const Optimizer> optimizer;
+  std::shared_ptr<const LrSchedule> schedule;
   // Early stopping on the validation total (the training total without a
   // validation split): an epoch improves when its score is below the best
   // so far by more than min_delta; training stops after `patience` epochs
@@ -61,9 +72,14 @@ struct TrainOptions {
   Precision precision = Precision::kFloat32;
 
   // Reads the [train] table: epochs, lr, lr_decay, lr_step, grad_clip,
-  // weight_decay, patience, min_delta, precision; each bad value is a
-  // one-line error.
-  static TrainOptions from_config(const Config& train);
+  // weight_decay, patience, min_delta, precision, and the optimizer and
+  // schedule tables, built from `registries` (null: the built-in ones);
+  // each bad value is a one-line error.
+  static TrainOptions from_config(const Config& train, Registries* registries = nullptr);
+
+  // The optimizer and schedule to use: the tables', or the defaults.
+  std::shared_ptr<const Optimizer> optimizer_or_default() const;
+  std::shared_ptr<const LrSchedule> schedule_or_default() const;
 };
 
 struct EpochLog {
@@ -118,6 +134,8 @@ class Trainer {
     window_ = window;
     has_window_ = true;
   }
+  // A hook of the caller's, run after the built-in ones (zoo/train_loop.h).
+  void add_hook(std::shared_ptr<TrainHook> hook) { extra_hooks_.push_back(std::move(hook)); }
 
   // Trains `model` (its module() must have parameters). With resume, loads
   // dir/last.pt first (model, optimizer, epoch, position in the epoch).
@@ -160,6 +178,7 @@ class Trainer {
   ProcessGroup* group_ = nullptr;
   WindowSpec window_;
   bool has_window_ = false;
+  std::vector<std::shared_ptr<TrainHook>> extra_hooks_;
 };
 
 // Ctrl-C handling for long work: while a guard is alive, SIGINT sets a flag
