@@ -29,3 +29,9 @@ add_subdirectory(eval)
 add_subdirectory(sdk)
 add_subdirectory(fuzz)
 add_subdirectory(python)
+
+# Every relative link of the Markdown files resolves (a moved page or a
+# renamed heading fails here, not in a reader's browser).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME docs.links
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-doc-links.py ${PROJECT_SOURCE_DIR})
