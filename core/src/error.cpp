@@ -8,5 +8,6 @@ namespace zoo {
 // a control character or bytes that are not UTF-8 (found by fuzzing).
 Error::Error(const std::string& message) : std::runtime_error(printable(message)) {}
 Error::~Error() = default;
+UnsupportedData::~UnsupportedData() = default;
 
 }  // namespace zoo

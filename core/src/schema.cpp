@@ -51,9 +51,12 @@ std::string number_text(double v) {
 
 std::string KeySpec::allowed() const {
   if (type == KeyType::kChoice) return either_of(choices);
+  auto integer_text = [](double v) { return std::to_string(static_cast<int64_t>(v)); };
+  const std::string each = type == KeyType::kIntList ? "each " : "";
+  if (min && max) return fmt::format("{}{} to {}", each, integer_text(*min), integer_text(*max));
+  if (max) return fmt::format("{}<= {}", each, integer_text(*max));
   if (!min) return "";
-  const std::string bound =
-      type == KeyType::kInt ? std::to_string(static_cast<int64_t>(*min)) : fmt::format("{}", *min);
+  const std::string bound = type == KeyType::kInt ? integer_text(*min) : fmt::format("{}", *min);
   return fmt::format("{} {}", min_exclusive ? ">" : ">=", bound);
 }
 
@@ -68,35 +71,64 @@ Schema& Schema::add(KeySpec spec) {
 Schema& Schema::integer(const std::string& name, int64_t fallback, int64_t min,
                         const std::string& help) {
   if (fallback < min) throw Error(fmt::format("schema: '{}' defaults below its minimum", name));
-  return add(
-      {name, KeyType::kInt, std::to_string(fallback), static_cast<double>(min), false, {}, help});
+  return add({name,
+              KeyType::kInt,
+              std::to_string(fallback),
+              static_cast<double>(min),
+              false,
+              {},
+              help,
+              std::nullopt});
+}
+
+Schema& Schema::integer(const std::string& name, int64_t fallback, int64_t min, int64_t max,
+                        const std::string& help) {
+  if (fallback > max) throw Error(fmt::format("schema: '{}' defaults above its maximum", name));
+  integer(name, fallback, min, help);
+  keys_.back().max = static_cast<double>(max);
+  return *this;
 }
 
 Schema& Schema::required_integer(const std::string& name, int64_t min, const std::string& help) {
-  return add({name, KeyType::kInt, "", static_cast<double>(min), false, {}, help});
+  return add({name, KeyType::kInt, "", static_cast<double>(min), false, {}, help, std::nullopt});
+}
+
+Schema& Schema::required_integer(const std::string& name, int64_t min, int64_t max,
+                                 const std::string& help) {
+  required_integer(name, min, help);
+  keys_.back().max = static_cast<double>(max);
+  return *this;
 }
 
 Schema& Schema::number(const std::string& name, double fallback, const std::string& help) {
-  return add({name, KeyType::kNumber, number_text(fallback), std::nullopt, false, {}, help});
+  return add(
+      {name, KeyType::kNumber, number_text(fallback), std::nullopt, false, {}, help, std::nullopt});
 }
 
 Schema& Schema::positive(const std::string& name, double fallback, const std::string& help) {
   if (!(fallback > 0)) throw Error(fmt::format("schema: '{}' defaults to {} <= 0", name, fallback));
-  return add({name, KeyType::kNumber, number_text(fallback), 0.0, true, {}, help});
+  return add({name, KeyType::kNumber, number_text(fallback), 0.0, true, {}, help, std::nullopt});
 }
 
 Schema& Schema::non_negative(const std::string& name, double fallback, const std::string& help) {
   if (!(fallback >= 0)) throw Error(fmt::format("schema: '{}' defaults to {} < 0", name, fallback));
-  return add({name, KeyType::kNumber, number_text(fallback), 0.0, false, {}, help});
+  return add({name, KeyType::kNumber, number_text(fallback), 0.0, false, {}, help, std::nullopt});
 }
 
 Schema& Schema::flag(const std::string& name, bool fallback, const std::string& help) {
-  return add({name, KeyType::kBool, fallback ? "true" : "false", std::nullopt, false, {}, help});
+  return add({name,
+              KeyType::kBool,
+              fallback ? "true" : "false",
+              std::nullopt,
+              false,
+              {},
+              help,
+              std::nullopt});
 }
 
 Schema& Schema::text(const std::string& name, const std::string& fallback,
                      const std::string& help) {
-  return add({name, KeyType::kString, fallback, std::nullopt, false, {}, help});
+  return add({name, KeyType::kString, fallback, std::nullopt, false, {}, help, std::nullopt});
 }
 
 Schema& Schema::choice(const std::string& name, const std::vector<std::string>& choices,
@@ -108,7 +140,7 @@ Schema& Schema::choice(const std::string& name, const std::vector<std::string>& 
     throw Error(
         fmt::format("schema: the default '{}' of '{}' is not one of its choices", fallback, name));
   }
-  return add({name, KeyType::kChoice, fallback, std::nullopt, false, choices, help});
+  return add({name, KeyType::kChoice, fallback, std::nullopt, false, choices, help, std::nullopt});
 }
 
 Schema& Schema::integers(const std::string& name, const std::vector<int64_t>& fallback,
@@ -116,20 +148,37 @@ Schema& Schema::integers(const std::string& name, const std::vector<int64_t>& fa
   std::vector<std::string> items;
   for (int64_t v : fallback)
     items.push_back(std::to_string(v));
-  return add(
-      {name, KeyType::kIntList, "[" + join(items, ", ") + "]", std::nullopt, false, {}, help});
+  return add({name,
+              KeyType::kIntList,
+              "[" + join(items, ", ") + "]",
+              std::nullopt,
+              false,
+              {},
+              help,
+              std::nullopt});
+}
+
+Schema& Schema::integers(const std::string& name, const std::vector<int64_t>& fallback, int64_t min,
+                         int64_t max, const std::string& help) {
+  for (int64_t v : fallback)
+    if (v < min || v > max)
+      throw Error(fmt::format("schema: '{}' defaults out of {} to {}", name, min, max));
+  integers(name, fallback, help);
+  keys_.back().min = static_cast<double>(min);
+  keys_.back().max = static_cast<double>(max);
+  return *this;
 }
 
 Schema& Schema::path(const std::string& name, const std::string& help) {
-  return add({name, KeyType::kPath, "", std::nullopt, false, {}, help});
+  return add({name, KeyType::kPath, "", std::nullopt, false, {}, help, std::nullopt});
 }
 
 Schema& Schema::table(const std::string& name, const std::string& help) {
-  return add({name, KeyType::kTable, "", std::nullopt, false, {}, help});
+  return add({name, KeyType::kTable, "", std::nullopt, false, {}, help, std::nullopt});
 }
 
 Schema& Schema::stage(const std::string& name, const std::string& help) {
-  return add({name, KeyType::kStage, "", std::nullopt, false, {}, help});
+  return add({name, KeyType::kStage, "", std::nullopt, false, {}, help, std::nullopt});
 }
 
 Schema& Schema::extend(const Schema& other) {
@@ -238,8 +287,13 @@ const KeySpec& Options::spec(const std::string& key, std::initializer_list<KeyTy
 
 int64_t Options::integer(const std::string& key) const {
   const KeySpec& k = spec(key, {KeyType::kInt});
-  if (k.fallback.empty()) return table_.get_int_at_least(key, static_cast<int64_t>(*k.min));
-  return table_.get_int_at_least(key, static_cast<int64_t>(*k.min), std::stoll(k.fallback));
+  const int64_t v = k.fallback.empty() ? table_.get_int_at_least(key, static_cast<int64_t>(*k.min))
+                                       : table_.get_int_at_least(key, static_cast<int64_t>(*k.min),
+                                                                 std::stoll(k.fallback));
+  if (k.max && static_cast<double>(v) > *k.max)
+    table_.fail(key, fmt::format("expected an integer from {} to {}, got {}",
+                                 static_cast<int64_t>(*k.min), static_cast<int64_t>(*k.max), v));
+  return v;
 }
 
 double Options::number(const std::string& key) const {
@@ -273,7 +327,15 @@ std::vector<int64_t> Options::integers(const std::string& key) const {
   std::vector<int64_t> fallback;
   const Config parsed = Config::parse("v = " + k.fallback, "schema");
   fallback = parsed.get_int_list("v");
-  return table_.get_int_list(key, fallback);
+  std::vector<int64_t> values = table_.get_int_list(key, fallback);
+  for (int64_t v : values) {
+    const bool below = k.min && static_cast<double>(v) < *k.min;
+    if (below || (k.max && static_cast<double>(v) > *k.max))
+      table_.fail(key, fmt::format("expected each integer from {} to {}, got {}",
+                                   static_cast<int64_t>(k.min.value_or(0)),
+                                   static_cast<int64_t>(k.max.value_or(1e18)), v));
+  }
+  return values;
 }
 
 std::filesystem::path Options::path(const std::string& key) const {

@@ -35,7 +35,7 @@ bool WindowSpec::same_shape(const WindowSpec& o) const {
 
 void WindowSpec::require_road(const std::string& who) const {
   if (road()) return;
-  throw Error(fmt::format(
+  throw UnsupportedData(fmt::format(
       "{}: reads road context (batch.lanes), which this dataset does not provide (its reader "
       "gives no lane geometry, or [dataset.road] sets polylines or points to 0)",
       who));
@@ -43,7 +43,7 @@ void WindowSpec::require_road(const std::string& who) const {
 
 void WindowSpec::require_lane_slots(const std::string& who) const {
   if (layout == Layout::kLanes) return;
-  throw Error(fmt::format(
+  throw UnsupportedData(fmt::format(
       "{}: needs the nine lane-relative slots ([dataset.windows] layout = \"lanes\"); this "
       "dataset's windows are layout \"{}\" ({} agents, nearest first, no lanes)",
       who, layout_name(layout), slots));
@@ -51,7 +51,7 @@ void WindowSpec::require_lane_slots(const std::string& who) const {
 
 void WindowSpec::require_lane_maneuvers(const std::string& who) const {
   if (maneuver && maneuver_rule == ManeuverRule::kLanes && lane_feasible) return;
-  throw Error(fmt::format(
+  throw UnsupportedData(fmt::format(
       "{}: needs lane-change maneuvers and lane feasibility ([dataset.windows] maneuver = "
       "\"lanes\" on a dataset with lanes); this dataset's maneuvers are \"{}\"",
       who, maneuver ? maneuver_rule_name(maneuver_rule) : "none"));
@@ -59,7 +59,7 @@ void WindowSpec::require_lane_maneuvers(const std::string& who) const {
 
 void WindowSpec::require_maneuvers(const std::string& who) const {
   if (maneuver) return;
-  throw Error(
+  throw UnsupportedData(
       fmt::format("{}: trains on maneuver labels (batch.maneuver), which this dataset "
                   "does not give",
                   who));

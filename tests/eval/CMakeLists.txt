@@ -17,16 +17,14 @@ set_target_properties(zoo_eval_tests PROPERTIES
 add_dependencies(zoo_eval_tests zoo baselines fixture_good fixture_flawed fixture_extension)
 zoo_add_test_suites(zoo_eval_tests "eval.")
 
-# Every shipped model passes zoo check (DESIGN §8), in its quick profile
-# (every model but cv has one; the ablations inherit rhino's).
-foreach(model cv vlstm slstm cslstm grip pip stdan wsip gava gameformer multipath giraffe rhino
-    rhino-wo-hg rhino-wo-mm rhino-wo-pdl)
-  set(profile --profile quick)
-  if(model STREQUAL "cv")
-    set(profile)
-  endif()
-  add_test(NAME check.${model}
-    COMMAND zoo check ${PROJECT_SOURCE_DIR}/configs/models/${model}.toml ${profile} --threads 1)
+# Every shipped model config passes zoo check (DESIGN §8) in its quick
+# profile, on each layout it takes (--layout all: a layout its components
+# refuse when built is reported as not taken). The configs are found, not
+# listed: a new configs/models/*.toml is checked without an edit here.
+file(GLOB zoo_model_configs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/models/*.toml)
+foreach(config ${zoo_model_configs})
+  get_filename_component(model ${config} NAME_WE)
+  add_test(NAME check.${model} COMMAND zoo check ${config} --profile quick --threads 1)
 endforeach()
 # PiP reads its plan vehicle's recorded future (the paper's setting): zoo
 # check must name that as the one declared exception, and pass everything
@@ -39,15 +37,3 @@ add_test(NAME check.pip-causal
 set_tests_properties(check.pip-causal PROPERTIES
   PASS_REGULAR_EXPRESSION "pip: 8 of 8 properties passed")
 
-# The layout "nearest" (DESIGN §2, agent layouts): the models that take it
-# pass zoo check on the hand-built pedestrian scenes; every other shipped
-# model refuses an ETH/UCY dataset in one line (check_test.cpp).
-foreach(model cv vlstm slstm grip giraffe rhino rhino-wo-hg rhino-wo-mm rhino-wo-pdl)
-  set(profile --profile quick)
-  if(model STREQUAL "cv")
-    set(profile)
-  endif()
-  add_test(NAME check.${model}.nearest
-    COMMAND zoo check ${PROJECT_SOURCE_DIR}/configs/models/${model}.toml ${profile} --threads 1
-      --layout nearest)
-endforeach()

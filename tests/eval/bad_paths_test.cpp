@@ -130,7 +130,7 @@ TEST(BadSet, EveryKindOfBadOverrideIsOneLine) {
       {"dataset.windows.history=-3", "dataset.windows.history"},
       {"dataset.split.test_fraction=1.5", "dataset.split.test_fraction"},
       {"model.embedding=1000000000000",
-       "cannot be built from [model]"},  // LibTorch cannot allocate it
+       "model.embedding: expected an integer from 1 to 4096"},  // before any allocation
   };
   std::vector<Call> calls;
   for (const Override& o : bad)

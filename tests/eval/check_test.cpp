@@ -165,8 +165,8 @@ TEST(Check, PedestrianScenesHaveTheirShapeAndLayout) {
       << r.out;
   Result bad = run_zoo("check " + kSource + "/configs/models/cv.toml --layout grid");
   EXPECT_EQ(bad.code, 2) << bad.err;
-  EXPECT_NE(bad.err.find("--layout: expected lanes or nearest, got 'grid'"), std::string::npos)
+  EXPECT_NE(bad.err.find("--layout: expected all, lanes or nearest, got 'grid'"), std::string::npos)
       << bad.err;
-  Result agents = run_zoo("check " + kSource + "/configs/models/cv.toml --agents 5");
+  Result agents = run_zoo("check " + kSource + "/configs/models/cv.toml --agents 5 --layout lanes");
   EXPECT_EQ(agents.code, 2) << agents.err;
 }

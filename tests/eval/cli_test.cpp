@@ -98,7 +98,7 @@ TEST(Cli, ComponentTablesAreCheckedAgainstTheirSchemas) {
   Result schema = run_zoo("config schema giraffe_dgcn --markdown");
   ASSERT_EQ(schema.code, 0) << schema.err;
   EXPECT_EQ(schema.out.rfind("| key | type | default | allowed | help |\n", 0), 0u) << schema.out;
-  EXPECT_NE(schema.out.find("| `hidden` | integer | `128` | >= 1 |"), std::string::npos);
+  EXPECT_NE(schema.out.find("| `hidden` | integer | `128` | 1 to 4096 |"), std::string::npos);
   Result text = run_zoo("config schema rhino");
   EXPECT_NE(text.out.find("stage"), std::string::npos) << text.out;
   Result undeclared = run_zoo("config schema nosuch");

@@ -9,6 +9,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <vector>
 
@@ -37,6 +38,7 @@ std::vector<std::string> bad_values(const zoo::KeySpec& key) {
     case KeyType::kInt:
       out = {"'seven'", "1.5", "[1]", "true", "99999999999999999999"};
       below_minimum();
+      if (key.max) out.push_back(std::to_string(static_cast<int64_t>(*key.max) + 1));
       break;
     case KeyType::kNumber:
       out = {"'x'", "nan", "inf", "-inf", "[0.5]", "1e400"};
@@ -53,6 +55,7 @@ std::vector<std::string> bad_values(const zoo::KeySpec& key) {
       break;
     case KeyType::kIntList:
       out = {"'x'", "[1.5]", "['a']", "3", "[99999999999999999999]"};
+      if (key.max) out.push_back("[" + std::to_string(static_cast<int64_t>(*key.max) + 1) + "]");
       break;
     case KeyType::kPath:
       out = {"1", "[1]"};
@@ -116,4 +119,78 @@ TEST(BadValues, EveryDeclaredKeyRefusesValuesOfTheWrongTypeOrRange) {
   });
   EXPECT_GT(components, 10);
   EXPECT_GT(cases, 300);
+}
+
+// Every integer key of every shipped component declares its largest value:
+// a width, a count or a grid size typed with extra digits is refused by the
+// schema check, before anything is allocated.
+TEST(BadValues, EveryIntegerKeyDeclaresAMaximum) {
+  zoo::test::PluginModels plugins;
+  int keys = 0;
+  plugins.registries.for_each([&](const auto& registry) {
+    for (const auto& [name, entry] : registry.entries()) {
+      for (const zoo::KeySpec& key : entry.schema.keys()) {
+        if (key.type != zoo::KeyType::kInt && key.type != zoo::KeyType::kIntList) continue;
+        ++keys;
+        EXPECT_TRUE(key.max.has_value()) << registry.kind() << " '" << name << "': " << key.name;
+      }
+    }
+  });
+  EXPECT_GT(keys, 50);
+}
+
+namespace {
+
+// Every dotted key of an integer (or integer-list) key that a component
+// built from `table` (and the components of its sub-tables) declares.
+void size_keys(const zoo::Registries& r, const zoo::Config& table, const std::string& prefix,
+               std::vector<std::pair<std::string, bool>>& out) {
+  if (table.has("name")) {
+    const std::string name = table.get_string("name");
+    r.for_each([&](const auto& registry) {
+      if (!registry.has(name)) return;
+      for (const zoo::KeySpec& key : registry.entry(name).schema.keys())
+        if (key.type == zoo::KeyType::kInt || key.type == zoo::KeyType::kIntList)
+          out.emplace_back(prefix + key.name, key.type == zoo::KeyType::kIntList);
+    });
+  }
+  for (const std::string& k : table.keys()) {
+    zoo::Config sub;
+    try {
+      sub = table.table(k);
+    } catch (const zoo::Error&) {
+      continue;  // a value, not a table
+    }
+    if (!sub.empty() && sub.has("name")) size_keys(r, sub, prefix + k + ".", out);
+  }
+}
+
+}  // namespace
+
+// The shipped model configs (found, not listed), each size key set to
+// 999999999 as `zoo config check --set` would: one line naming the key,
+// from the schema check that runs before the component is built.
+TEST(BadValues, EveryShippedModelRefusesAHugeSizeNamingTheKey) {
+  zoo::test::PluginModels plugins;
+  int cases = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(ZOO_TEST_SOURCE_DIR "/configs/models")) {
+    if (entry.path().extension() != ".toml") continue;
+    const std::string file = entry.path().string();
+    std::vector<std::pair<std::string, bool>> keys;
+    size_keys(plugins.registries, zoo::Config::load(file).table("model"), "model.", keys);
+    ASSERT_FALSE(keys.empty()) << file;
+    for (const auto& [key, list] : keys) {
+      zoo::Config config = zoo::Config::load(file);
+      config.set(key, list ? "[999999999]" : "999999999");
+      const std::string message =
+          zoo::test::error_of([&] { plugins.registries.create_model(config, zoo::WindowSpec{}); });
+      SCOPED_TRACE(file + ": " + key);
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+      EXPECT_NE(message.find(key + ": expected "), std::string::npos) << message;
+      EXPECT_NE(message.find("999999999"), std::string::npos) << message;
+      ++cases;
+    }
+  }
+  EXPECT_GT(cases, 100);
 }

@@ -94,7 +94,7 @@ TEST(Gava, BadConfigValuesAreOneLineErrors) {
   EXPECT_EQ(error("sector_bands = [0, 2, 4, 2, 4, 6]\n"),
             "gava.toml: model.sector_bands: expected 0 <= lo <= hi in each band, got 4, 2");
   EXPECT_EQ(error("sector_bands = [-1, 2, 2, 4, 4, 6]\n"),
-            "gava.toml: model.sector_bands: expected 0 <= lo <= hi in each band, got -1, 2");
+            "gava.toml: model.sector_bands: expected each integer from 0 to 64, got -1");
   EXPECT_EQ(error("near_speed = 0\n"), "gava.toml: model.near_speed: expected a number > 0, got 0");
   EXPECT_EQ(error("far_speed = 5\n"),
             "gava.toml: model.far_speed: expected a number >= near_speed (9.144), got 5");

@@ -190,7 +190,7 @@ TEST(Grip, BadConfigValuesAreOneLineErrors) {
   EXPECT_EQ(error("channels = []\n"),
             "grip.toml: model.channels: expected a non-empty list of integers >= 1");
   EXPECT_EQ(error("channels = [64, 0]\n"),
-            "grip.toml: model.channels: expected integers >= 1, got 0");
+            "grip.toml: model.channels: expected each integer from 1 to 4096, got 0");
   EXPECT_EQ(error("channels = 64\n"),
             "grip.toml: model.channels: expected an array of integers, got an integer");
   EXPECT_EQ(error("temporal_kernel = 4\n"),

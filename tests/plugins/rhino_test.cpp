@@ -149,7 +149,7 @@ TEST(Rhino, TopologyInferenceGivesTheExactIncidencePerScale) {
               r.registries.graph_builders.create("rhino_hypergraph_topology", bad,
                                                  zoo::BuildContext{r.registries, {}});
             }),
-            "t.toml: scales: expected group sizes >= 2, got 1");
+            "t.toml: scales: expected each integer from 2 to 64, got 1");
   zoo::Config dup = zoo::Config::parse("duplicates = 'drop'\n", "t.toml");
   EXPECT_EQ(error_of([&] {
               r.registries.graph_builders.create("rhino_hypergraph_topology", dup,

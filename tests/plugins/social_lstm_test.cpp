@@ -269,9 +269,10 @@ TEST(SocialLstm, BadConfigValuesAreOneLineErrors) {
   EXPECT_EQ(error("slstm", "grid = 'metric'\npooling = 'conv'\n"),
             "slstm.toml: model.pooling: the metric grid pools with \"fc\" (Alahi et al.'s sum "
             "pooling)");
-  EXPECT_EQ(error("cslstm", "grid = 'metric'\n").rfind("cslstm.toml: model.grid: model 'cslstm' "
-                                                     "has no key 'grid'",
-                                                     0),
+  EXPECT_EQ(error("cslstm", "grid = 'metric'\n")
+                .rfind("cslstm.toml: model.grid: model 'cslstm' "
+                       "has no key 'grid'",
+                       0),
             0u);
   EXPECT_EQ(error("cslstm", "manuevers = true\n"),
             "cslstm.toml: model.manuevers: model 'cslstm' has no key 'manuevers' (did you mean "

@@ -14,4 +14,13 @@ class Error : public std::runtime_error {
   ~Error() override;
 };
 
+// A component refusing data that lacks what it reads (lane slots, lane
+// maneuvers, road context: WindowSpec::require_*). Still an Error, one line;
+// `zoo check` reports it as a layout the model does not take.
+class UnsupportedData : public Error {
+ public:
+  using Error::Error;
+  ~UnsupportedData() override;
+};
+
 }  // namespace zoo

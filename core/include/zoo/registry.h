@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "zoo/config.h"
@@ -130,6 +131,33 @@ class Registry {
   std::string kind_;
   std::map<std::string, Entry> entries_;
 };
+
+// Registers the component class T (a Model, Encoder, ... of `registry`'s
+// kind) under `name`, with the schema it declares once, T::schema(). T is
+// built as T(config, context), T(config, context.window) or T(config),
+// whichever constructor it has; what it needs of the data (lane slots, road
+// context) it refuses in that constructor (WindowSpec::require_*).
+//
+//   zoo::add_component<VanillaLstmModel>(r.models, "vlstm", "V-LSTM: ...");
+template <class T, class Kind>
+void add_component(Registry<Kind>& registry, const std::string& name, std::string description) {
+  static_assert(std::is_base_of_v<Kind, T>, "T must derive from the registry's kind");
+  registry.add(
+      name,
+      [](const Config& config, const BuildContext& context) -> std::unique_ptr<Kind> {
+        if constexpr (std::is_constructible_v<T, const Config&, const BuildContext&>) {
+          return std::make_unique<T>(config, context);
+        } else if constexpr (std::is_constructible_v<T, const Config&, const WindowSpec&>) {
+          return std::make_unique<T>(config, context.window);
+        } else {
+          static_assert(std::is_constructible_v<T, const Config&>,
+                        "T needs a constructor from (Config, BuildContext), (Config, WindowSpec) "
+                        "or (Config)");
+          return std::make_unique<T>(config);
+        }
+      },
+      std::move(description), T::schema());
+}
 
 struct Registries {
   Registry<GraphBuilder> graph_builders{"graph builder"};

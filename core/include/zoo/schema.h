@@ -53,8 +53,13 @@ struct KeySpec {
   bool min_exclusive = false;  // true: > min, else >= min
   std::vector<std::string> choices;
   std::string help;
+  // Integers and integer lists: the largest allowed value (each element's
+  // for a list). Every size, width and count declares one, so that a typo
+  // of an extra digit is refused before anything is allocated.
+  std::optional<double> max;
 
-  // "integer >= 1", "number > 0", "'all' or 'target'": what the key takes.
+  // ">= 1", "1 to 4096", "each 1 to 64", "> 0", "'all' or 'target'": what
+  // the key takes.
   std::string allowed() const;
 };
 
@@ -63,8 +68,13 @@ class Schema {
   Schema() = default;  // undeclared until a key is added
 
   Schema& integer(const std::string& name, int64_t fallback, int64_t min, const std::string& help);
-  // An integer >= min the table must give (no default).
+  // An integer from min to max (a size, a width, a count).
+  Schema& integer(const std::string& name, int64_t fallback, int64_t min, int64_t max,
+                  const std::string& help);
+  // An integer >= min (from min to max) the table must give (no default).
   Schema& required_integer(const std::string& name, int64_t min, const std::string& help);
+  Schema& required_integer(const std::string& name, int64_t min, int64_t max,
+                           const std::string& help);
   Schema& number(const std::string& name, double fallback, const std::string& help);    // finite
   Schema& positive(const std::string& name, double fallback, const std::string& help);  // > 0
   Schema& non_negative(const std::string& name, double fallback, const std::string& help);
@@ -76,6 +86,9 @@ class Schema {
                  const std::string& fallback, const std::string& help);
   Schema& integers(const std::string& name, const std::vector<int64_t>& fallback,
                    const std::string& help);
+  // A list of integers, each from min to max.
+  Schema& integers(const std::string& name, const std::vector<int64_t>& fallback, int64_t min,
+                   int64_t max, const std::string& help);
   // An optional file, resolved against the config that names it.
   Schema& path(const std::string& name, const std::string& help);
   // A sub-table: another component's (checked when that one is built) or

@@ -121,7 +121,7 @@ class ConstantSchedule : public LrSchedule {
 Schema step_keys() {
   return Schema()
       .positive("decay", 0.6, "the factor applied every `every` epochs (at most 1)")
-      .integer("every", 1, 1, "epochs between two decays")
+      .integer("every", 1, 1, 100000, "epochs between two decays")
       .extend(Warmup::schema());
 }
 Schema cosine_keys() {
@@ -132,7 +132,7 @@ Schema cosine_keys() {
 Schema plateau_keys() {
   return Schema()
       .positive("decay", 0.5, "the factor applied at each plateau (at most 1)")
-      .integer("patience", 2, 0, "epochs without improvement before a decay")
+      .integer("patience", 2, 0, 100000, "epochs without improvement before a decay")
       .non_negative("threshold", 1e-4, "an improvement is a fall of more than this fraction")
       .non_negative("min_factor", 0.0, "the factor never falls below this")
       .extend(Warmup::schema());

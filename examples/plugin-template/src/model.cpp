@@ -16,97 +16,72 @@
 
 namespace zoo_model {
 
-zoo::Schema model_schema() {
+zoo::Schema LinearMotionModel::schema() {
   // Each key once: its type, default, allowed range and help. `zoo config
   // schema NAME` prints this; the getters of zoo::Options read from it.
   return zoo::Schema()
-      .integer("frames", 5, 1, "history frames the MLP reads")
-      .integer("hidden", 32, 1, "width of the hidden layer")
+      .integer("frames", 5, 1, 1000, "history frames the MLP reads")
+      .integer("hidden", 32, 1, 4096, "width of the hidden layer")
       .positive("position_scale", 10.0, "m per network unit");
 }
 
-namespace {
-
-// [.., frames * 5] -> hidden -> [.., F * 2]
-struct NetImpl : torch::nn::Module {
-  NetImpl(int64_t in, int64_t hidden, int64_t out)
-      : encode(register_module("encode", torch::nn::Linear(in, hidden))),
-        decode(register_module("decode", torch::nn::Linear(hidden, out))) {}
-  torch::nn::Linear encode, decode;
-};
-TORCH_MODULE(Net);
-
-class LinearMotionModel : public zoo::Model {
- public:
-  LinearMotionModel(const zoo::Config& config, const zoo::WindowSpec& window) : window_(window) {
-    const zoo::Options o(config, model_schema());
-    frames_ = o.integer("frames");
-    future_frames_ = window.future;  // F comes from the dataset, not from a key
-    if (frames_ > window.history) {
-      config.fail("frames", fmt::format("expected at most the dataset's {} history frames, got {}",
-                                        window.history, frames_));
-    }
-    scale_ = o.number("position_scale");
-    net_ = Net(frames_ * 5, o.integer("hidden"), future_frames_ * 2);
+LinearMotionModel::LinearMotionModel(const zoo::Config& config, const zoo::WindowSpec& window)
+    : window_(window) {
+  const zoo::Options o(config, schema());
+  frames_ = o.integer("frames");
+  future_frames_ = window.future;  // F comes from the dataset, not from a key
+  if (frames_ > window.history) {
+    config.fail("frames", fmt::format("expected at most the dataset's {} history frames, got {}",
+                                      window.history, frames_));
   }
+  scale_ = o.number("position_scale");
+  net_ = Net(frames_ * 5, o.integer("hidden"), future_frames_ * 2);
+}
 
-  std::string name() const override { return ZOO_MODEL_NAME; }
-  bool trainable() const override { return true; }
-  std::shared_ptr<torch::nn::Module> module() override { return net_.ptr(); }
+std::string LinearMotionModel::name() const {
+  return ZOO_MODEL_NAME;
+}
 
-  zoo::Prediction predict(const zoo::Batch& batch, const zoo::PredictOptions& options) override {
-    // Inference runs in eval mode without autograd, unless a model holding
-    // this one as a stage asks to keep the graph (options.keep_grad).
-    zoo::nn::EvalScope eval(*net_);
-    std::optional<torch::NoGradGuard> no_grad;
-    if (!options.keep_grad) no_grad.emplace();
-    zoo::Prediction p;
-    p.point = forward(batch) * batch.agent_mask.view({batch.batch_size(), -1, 1, 1});
-    return p;
+zoo::Prediction LinearMotionModel::predict(const zoo::Batch& batch,
+                                           const zoo::PredictOptions& options) {
+  // Inference runs in eval mode without autograd, unless a model holding
+  // this one as a stage asks to keep the graph (options.keep_grad).
+  zoo::nn::EvalScope eval(*net_);
+  std::optional<torch::NoGradGuard> no_grad;
+  if (!options.keep_grad) no_grad.emplace();
+  zoo::Prediction p;
+  p.point = forward(batch) * batch.agent_mask.view({batch.batch_size(), -1, 1, 1});
+  return p;
+}
+
+zoo::LossTerms LinearMotionModel::loss(const zoo::Batch& batch) {
+  auto error = (forward(batch) - batch.future).pow(2).sum(-1);  // [B, N, F]
+  auto mask = batch.future_mask & batch.agent_mask.unsqueeze(-1);
+  auto weight = mask.to(error.scalar_type());
+  auto mse = (error * weight).sum() / weight.sum().clamp_min(1);
+  return {{"total", mse}, {"mse", mse}};
+}
+
+at::Tensor LinearMotionModel::forward(const zoo::Batch& batch) {
+  const int64_t B = batch.batch_size(), N = batch.history.size(1), T = batch.history_frames();
+  window_.check(batch, name());  // one line when the batch has another T or F
+  if (T < frames_) {
+    throw zoo::Error(
+        fmt::format("{}: reads {} history frames, the batch has {}", name(), frames_, T));
   }
-
-  zoo::LossTerms loss(const zoo::Batch& batch) override {
-    auto error = (forward(batch) - batch.future).pow(2).sum(-1);  // [B, N, F]
-    auto mask = batch.future_mask & batch.agent_mask.unsqueeze(-1);
-    auto weight = mask.to(error.scalar_type());
-    auto mse = (error * weight).sum() / weight.sum().clamp_min(1);
-    return {{"total", mse}, {"mse", mse}};
-  }
-
- private:
-  // [B, N, F, 2]: positions in the target-centred frame (zoo/batch.h).
-  at::Tensor forward(const zoo::Batch& batch) {
-    const int64_t B = batch.batch_size(), N = batch.history.size(1), T = batch.history_frames();
-    window_.check(batch, name());  // one line when the batch has another T or F
-    if (T < frames_) {
-      throw zoo::Error(
-          fmt::format("{}: reads {} history frames, the batch has {}", name(), frames_, T));
-    }
-    // Only observed frames count (zoo check feeds garbage to the others):
-    // positions relative to each agent's last observed one, unobserved
-    // frames zeroed, and the observed flag as a fifth feature.
-    const zoo::LastObserved last = zoo::last_observed(batch);  // position [B, N, 2]
-    auto recent = batch.history.slice(2, T - frames_, T);      // [B, N, frames, 4]
-    auto observed = batch.history_mask.slice(2, T - frames_, T).unsqueeze(-1).to(recent.dtype());
-    auto relative = (recent.slice(-1, 0, 2) - last.position.unsqueeze(2)) / scale_;
-    auto features =
-        torch::cat({relative * observed, recent.slice(-1, 2, 4) / scale_ * observed, observed},
-                   -1);  // [B, N, frames, 5]
-    auto hidden = torch::relu(net_->encode(features.reshape({B, N, frames_ * 5})));  // [B, N, H]
-    auto correction = net_->decode(hidden).view({B, N, future_frames_, 2}) * scale_;
-    return zoo::nn::constant_velocity_rollout(batch) + correction;  // [B, N, F, 2]
-  }
-
-  zoo::WindowSpec window_;
-  int64_t frames_ = 0, future_frames_ = 0;
-  double scale_ = 1.0;
-  Net net_{nullptr};
-};
-
-}  // namespace
-
-std::unique_ptr<zoo::Model> make_model(const zoo::Config& config, const zoo::WindowSpec& window) {
-  return std::make_unique<LinearMotionModel>(config, window);
+  // Only observed frames count (zoo check feeds garbage to the others):
+  // positions relative to each agent's last observed one, unobserved
+  // frames zeroed, and the observed flag as a fifth feature.
+  const zoo::LastObserved last = zoo::last_observed(batch);  // position [B, N, 2]
+  auto recent = batch.history.slice(2, T - frames_, T);      // [B, N, frames, 4]
+  auto observed = batch.history_mask.slice(2, T - frames_, T).unsqueeze(-1).to(recent.dtype());
+  auto relative = (recent.slice(-1, 0, 2) - last.position.unsqueeze(2)) / scale_;
+  auto features =
+      torch::cat({relative * observed, recent.slice(-1, 2, 4) / scale_ * observed, observed},
+                 -1);  // [B, N, frames, 5]
+  auto hidden = torch::relu(net_->encode(features.reshape({B, N, frames_ * 5})));  // [B, N, H]
+  auto correction = net_->decode(hidden).view({B, N, future_frames_, 2}) * scale_;
+  return zoo::nn::constant_velocity_rollout(batch) + correction;  // [B, N, F, 2]
 }
 
 }  // namespace zoo_model

@@ -3,18 +3,15 @@
 // with; zoo refuses the plugin when they differ from its own. Nothing here
 // needs editing: the name comes from CMakeLists.txt, the rest from model.cpp.
 #include <zoo/plugin.h>
+#include <zoo/registry.h>
 
 #include "model.h"
 
 namespace {
 
 void register_components(zoo::Registries& registries) {
-  registries.models.add(
-      ZOO_MODEL_NAME,
-      [](const zoo::Config& config, const zoo::BuildContext& context) {
-        return zoo_model::make_model(config, context.window);
-      },
-      "an out-of-tree model plugin (examples/plugin-template)", zoo_model::model_schema());
+  zoo::add_component<zoo_model::LinearMotionModel>(
+      registries.models, ZOO_MODEL_NAME, "an out-of-tree model plugin (examples/plugin-template)");
 }
 
 }  // namespace

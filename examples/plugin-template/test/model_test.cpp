@@ -19,7 +19,7 @@ zoo::Config model_config() {
 // Windows of T 30, F 50 at 10 Hz: what check_model's scenes have.
 std::shared_ptr<zoo::Model> build(uint64_t seed) {
   torch::manual_seed(seed);
-  return zoo_model::make_model(model_config(), zoo::WindowSpec{});
+  return std::make_unique<zoo_model::LinearMotionModel>(model_config(), zoo::WindowSpec{});
 }
 
 TEST(Model, PassesTheConformanceCheck) {
@@ -58,7 +58,7 @@ TEST(Model, RefusesABatchOfAnotherWindowShape) {
 TEST(Model, RejectsAnUndeclaredKeyThroughTheSchema) {
   const zoo::Config c = zoo::Config::parse("[model]\nhiden = 8\n", "bad.toml").table("model");
   try {
-    zoo_model::model_schema().check(c, "model '" ZOO_MODEL_NAME "'");
+    zoo_model::LinearMotionModel::schema().check(c, "model '" ZOO_MODEL_NAME "'");
     FAIL() << "hiden accepted";
   } catch (const zoo::Error& e) {
     EXPECT_NE(std::string(e.what()).find("did you mean 'hidden'"), std::string::npos) << e.what();

@@ -7,7 +7,7 @@
 namespace zoo::baselines {
 
 Schema ConstantVelocityModel::schema() {
-  return Schema().integer("frames", 1, 1, "history frames the velocity is averaged over");
+  return Schema().integer("frames", 1, 1, 1000, "history frames the velocity is averaged over");
 }
 
 ConstantVelocityModel::ConstantVelocityModel(const Config& config)

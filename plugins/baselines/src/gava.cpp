@@ -86,18 +86,19 @@ struct GavaImpl : torch::nn::Module {
 Schema GavaModel::schema() {
   const VisualSector s;
   return Schema()
-      .integer("embedding", 32, 1, "input embedding width")
-      .integer("encoder_hidden", 64, 1, "history encoder LSTM (target and neighbours)")
-      .integer("dynamics_embedding", 32, 1, "the target's own encoding after its linear layer")
-      .integer("heads", 4, 1, "attention heads")
-      .integer("head_size", 48, 1, "query / key / value width per head")
+      .integer("embedding", 32, 1, 4096, "input embedding width")
+      .integer("encoder_hidden", 64, 1, 4096, "history encoder LSTM (target and neighbours)")
+      .integer("dynamics_embedding", 32, 1, 4096,
+               "the target's own encoding after its linear layer")
+      .integer("heads", 4, 1, 64, "attention heads")
+      .integer("head_size", 48, 1, 4096, "query / key / value width per head")
       .flag("relative_state", true,
             "keys and values carry each neighbour's position and velocity relative to the target")
       .positive("near_speed", s.near_speed,
                 "m/s: a target slower than this watches the near band (HLTP: 30 ft/s)")
       .positive("far_speed", s.far_speed,
                 "m/s: a target at least this fast watches the far band (HLTP: 60 ft/s)")
-      .integers("sector_bands", s.bands,
+      .integers("sector_bands", s.bands, 0, 64,
                 "grid rows ahead or behind watched: near lo, hi, middle lo, hi, far lo, hi")
       .non_negative("outside_weight", s.outside_weight,
                     "attention weight of a neighbour outside the watched band (0: ignored)")
@@ -107,6 +108,9 @@ Schema GavaModel::schema() {
 }
 
 GavaModel::GavaModel(const Config& config) : GavaModel(Options(config, schema())) {}
+
+GavaModel::GavaModel(const Config& config, const WindowSpec& window)
+    : GavaModel((window.require_lane_slots("gava"), Options(config, schema()))) {}
 
 GavaModel::GavaModel(const Options& in)
     : ManeuverModel("gava", in), grid_(social_grid_options(in)) {

@@ -13,6 +13,7 @@
 
 #include <zoo/config.h>
 #include <zoo/schema.h>
+#include <zoo/window_spec.h>
 
 #include "maneuver_model.h"
 #include "social_grid.h"
@@ -33,6 +34,8 @@ struct VisualSector {
 class GavaModel : public ManeuverModel {
  public:
   explicit GavaModel(const Config& config);
+  // Registered: refuses a dataset without lane slots (layout "nearest").
+  GavaModel(const Config& config, const WindowSpec& window);
   static Schema schema();
   ~GavaModel() override;
 

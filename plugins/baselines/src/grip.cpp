@@ -130,19 +130,19 @@ struct GripImpl : torch::nn::Module {
 
 Schema GripModel::schema() {
   return Schema()
-      .integers("channels", {64, 64, 64},
+      .integers("channels", {64, 64, 64}, 1, 4096,
                 "non-empty, each >= 1: output width of each graph-convolution block")
-      .integer("temporal_kernel", 5, 1, "odd: temporal convolution length")
-      .integer("max_hop", 2, 0, "hop operators 0..max_hop")
+      .integer("temporal_kernel", 5, 1, 101, "odd: temporal convolution length")
+      .integer("max_hop", 2, 0, 16, "hop operators 0..max_hop")
       .positive("neighbor_distance", 25.0, "m, vehicles closer than this are linked")
       .non_negative("dropout", 0.5,
                     "below 1: in the blocks, between GRU layers and before the output; training "
                     "only")
-      .integer("hidden", 60, 1, "GRU width (encoder and decoder)")
-      .integer("layers", 2, 1, "stacked GRU layers")
+      .integer("hidden", 60, 1, 4096, "GRU width (encoder and decoder)")
+      .integer("layers", 2, 1, 32, "stacked GRU layers")
       .choice("loss_agents", {"all", "target"}, "all",
               "\"all\": every agent in the window; \"target\": slot 0 only")
-      .integer("frame_stride", 2, 1, "data frames per network step")
+      .integer("frame_stride", 2, 1, 100, "data frames per network step")
       .positive("position_scale", 10.0, "metres per network unit")
       .extend(zoo::nn::future_anchor_schema());
 }

@@ -14,16 +14,16 @@ namespace zoo::baselines {
 
 Schema ManeuverModel::decoder_schema(bool maneuvers, int64_t pretrain_epochs) {
   return Schema()
-      .integer("decoder_hidden", 128, 1, "decoder LSTM")
+      .integer("decoder_hidden", 128, 1, 4096, "decoder LSTM")
       .flag("maneuvers", maneuvers, "the 3 x 2 maneuver-based decoder")
       .choice("decoder_output", {"position", "displacement"}, "position",
               "what the decoder's steps are: positions or displacements from the last one")
-      .integer("pretrain_epochs", pretrain_epochs, 0, "MSE epochs before the NLL");
+      .integer("pretrain_epochs", pretrain_epochs, 0, 100000, "MSE epochs before the NLL");
 }
 
 Schema ManeuverModel::input_schema() {
   return Schema()
-      .integer("frame_stride", 2, 1, "data frames per network step")
+      .integer("frame_stride", 2, 1, 100, "data frames per network step")
       .positive("position_scale", 10.0, "metres per network unit")
       .flag("velocity_input", true,
             "the history's (vx, vy) as two more input channels (false: positions and the flag "

@@ -131,12 +131,13 @@ std::vector<std::string> neighbour_slot_names() {
 
 Schema PipModel::schema() {
   return Schema()
-      .integer("embedding", 32, 1, "input embedding width (histories and the plan)")
-      .integer("encoder_hidden", 64, 1, "history encoder LSTM (target and neighbours)")
-      .integer("dynamics_embedding", 32, 1, "the target's own encoding after its linear layer")
-      .integer("conv_depth", 64, 1, "channels of each grid's 3 x 3 convolution")
-      .integer("conv_3x1_depth", 16, 1, "channels of each grid's 3 x 1 convolution")
-      .integer("plan_hidden", 64, 1, "plan encoder LSTM")
+      .integer("embedding", 32, 1, 4096, "input embedding width (histories and the plan)")
+      .integer("encoder_hidden", 64, 1, 4096, "history encoder LSTM (target and neighbours)")
+      .integer("dynamics_embedding", 32, 1, 4096,
+               "the target's own encoding after its linear layer")
+      .integer("conv_depth", 64, 1, 4096, "channels of each grid's 3 x 3 convolution")
+      .integer("conv_3x1_depth", 16, 1, 4096, "channels of each grid's 3 x 1 convolution")
+      .integer("plan_hidden", 64, 1, 4096, "plan encoder LSTM")
       .choice("plan_slot", neighbour_slot_names(), "following",
               "the neighbour slot whose future is the plan (the controllable vehicle)")
       .choice("plan_source", {"ground-truth", "constant-velocity", "none"}, "ground-truth",
@@ -149,6 +150,9 @@ Schema PipModel::schema() {
 }
 
 PipModel::PipModel(const Config& config) : PipModel(Options(config, schema())) {}
+
+PipModel::PipModel(const Config& config, const WindowSpec& window)
+    : PipModel((window.require_lane_slots("pip"), Options(config, schema()))) {}
 
 PipModel::PipModel(const Options& in) : ManeuverModel("pip", in), grid_(social_grid_options(in)) {
   const std::string slot = in.choice("plan_slot");

@@ -12,6 +12,7 @@
 
 #include <zoo/config.h>
 #include <zoo/schema.h>
+#include <zoo/window_spec.h>
 
 #include "maneuver_model.h"
 #include "social_grid.h"
@@ -28,6 +29,8 @@ class PipModel : public ManeuverModel {
   enum class PlanSource { kGroundTruth, kConstantVelocity, kNone };
 
   explicit PipModel(const Config& config);
+  // Registered: refuses a dataset without lane slots (layout "nearest").
+  PipModel(const Config& config, const WindowSpec& window);
   static Schema schema();
   ~PipModel() override;
 

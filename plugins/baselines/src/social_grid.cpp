@@ -52,7 +52,7 @@ at::Tensor cells_with_target(const at::Tensor& cells, int64_t length) {
 
 Schema social_grid_schema() {
   return Schema()
-      .integer("grid_length", 13, 1, "grid cells along the road; at least 5 with conv pooling")
+      .integer("grid_length", 13, 1, 256, "grid cells along the road; at least 5 with conv pooling")
       .positive("grid_cell", 4.572, "m per grid cell (15 ft)");
 }
 
@@ -112,7 +112,7 @@ at::Tensor social_tensor_sum(const at::Tensor& encodings, const at::Tensor& cell
 
 Schema metric_grid_schema() {
   return Schema()
-      .integer("metric_cells", 8, 1, "metric grid: cells per side (N0; grid = \"metric\")")
+      .integer("metric_cells", 8, 1, 256, "metric grid: cells per side (N0; grid = \"metric\")")
       .positive("metric_size", 2.0, "metric grid: m on a side of the neighbourhood");
 }
 

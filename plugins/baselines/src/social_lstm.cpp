@@ -94,13 +94,14 @@ Schema SocialLstmModel::schema(Kind kind) {
                 .extend(metric_grid_schema());
   }
   return Schema()
-      .integer("embedding", 32, 1, "input embedding width")
-      .integer("encoder_hidden", 64, 1, "encoder LSTM (target and neighbours)")
-      .integer("dynamics_embedding", 32, 1, "the target's own encoding after its linear layer")
+      .integer("embedding", 32, 1, 4096, "input embedding width")
+      .integer("encoder_hidden", 64, 1, 4096, "encoder LSTM (target and neighbours)")
+      .integer("dynamics_embedding", 32, 1, 4096,
+               "the target's own encoding after its linear layer")
       .choice("pooling", {"conv", "fc"}, cs ? "conv" : "fc", "social pooling")
-      .integer("conv_depth", 64, 1, "channels of the 3 x 3 convolution (conv)")
-      .integer("conv_3x1_depth", 16, 1, "channels of the 3 x 1 convolution (conv)")
-      .integer("social_embedding", 80, 1, "width of the fully connected pooling (fc)")
+      .integer("conv_depth", 64, 1, 4096, "channels of the 3 x 3 convolution (conv)")
+      .integer("conv_3x1_depth", 16, 1, 4096, "channels of the 3 x 1 convolution (conv)")
+      .integer("social_embedding", 80, 1, 4096, "width of the fully connected pooling (fc)")
       .extend(grids)
       .extend(decoder_schema(cs))
       .extend(input_schema());

@@ -46,4 +46,18 @@ class SocialLstmModel : public ManeuverModel {
   std::shared_ptr<SocialLstmImpl> net_;
 };
 
+// S-LSTM and CS-LSTM as classes of their own, for zoo::add_component.
+class SLstmModel : public SocialLstmModel {
+ public:
+  SLstmModel(const Config& config, const WindowSpec& window)
+      : SocialLstmModel(config, Kind::SLstm, window) {}
+  static Schema schema() { return SocialLstmModel::schema(Kind::SLstm); }
+};
+class CsLstmModel : public SocialLstmModel {
+ public:
+  CsLstmModel(const Config& config, const WindowSpec& window)
+      : SocialLstmModel(config, Kind::CsLstm, window) {}
+  static Schema schema() { return SocialLstmModel::schema(Kind::CsLstm); }
+};
+
 }  // namespace zoo::baselines

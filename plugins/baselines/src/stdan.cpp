@@ -83,10 +83,10 @@ struct StdanImpl : torch::nn::Module {
 
 Schema StdanModel::schema() {
   return Schema()
-      .integer("embedding", 32, 1, "input embedding width")
-      .integer("encoder_hidden", 64, 1, "history encoder LSTM (target and neighbours)")
-      .integer("heads", 4, 1, "attention heads (spatial and temporal)")
-      .integer("head_size", 48, 1, "query / key / value width per head")
+      .integer("embedding", 32, 1, 4096, "input embedding width")
+      .integer("encoder_hidden", 64, 1, 4096, "history encoder LSTM (target and neighbours)")
+      .integer("heads", 4, 1, 64, "attention heads (spatial and temporal)")
+      .integer("head_size", 48, 1, 4096, "query / key / value width per head")
       .flag("mask_absent", true,
             "absent grid cells get no attention (false: STDAN's code, where empty cells are zero "
             "vectors in the softmax)")
@@ -96,6 +96,9 @@ Schema StdanModel::schema() {
 }
 
 StdanModel::StdanModel(const Config& config) : StdanModel(Options(config, schema())) {}
+
+StdanModel::StdanModel(const Config& config, const WindowSpec& window)
+    : StdanModel((window.require_lane_slots("stdan"), Options(config, schema()))) {}
 
 StdanModel::StdanModel(const Options& in)
     : ManeuverModel("stdan", in), grid_(social_grid_options(in)) {

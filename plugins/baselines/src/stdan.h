@@ -12,6 +12,7 @@
 
 #include <zoo/config.h>
 #include <zoo/schema.h>
+#include <zoo/window_spec.h>
 
 #include "maneuver_model.h"
 #include "social_grid.h"
@@ -23,6 +24,8 @@ struct StdanImpl;  // the torch module, defined in stdan.cpp
 class StdanModel : public ManeuverModel {
  public:
   explicit StdanModel(const Config& config);
+  // Registered: refuses a dataset without lane slots (layout "nearest").
+  StdanModel(const Config& config, const WindowSpec& window);
   static Schema schema();
   ~StdanModel() override;
 

@@ -68,10 +68,10 @@ TORCH_MODULE(VanillaLstm);
 
 Schema VanillaLstmModel::schema() {
   return Schema()
-      .integer("embedding", 32, 1, "input embedding width")
-      .integer("encoder_hidden", 64, 1, "encoder LSTM hidden size")
-      .integer("decoder_hidden", 128, 1, "decoder LSTM hidden size")
-      .integer("layers", 1, 1, "stacked layers in each LSTM")
+      .integer("embedding", 32, 1, 4096, "input embedding width")
+      .integer("encoder_hidden", 64, 1, 4096, "encoder LSTM hidden size")
+      .integer("decoder_hidden", 128, 1, 4096, "decoder LSTM hidden size")
+      .integer("layers", 1, 1, 32, "stacked layers in each LSTM")
       .non_negative("dropout", 0.0,
                     "below 1: on the embedding and the encoding, and between stacked LSTM layers; "
                     "training mode only")

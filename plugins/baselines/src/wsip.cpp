@@ -130,19 +130,23 @@ at::Tensor WsipModel::superpose(const at::Tensor& amplitude, const at::Tensor& p
 
 Schema WsipModel::schema() {
   return Schema()
-      .integer("embedding", 32, 1, "input embedding width")
-      .integer("encoder_hidden", 64, 1,
+      .integer("embedding", 32, 1, 4096, "input embedding width")
+      .integer("encoder_hidden", 64, 1, 4096,
                "history encoder LSTM (target and neighbours); the waves' channels")
-      .integer("dynamics_embedding", 32, 1, "the target's own encoding after its linear layer")
-      .integer("local_window", 7, 1, "cells along the road the local pooling superposes (odd)")
-      .integer("wave_blocks", 1, 1, "wave pooling blocks, one after the other")
-      .integer("mlp_ratio", 4, 1, "hidden width of each block's channel MLP, in channels")
+      .integer("dynamics_embedding", 32, 1, 4096,
+               "the target's own encoding after its linear layer")
+      .integer("local_window", 7, 1, 101, "cells along the road the local pooling superposes (odd)")
+      .integer("wave_blocks", 1, 1, 32, "wave pooling blocks, one after the other")
+      .integer("mlp_ratio", 4, 1, 16, "hidden width of each block's channel MLP, in channels")
       .extend(social_grid_schema())
       .extend(decoder_schema(true))
       .extend(input_schema());
 }
 
 WsipModel::WsipModel(const Config& config) : WsipModel(Options(config, schema())) {}
+
+WsipModel::WsipModel(const Config& config, const WindowSpec& window)
+    : WsipModel((window.require_lane_slots("wsip"), Options(config, schema()))) {}
 
 WsipModel::WsipModel(const Options& in)
     : ManeuverModel("wsip", in), grid_(social_grid_options(in)) {

@@ -14,6 +14,7 @@
 
 #include <zoo/config.h>
 #include <zoo/schema.h>
+#include <zoo/window_spec.h>
 
 #include "maneuver_model.h"
 #include "social_grid.h"
@@ -25,6 +26,8 @@ struct WsipImpl;  // the torch module, defined in wsip.cpp
 class WsipModel : public ManeuverModel {
  public:
   explicit WsipModel(const Config& config);
+  // Registered: refuses a dataset without lane slots (layout "nearest").
+  WsipModel(const Config& config, const WindowSpec& window);
   static Schema schema();
   ~WsipModel() override;
 

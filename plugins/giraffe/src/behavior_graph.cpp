@@ -15,7 +15,7 @@ namespace zoo::giraffe {
 // Lambda [3, 3]: "full" relates every behaviour of agent i to every
 // behaviour of agent j; "same" only L-L, K-K and R-R.
 BehaviorGraphBuilder::BehaviorGraphBuilder(const Config& config) {
-  const Options o(config, behavior_graph_schema());
+  const Options o(config, BehaviorGraphBuilder::schema());
   radius_ = o.number("graph_radius");
   scale_ = o.number("graph_scale");
   full_ = o.choice("behavior_relation") == "full";

@@ -17,13 +17,6 @@ namespace zoo::giraffe {
 
 struct GiraffeOptions;
 
-// The keys of each component (schema.cpp; README.md prints them).
-Schema agent_graph_schema();
-Schema behavior_graph_schema();
-Schema diffusion_conv_schema();
-Schema dgcn_schema();
-Schema decoder_schema();
-Schema model_schema();
 struct DiffusionConvImpl;
 struct DgcnEncoderNetImpl;
 struct MultiModalDecoderImpl;
@@ -35,6 +28,7 @@ struct GiraffeNetImpl;
 class AgentGraphBuilder : public GraphBuilder {
  public:
   explicit AgentGraphBuilder(const Config& config);
+  static Schema schema();  // schema.cpp
   ~AgentGraphBuilder() override;
   Graph build(const Batch& batch, const at::Tensor& node_embeddings) override;
 
@@ -49,6 +43,7 @@ class AgentGraphBuilder : public GraphBuilder {
 class BehaviorGraphBuilder : public GraphBuilder {
  public:
   explicit BehaviorGraphBuilder(const Config& config);
+  static Schema schema();  // schema.cpp
   ~BehaviorGraphBuilder() override;
   Graph build(const Batch& batch, const at::Tensor& node_embeddings) override;
 
@@ -62,6 +57,7 @@ class BehaviorGraphBuilder : public GraphBuilder {
 class DiffusionConvEncoder : public Encoder {
  public:
   explicit DiffusionConvEncoder(const Config& config);
+  static Schema schema();  // schema.cpp
   ~DiffusionConvEncoder() override;
   at::Tensor encode(const Batch& batch, const Graph* graph) override;
   int64_t out_features() const override { return out_; }
@@ -77,6 +73,7 @@ class DiffusionConvEncoder : public Encoder {
 class DgcnEncoder : public Encoder {
  public:
   explicit DgcnEncoder(const Config& config);
+  static Schema schema();  // schema.cpp
   ~DgcnEncoder() override;
   at::Tensor encode(const Batch& batch, const Graph* graph) override;
   int64_t out_features() const override;
@@ -92,6 +89,7 @@ class DgcnEncoder : public Encoder {
 class GiraffeGenerator : public Generator {
  public:
   explicit GiraffeGenerator(const Config& config);
+  static Schema schema();  // schema.cpp
   ~GiraffeGenerator() override;
   Prediction generate(const at::Tensor& embeddings, const Batch& batch) override;
   LossTerms loss(const Prediction& prediction, const Batch& batch) override;
@@ -107,6 +105,7 @@ class GiraffeGenerator : public Generator {
 class GiraffeModel : public Model {
  public:
   GiraffeModel(const Config& config, const WindowSpec& window);
+  static Schema schema();  // schema.cpp
   ~GiraffeModel() override;
   std::string name() const override { return "giraffe"; }
   Prediction predict(const Batch& batch, const PredictOptions& options) override;

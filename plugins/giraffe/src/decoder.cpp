@@ -147,8 +147,9 @@ std::pair<torch::Tensor, torch::Tensor> prediction_losses(const torch::Tensor& m
 // ---- component ----
 
 GiraffeGenerator::GiraffeGenerator(const Config& config)
-    : options_(std::make_unique<GiraffeOptions>(parse_options(config, decoder_schema()))) {
-  const int64_t in = Options(config, decoder_schema()).integer("in_features");
+    : options_(
+          std::make_unique<GiraffeOptions>(parse_options(config, GiraffeGenerator::schema()))) {
+  const int64_t in = Options(config, GiraffeGenerator::schema()).integer("in_features");
   net_ = MultiModalDecoder(in, *options_).ptr();
 }
 GiraffeGenerator::~GiraffeGenerator() = default;

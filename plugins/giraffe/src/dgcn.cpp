@@ -97,8 +97,8 @@ Encoding DgcnEncoderNetImpl::forward(const Batch& batch, const torch::Tensor& ad
 // ---- components ----
 
 DiffusionConvEncoder::DiffusionConvEncoder(const Config& config) {
-  const GiraffeOptions o = parse_options(config, diffusion_conv_schema());
-  const Options keys(config, diffusion_conv_schema());
+  const GiraffeOptions o = parse_options(config, DiffusionConvEncoder::schema());
+  const Options keys(config, DiffusionConvEncoder::schema());
   const int64_t in = keys.integer("in_features");
   const int64_t out = keys.integer("out_features");
   out_ = out;
@@ -117,7 +117,7 @@ at::Tensor DiffusionConvEncoder::encode(const Batch&, const Graph* graph) {
 }
 
 DgcnEncoder::DgcnEncoder(const Config& config)
-    : options_(std::make_unique<GiraffeOptions>(parse_options(config, dgcn_schema()))) {
+    : options_(std::make_unique<GiraffeOptions>(parse_options(config, DgcnEncoder::schema()))) {
   net_ = DgcnEncoderNet(*options_).ptr();
 }
 DgcnEncoder::~DgcnEncoder() = default;

@@ -18,7 +18,7 @@ struct GiraffeNetImpl : torch::nn::Module {
 TORCH_MODULE(GiraffeNet);
 
 GiraffeModel::GiraffeModel(const Config& config, const WindowSpec& window)
-    : options_(std::make_unique<GiraffeOptions>(parse_options(config, model_schema()))),
+    : options_(std::make_unique<GiraffeOptions>(parse_options(config, GiraffeModel::schema()))),
       window_(window) {
   net_ = GiraffeNet(*options_).ptr();
 }

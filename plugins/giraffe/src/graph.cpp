@@ -60,7 +60,7 @@ std::vector<torch::Tensor> diffusion_terms(const torch::Tensor& x, const torch::
 }
 
 AgentGraphBuilder::AgentGraphBuilder(const Config& config) {
-  const GiraffeOptions o = parse_options(config, agent_graph_schema());
+  const GiraffeOptions o = parse_options(config, AgentGraphBuilder::schema());
   radius_ = o.graph_radius;
   scale_ = o.graph_scale;
 }

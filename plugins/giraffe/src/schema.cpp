@@ -1,21 +1,22 @@
 // The keys of GIRAFFE's components, declared once (README.md's key tables
 // are printed from these by `zoo config schema NAME --markdown`), and
 // GiraffeOptions read through them.
+#include "components.h"
 #include "nets.h"
 
 #include <zoo/nn/rollout.h>
 
 namespace zoo::giraffe {
 
-Schema agent_graph_schema() {
+Schema AgentGraphBuilder::schema() {
   return Schema()
       .positive("graph_radius", 60.0,
                 "m; agents farther apart (at their last observed frame) share no edge")
       .positive("graph_scale", 20.0, "m; edge weight exp(-d / graph_scale)");
 }
 
-Schema behavior_graph_schema() {
-  return agent_graph_schema().choice(
+Schema BehaviorGraphBuilder::schema() {
+  return AgentGraphBuilder::schema().choice(
       "behavior_relation", {"full", "same"}, "full",
       "Lambda of A^b = A^a (x) Lambda: \"full\" (every behaviour of neighbours linked) or "
       "\"same\" (L to L, K to K, R to R)");
@@ -26,7 +27,7 @@ namespace {
 // The DGCN's own keys (every encoder has them).
 Schema diffusion_keys() {
   return Schema()
-      .integer("order", 2, 1, "K, the diffusion order (K + 1 terms per direction)")
+      .integer("order", 2, 1, 16, "K, the diffusion order (K + 1 terms per direction)")
       .choice("basis", {"diffusion", "chebyshev"}, "diffusion",
               "\"diffusion\": P^k X; \"chebyshev\": T_0 = X, T_1 = P X, T_k = 2 P T_{k-1} - "
               "T_{k-2}");
@@ -34,8 +35,9 @@ Schema diffusion_keys() {
 
 Schema history_keys() {
   return Schema()
-      .integer("embedding", 32, 1, "per-frame input embedding of the history GRU")
-      .integer("hidden", 128, 1, "history GRU width and each DGCN branch; H~ has 2 hidden channels")
+      .integer("embedding", 32, 1, 4096, "per-frame input embedding of the history GRU")
+      .integer("hidden", 128, 1, 4096,
+               "history GRU width and each DGCN branch; H~ has 2 hidden channels")
       .extend(diffusion_keys())
       .positive("position_scale", 10.0, "m per network unit (inputs, displacements, NLL units)")
       .positive("velocity_scale", 10.0, "m/s per network unit");
@@ -44,8 +46,8 @@ Schema history_keys() {
 // The intention predictor's and the decoder's keys, less in_features.
 Schema decoder_keys() {
   return Schema()
-      .integer("latent", 64, 1, "width of the intention predictor's two MLP layers")
-      .integer("decoder_hidden", 128, 1, "GRU decoder width (and its first output MLP layer)")
+      .integer("latent", 64, 1, 4096, "width of the intention predictor's two MLP layers")
+      .integer("decoder_hidden", 128, 1, 4096, "GRU decoder width (and its first output MLP layer)")
       .extend(nn::future_anchor_schema())
       .choice("pred_loss", {"nll", "mse"}, "nll",
               "L_pred: \"nll\" (bivariate Gaussian NLL in position_scale units) or \"mse\" (m^2)")
@@ -57,26 +59,28 @@ Schema decoder_keys() {
 
 }  // namespace
 
-Schema diffusion_conv_schema() {
+Schema DiffusionConvEncoder::schema() {
   return Schema()
-      .required_integer("in_features", 1, "node feature width C of Graph::features [B, V, C]")
-      .required_integer("out_features", 1, "output width per node")
+      .required_integer("in_features", 1, 16384,
+                        "node feature width C of Graph::features [B, V, C]")
+      .required_integer("out_features", 1, 16384, "output width per node")
       .extend(diffusion_keys());
 }
 
-Schema dgcn_schema() {
-  return agent_graph_schema().extend(history_keys());
+Schema DgcnEncoder::schema() {
+  return AgentGraphBuilder::schema().extend(history_keys());
 }
 
-Schema decoder_schema() {
+Schema GiraffeGenerator::schema() {
   return Schema()
-      .required_integer("in_features", 1, "width of the embeddings it decodes (GIRAFFE: 2 hidden)")
+      .required_integer("in_features", 1, 16384,
+                        "width of the embeddings it decodes (GIRAFFE: 2 hidden)")
       .extend(decoder_keys())
       .positive("position_scale", 10.0, "m per network unit (inputs, displacements, NLL units)");
 }
 
-Schema model_schema() {
-  return agent_graph_schema()
+Schema GiraffeModel::schema() {
+  return AgentGraphBuilder::schema()
       .extend(history_keys())
       .extend(decoder_keys())
       .non_negative("loss_fut_weight", 1.0, "weight of L_fut");

@@ -46,16 +46,16 @@ std::vector<Level> GameFormerImpl::forward(const Batch& batch, const torch::Tens
 
 Schema GameFormerModel::schema() {
   return Schema()
-      .integer("width", 64, 1, "token width d (GameFormer: 256)")
-      .integer("heads", 4, 1, "attention heads; width must be a multiple (GameFormer: 8)")
-      .integer("feed_forward", 256, 1, "feed-forward width of every block (GameFormer: 1024)")
+      .integer("width", 64, 1, 4096, "token width d (GameFormer: 256)")
+      .integer("heads", 4, 1, 64, "attention heads; width must be a multiple (GameFormer: 8)")
+      .integer("feed_forward", 256, 1, 4096, "feed-forward width of every block (GameFormer: 1024)")
       .non_negative("dropout", 0.1, "below 1: in every block and head; training mode only")
-      .integer("encoder_layers", 3, 1,
+      .integer("encoder_layers", 3, 1, 32,
                "Transformer layers over the agent and lane tokens (GameFormer: 6 on Waymo, 3 "
                "on nuPlan)")
-      .integer("levels", 3, 0, "K: decoding levels 0 .. K (GameFormer: 3 for interaction)")
-      .integer("modes", 6, 1, "M futures per agent")
-      .integer("segment", 10, 1, "lane points per map token (GameFormer: 10)")
+      .integer("levels", 3, 0, 32, "K: decoding levels 0 .. K (GameFormer: 3 for interaction)")
+      .integer("modes", 6, 1, 64, "M futures per agent")
+      .integer("segment", 10, 1, 100, "lane points per map token (GameFormer: 10)")
       .non_negative("label_smoothing", 0.2,
                     "below 1: of the score's cross entropy (GameFormer: 0.2)")
       .choice("loss_agents", {"all", "target"}, "all",

@@ -139,15 +139,17 @@ struct MultiPathImpl : torch::nn::Module {
 
 Schema MultiPathModel::schema() {
   return Schema()
-      .integer("hidden", 32, 1,
+      .integer("hidden", 32, 1, 4096,
                "h: each agent's history encoding is 2h wide, the road's h, the scene 5h")
-      .integer("blocks", 5, 1, "context-gating blocks per multi-context gating (MultiPath++: 5)")
-      .integer("modes", 6, 1, "M: anchors per head and modes predicted (MultiPath++: 6)")
-      .integer("ensemble", 5, 1, "E: decoder heads whose E x M trajectories are aggregated")
-      .integer("segment", 5, 1, "lane points per road token")
+      .integer("blocks", 5, 1, 32,
+               "context-gating blocks per multi-context gating (MultiPath++: 5)")
+      .integer("modes", 6, 1, 64, "M: anchors per head and modes predicted (MultiPath++: 6)")
+      .integer("ensemble", 5, 1, 64, "E: decoder heads whose E x M trajectories are aggregated")
+      .integer("segment", 5, 1, 100, "lane points per road token")
       .positive("aggregation_radius", 2.0,
                 "m of mean displacement within which a centroid covers a trajectory")
-      .integer("aggregation_iterations", 3, 0, "weighted k-means passes after the greedy choice")
+      .integer("aggregation_iterations", 3, 0, 32,
+               "weighted k-means passes after the greedy choice")
       .extend(feature_scales_schema())
       .extend(zoo::nn::future_anchor_schema());
 }

@@ -18,11 +18,8 @@ struct HypergraphEncoderNetImpl;
 struct RhinoNetImpl;
 struct RhinoOptions;
 
-// The keys of each component (schema.cpp; README.md prints them), and of
-// RHINO's own sub-tables [model.stage], [model.inputs], [model.generator].
-Schema topology_schema();
-Schema hypergraph_encoder_schema();
-Schema model_schema();
+// The keys of RHINO's own sub-tables [model.stage], [model.inputs],
+// [model.generator] (schema.cpp; each component's are its static schema()).
 Schema stage_schema();
 Schema inputs_schema();
 Schema generator_schema();
@@ -38,6 +35,7 @@ std::vector<int64_t> group_sizes_from(const Options& options);
 class HypergraphTopologyBuilder : public GraphBuilder {
  public:
   explicit HypergraphTopologyBuilder(const Config& config);
+  static Schema schema();  // schema.cpp
   ~HypergraphTopologyBuilder() override;
   Graph build(const Batch& batch, const at::Tensor& node_embeddings) override;
 
@@ -52,6 +50,7 @@ class HypergraphTopologyBuilder : public GraphBuilder {
 class HypergraphEncoder : public Encoder {
  public:
   explicit HypergraphEncoder(const Config& config);
+  static Schema schema();  // schema.cpp
   ~HypergraphEncoder() override;
   at::Tensor encode(const Batch& batch, const Graph* graph) override;
   int64_t out_features() const override { return out_; }
@@ -73,6 +72,7 @@ class HypergraphEncoder : public Encoder {
 class RhinoModel : public Model {
  public:
   RhinoModel(const Config& config, const BuildContext& context);
+  static Schema schema();  // schema.cpp
   ~RhinoModel() override;
   std::string name() const override { return "rhino"; }
   Prediction predict(const Batch& batch, const PredictOptions& options) override;

@@ -78,7 +78,7 @@ torch::Tensor HypergraphEncoderNetImpl::forward(const torch::Tensor& x, const to
 // ---- component ----
 
 HypergraphEncoder::HypergraphEncoder(const Config& config) {
-  const Options in(config, hypergraph_encoder_schema());
+  const Options in(config, HypergraphEncoder::schema());
   HypergraphOptions o;
   o.in_features = in.integer("in_features");
   o.dim = in.integer("dim");

@@ -1,5 +1,6 @@
 // The rhino plugin: RHINO's topology builder, hypergraph encoder and model.
 #include <zoo/plugin.h>
+#include <zoo/registry.h>
 
 #include "components.h"
 
@@ -7,30 +8,18 @@ namespace {
 
 void register_components(zoo::Registries& r) {
   using namespace zoo::rhino;
-  r.graph_builders.add(
-      "rhino_hypergraph_topology",
-      [](const zoo::Config& c, const zoo::BuildContext&) {
-        return std::make_unique<HypergraphTopologyBuilder>(c);
-      },
-      "multi-scale hypergraph topology: per node and scale its J most affine nodes "
-      "(cosine affinity), scale 0 pairwise",
-      topology_schema());
-  r.encoders.add(
-      "rhino_hypergraph_encoder",
-      [](const zoo::Config& c, const zoo::BuildContext&) {
-        return std::make_unique<HypergraphEncoder>(c);
-      },
+  using zoo::add_component;
+  add_component<HypergraphTopologyBuilder>(
+      r.graph_builders, "rhino_hypergraph_topology",
+      "multi-scale hypergraph topology: per node and scale its J most affine nodes (cosine "
+      "affinity), scale 0 pairwise");
+  add_component<HypergraphEncoder>(
+      r.encoders, "rhino_hypergraph_encoder",
       "hypergraph relational encoder: node-to-hyperedge (strength, Gumbel categories), "
-      "hyperedge-to-node, scales concatenated",
-      hypergraph_encoder_schema());
-  r.models.add(
-      "rhino",
-      [](const zoo::Config& c, const zoo::BuildContext& context) {
-        return std::make_unique<RhinoModel>(c, context);
-      },
-      "RHINO: hypergraph relational reasoning over GIRAFFE's L/K/R candidates, CVAE, "
-      "two-stage residual motion generator (K samples)",
-      model_schema());
+      "hyperedge-to-node, scales concatenated");
+  add_component<RhinoModel>(r.models, "rhino",
+                            "RHINO: hypergraph relational reasoning over GIRAFFE's L/K/R "
+                            "candidates, CVAE, two-stage residual motion generator (K samples)");
 }
 
 }  // namespace

@@ -77,7 +77,7 @@ RhinoModel::RhinoModel(const Config& config, const BuildContext& context)
     : options_(std::make_unique<RhinoOptions>()), parts_(std::make_unique<Parts>()) {
   RhinoOptions& o = *options_;
   const Config& c = config;
-  const Options in(c, model_schema());
+  const Options in(c, RhinoModel::schema());
   o.dim = in.integer("dim");
   o.samples = in.integer("samples");
   // Absent, train_samples follows samples (not the declared 20).

@@ -15,34 +15,34 @@ Schema duplicates_key() {
 }
 
 Schema scales_key() {
-  return Schema().integers("scales", {2, 3, 5},
+  return Schema().integers("scales", {2, 3, 5}, 2, 64,
                            "group sizes J >= 2 of scales 1..S (scale 0, pairwise, is always "
                            "there)");
 }
 
 }  // namespace
 
-Schema topology_schema() {
+Schema HypergraphTopologyBuilder::schema() {
   return scales_key().extend(duplicates_key());
 }
 
-Schema hypergraph_encoder_schema() {
+Schema HypergraphEncoder::schema() {
   return Schema()
-      .required_integer("in_features", 1, "node input width (RHINO sets it)")
-      .integer("dim", 128, 1, "d: node and hyperedge width of each scale")
+      .required_integer("in_features", 1, 16384, "node input width (RHINO sets it)")
+      .integer("dim", 128, 1, 4096, "d: node and hyperedge width of each scale")
       .extend(scales_key())
-      .integer("categories", 4, 1, "L interaction categories")
+      .integer("categories", 4, 1, 64, "L interaction categories")
       .positive("tau", 1.0, "Gumbel-softmax temperature")
       .flag("gumbel_at_eval", false, "draw the Gumbel noise in eval mode too")
-      .integer("iterations", 1, 1, "node -> hyperedge -> node rounds")
+      .integer("iterations", 1, 1, 32, "node -> hyperedge -> node rounds")
       .extend(duplicates_key());
 }
 
-Schema model_schema() {
+Schema RhinoModel::schema() {
   return Schema()
-      .integer("dim", 128, 1, "d: history embedding (and the encoders' input)")
-      .integer("samples", 20, 1, "K samples at prediction")
-      .integer("train_samples", 20, 1,
+      .integer("dim", 128, 1, 4096, "d: history embedding (and the encoders' input)")
+      .integer("samples", 20, 1, 1000, "K samples at prediction")
+      .integer("train_samples", 20, 1, 1000,
                "K drawn per training step (the variety loss' min over K); absent: samples")
       .positive("position_scale", 10.0, "m per network unit")
       .positive("velocity_scale", 10.0, "m/s per network unit")
@@ -88,11 +88,11 @@ Schema generator_schema() {
       .flag("latent", true, "false: RHINO w/o PDL (no Z; K identical samples)")
       .choice("sample_from", {"posterior", "prior"}, "posterior",
               "where Z is drawn at prediction: the learned posterior, or a learned p(Z | V_T)")
-      .integer("latent_dim", 32, 1, "width of Z")
-      .integer("latent_layers", 1, 1, "MLP layers before F_mu, F_sigma")
-      .integer("latent_width", 128, 1, "their width")
-      .integer("hidden", 64, 1, "GRU and MLP width of each residual stage")
-      .integer("curve_degree", 0, 0,
+      .integer("latent_dim", 32, 1, 4096, "width of Z")
+      .integer("latent_layers", 1, 1, 32, "MLP layers before F_mu, F_sigma")
+      .integer("latent_width", 128, 1, 4096, "their width")
+      .integer("hidden", 64, 1, 4096, "GRU and MLP width of each residual stage")
+      .integer("curve_degree", 0, 0, 16,
                "0: a value per frame (the paper); d > 0: each sample a Bezier curve of degree d "
                "from its anchor");
 }

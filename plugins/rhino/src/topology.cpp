@@ -70,7 +70,7 @@ std::vector<int64_t> group_sizes_from(const Options& options) {
 }
 
 HypergraphTopologyBuilder::HypergraphTopologyBuilder(const Config& config) {
-  const Options in(config, topology_schema());
+  const Options in(config, HypergraphTopologyBuilder::schema());
   group_sizes_ = group_sizes_from(in);
   remove_duplicates_ = in.choice("duplicates") == "remove";
 }
