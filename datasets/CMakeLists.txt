@@ -7,6 +7,7 @@ add_library(zoo_datasets SHARED
   src/collate.cpp
   src/csv.cpp
   src/dataset.cpp
+  src/dataset_schema.cpp
   src/ethucy_reader.cpp
   src/highd_reader.cpp
   src/highd_resample.cpp

@@ -35,3 +35,9 @@ add_subdirectory(python)
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME docs.links
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-doc-links.py ${PROJECT_SOURCE_DIR})
+
+# The key tables of the plugin READMEs and docs/config-keys.md are the
+# declared schemas (scripts/update-readme-schemas.sh rewrites them).
+add_test(NAME docs.schemas
+  COMMAND ${CMAKE_COMMAND} -E env ZOO=$<TARGET_FILE:zoo>
+    bash ${PROJECT_SOURCE_DIR}/scripts/update-readme-schemas.sh --check)

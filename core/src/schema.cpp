@@ -28,8 +28,12 @@ const char* key_type_name(KeyType type) {
       return "integer list";
     case KeyType::kNumberList:
       return "number list";
+    case KeyType::kStringList:
+      return "string list";
     case KeyType::kPath:
       return "path";
+    case KeyType::kPathList:
+      return "path list";
     case KeyType::kTable:
       return "table";
     case KeyType::kStage:
@@ -169,6 +173,29 @@ Schema& Schema::integers(const std::string& name, const std::vector<int64_t>& fa
   return *this;
 }
 
+Schema& Schema::numbers(const std::string& name, const std::string& help) {
+  return add({name, KeyType::kNumberList, "", std::nullopt, false, {}, help, std::nullopt});
+}
+
+Schema& Schema::texts(const std::string& name, const std::vector<std::string>& fallback,
+                      const std::string& help) {
+  std::vector<std::string> items;
+  for (const std::string& v : fallback)
+    items.push_back("\"" + v + "\"");
+  return add({name,
+              KeyType::kStringList,
+              "[" + join(items, ", ") + "]",
+              std::nullopt,
+              false,
+              {},
+              help,
+              std::nullopt});
+}
+
+Schema& Schema::paths(const std::string& name, const std::string& help) {
+  return add({name, KeyType::kPathList, "", std::nullopt, false, {}, help, std::nullopt});
+}
+
 Schema& Schema::path(const std::string& name, const std::string& help) {
   return add({name, KeyType::kPath, "", std::nullopt, false, {}, help, std::nullopt});
 }
@@ -240,6 +267,14 @@ void Schema::check(const Config& table, const std::string& component) const {
         options.path(k.name);
         break;
       case KeyType::kNumberList:
+        options.numbers(k.name);
+        break;
+      case KeyType::kStringList:
+        options.texts(k.name);
+        break;
+      case KeyType::kPathList:
+        options.paths(k.name);
+        break;
       case KeyType::kTable:
       case KeyType::kStage:
         break;  // checked by their own readers
@@ -336,6 +371,25 @@ std::vector<int64_t> Options::integers(const std::string& key) const {
                                    static_cast<int64_t>(k.max.value_or(1e18)), v));
   }
   return values;
+}
+
+std::vector<double> Options::numbers(const std::string& key) const {
+  spec(key, {KeyType::kNumberList});
+  std::vector<double> values = table_.get_double_list(key, {});
+  for (double v : values)
+    if (!std::isfinite(v)) table_.fail(key, fmt::format("expected finite numbers, got {}", v));
+  return values;
+}
+
+std::vector<std::string> Options::texts(const std::string& key) const {
+  const KeySpec& k = spec(key, {KeyType::kStringList});
+  const Config parsed = Config::parse("v = " + k.fallback, "schema");
+  return table_.get_string_list(key, parsed.get_string_list("v"));
+}
+
+std::vector<std::filesystem::path> Options::paths(const std::string& key) const {
+  spec(key, {KeyType::kPathList});
+  return table_.has(key) ? table_.get_path_list(key) : std::vector<std::filesystem::path>{};
 }
 
 std::filesystem::path Options::path(const std::string& key) const {

@@ -82,6 +82,9 @@ DatasetSpec shape_of(const Config& d) {
     d.fail("frame_rate", fmt::format("expected Hz > 0, got {}", s.frame_rate));
 
   Config w = d.table("windows");
+  windows_schema().check(w, "[dataset.windows]");
+  road_schema().check(d.table("road"), "[dataset.road]");
+  split_schema().check(d.table("split"), "[dataset.split]");
   s.windows.history = static_cast<int>(w.get_int_at_least("history", 1, 30));
   s.windows.future = static_cast<int>(w.get_int_at_least("future", 1, 50));
   s.windows.stride = static_cast<int>(w.get_int_at_least("stride", 1, 10));

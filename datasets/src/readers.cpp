@@ -8,6 +8,7 @@
 
 #include <zoo/error.h>
 
+#include "zoo/datasets/dataset.h"
 #include "zoo/datasets/ethucy.h"
 #include "zoo/datasets/highd.h"
 #include "zoo/datasets/ngsim.h"
@@ -63,6 +64,10 @@ std::pair<double, double> segment(const Config& d) {
 // velocities are the simulator's state at each frame: causal.
 class SyntheticReader : public Reader {
  public:
+  static Schema schema() {
+    return dataset_schema().table(
+        "simulation", "[dataset.simulation]: the simulated highway (datasets/synthetic/README.md)");
+  }
   explicit SyntheticReader(const Config& d)
       : simulation_(d.table("simulation")), frame_rate_(d.get_double("frame_rate", 10.0)) {
     check_synthetic_config(simulation_);
@@ -79,6 +84,16 @@ class SyntheticReader : public Reader {
 // "ngsim": the NGSIM trajectory exports (datasets/READERS.md).
 class NgsimReader : public Reader {
  public:
+  static Schema schema() {
+    return dataset_schema()
+        .paths("files", "the trajectory CSV files or folders (required)")
+        .number("lane_width", 3.6576, "> 0: metres per lane (NGSIM's 12 ft)")
+        .integer("main_lanes", 5, 1, 64, "main lanes; lanes beyond them are auxiliary")
+        .choice("auxiliary", {"drop", "clip"}, "drop",
+                "rows on auxiliary lanes: dropped, or kept outside the lane slots")
+        .text("location", "", "keep one Location (us-101, i-80; \"\": every one)")
+        .numbers("segment", "[min_x, max_x]: a straight stretch in metres (default: the road)");
+  }
   explicit NgsimReader(const Config& d) {
     const double frame_rate = d.get_double("frame_rate", 10.0);
     if (frame_rate != 10.0) {
@@ -113,6 +128,11 @@ class NgsimReader : public Reader {
 // "highd": the HighD recordings, resampled causally to frame_rate.
 class HighdReader : public Reader {
  public:
+  static Schema schema() {
+    return dataset_schema()
+        .paths("files", "recording folders or NN_tracks.csv files (required)")
+        .numbers("segment", "[min_x, max_x]: a stretch in metres (default: the road)");
+  }
   explicit HighdReader(const Config& d) {
     o_.frame_rate = d.get_double("frame_rate", 10.0);
     std::tie(o_.min_x, o_.max_x) = segment(d);
@@ -138,6 +158,13 @@ class HighdReader : public Reader {
 // fixes the split of its files' windows (the leave-one-scene-out folds).
 class EthUcyReader : public Reader {
  public:
+  static Schema schema() {
+    return dataset_schema()
+        .paths("train", "the training split's files (required)")
+        .paths("val", "the validation split's files")
+        .paths("test", "the test split's files")
+        .integer("frame_step", 10, 1, 1000, "frame ids per annotation step");
+  }
   explicit EthUcyReader(const Config& d) {
     if (!d.has("frame_rate"))
       d.fail("frame_rate",
@@ -177,24 +204,20 @@ class EthUcyReader : public Reader {
   std::string fingerprint_;
 };
 
-template <class T>
-Registry<Reader>::Factory reader_factory() {
-  return [](const Config& d, const BuildContext&) { return std::make_unique<T>(d); };
-}
-
 }  // namespace
 
 void register_builtin_readers(Registries& registries) {
-  registries.readers.add("ngsim", reader_factory<NgsimReader>(),
-                         "NGSIM US-101 / I-80 trajectory exports (files, lane_width, main_lanes, "
-                         "auxiliary, segment, location)");
-  registries.readers.add("highd", reader_factory<HighdReader>(),
-                         "HighD recordings, resampled causally to frame_rate (files, segment)");
-  registries.readers.add("ethucy", reader_factory<EthUcyReader>(),
-                         "ETH/UCY pedestrians, frame ped x y in metres (train, val, test, "
-                         "frame_step); layout \"nearest\", world frame");
-  registries.readers.add("synthetic", reader_factory<SyntheticReader>(),
-                         "the simulated highway of [dataset.simulation] (IDM and MOBIL drivers)");
+  add_component<NgsimReader>(registries.readers, "ngsim",
+                             "NGSIM US-101 / I-80 trajectory exports (files, lane_width, "
+                             "main_lanes, auxiliary, segment, location)");
+  add_component<HighdReader>(registries.readers, "highd",
+                             "HighD recordings, resampled causally to frame_rate (files, segment)");
+  add_component<EthUcyReader>(registries.readers, "ethucy",
+                              "ETH/UCY pedestrians, frame ped x y in metres (train, val, test, "
+                              "frame_step); layout \"nearest\", world frame");
+  add_component<SyntheticReader>(
+      registries.readers, "synthetic",
+      "the simulated highway of [dataset.simulation] (IDM and MOBIL drivers)");
 }
 
 }  // namespace zoo::data

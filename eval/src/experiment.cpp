@@ -114,9 +114,24 @@ void read_run(const Config& experiment, const std::string& name, const Sweep& sw
 
 }  // namespace
 
+Schema experiment_schema() {
+  return Schema()
+      .integer("seed", 0, 0, int64_t{1} << 62, "the runs' seed (--seed overrides it)")
+      .integers("seeds", {}, 0, int64_t{1} << 62, "one run of each model per seed, instead of seed")
+      .path("dataset", "the dataset config (or datasets)")
+      .paths("datasets", "one experiment per dataset config, one report over them")
+      .table("dataset_overrides", "merged over the dataset's [dataset]")
+      .table("run_overrides", "merged over every run's model config")
+      .texts("runs", {}, "the runs, in the report's order (each a [runs.NAME] table)")
+      .path("published", "published figures beside ours (configs/paper/*.toml)")
+      .paths("published_scenes", "published ADE / FDE per scene, with datasets")
+      .table("intervals", "paired bootstrap intervals: baselines, against, resamples, seed");
+}
+
 Experiment Experiment::read(const Config& file, std::optional<uint64_t> seed, int dataset_index) {
   Experiment x;
   const Config e = file.table("experiment");
+  experiment_schema().check(e, "[experiment]");
   x.name = e.get_string("name");
   x.seeds = read_seeds(e, seed);
   // experiment.published: a file of published figures to show beside ours (published.h).

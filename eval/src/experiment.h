@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <zoo/config.h>
+#include <zoo/schema.h>
 
 #include "published.h"
 #include "published_scenes.h"
@@ -26,6 +27,10 @@ struct RunSpec {
   uint64_t seed = 0;
   std::string column;  // the report column (runs differing in their seed only share one)
 };
+
+// The [experiment] table's keys (zoo config schema experiment); `name`
+// (required) besides them.
+Schema experiment_schema();
 
 struct Experiment {
   std::string name;

@@ -114,6 +114,28 @@ std::vector<std::pair<std::string, std::shared_ptr<Metric>>> read_metrics(
 
 }  // namespace
 
+Schema eval_schema() {
+  return Schema()
+      .integer("batch_size", 256, 1, 1 << 20, "windows per evaluation batch")
+      .integer("max_windows", 0, 0, int64_t{1} << 40,
+               "score this many test windows, a seeded draw (0: all)")
+      .integers("horizons", {}, 1, 100000,
+                "frames after t scored by RMSE and NLL (default: 10 .. 50 when F >= 50, else "
+                "F's quarters)")
+      .number("miss_threshold", 2.0, "> 0: metres beyond which a final point is a miss")
+      .choice("best_of", {"per-agent", "scene"}, "per-agent",
+              "best of K: each agent's minimum, or the scene's joint one (Social-GAN)")
+      .choice("min_ade_at", {"own", "min-fde"}, "own",
+              "minADE: each sample's own mean error, or that of the sample of minFDE")
+      .texts("metrics", builtin_metric_names(),
+             "the metrics computed: the built-in ones and registered ones, each with its "
+             "[eval.NAME] table")
+      .integer("samples", 0, 0, 1000, "K samples of a generative model (0: the model's own)")
+      .text("precision", "fp32", "\"fp32\", \"bf16\", \"bf16-recurrent\" or \"auto\"")
+      .flag("target_only", true,
+            "predict the target slot only when every metric reads only it (the same scores)");
+}
+
 RunPlan read_plan(const Config& c, const WindowSpec& window, uint64_t seed,
                   Registries& registries) {
   RunPlan plan;
@@ -139,6 +161,15 @@ RunPlan read_plan(const Config& c, const WindowSpec& window, uint64_t seed,
                                     ? eval::MinAdeAt::kMinFde
                                     : eval::MinAdeAt::kOwn;
   plan.metrics = read_metrics(e, BuildContext{registries, window});
+  {
+    // The declared keys, and one [eval.NAME] table per registered metric listed.
+    Schema declared = eval_schema();
+    for (const std::string& name : Options(e, eval_schema()).texts("metrics"))
+      if (std::count(builtin_metric_names().begin(), builtin_metric_names().end(), name) == 0 &&
+          !declared.has(name))
+        declared.table(name, "metric '" + name + "'");
+    declared.check(e, "[eval]");
+  }
   plan.predict.samples = e.get_int("samples", 0);
   if (plan.predict.samples < 0) e.fail("samples", "expected 0 (the model's default) or more");
   plan.precision = precision_from_config(e, "precision");

@@ -70,6 +70,9 @@ struct RunPlan {
 // metrics, and always computed (the reports read them).
 const std::vector<std::string>& builtin_metric_names();
 // `window`: the dataset's (the horizons must fit its F; metrics are built for it).
+// The [eval] table's keys (zoo config schema eval).
+Schema eval_schema();
+
 RunPlan read_plan(const Config& model_config, const WindowSpec& window, uint64_t seed,
                   Registries& registries);
 

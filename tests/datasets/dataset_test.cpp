@@ -122,9 +122,9 @@ TEST(Dataset, EveryKeyHasItsCheck) {
   EXPECT_EQ(bad("[dataset.road]\npoints = 1\n"),
             "tiny.toml: dataset.road.points: expected an integer >= 2, got 1");
   EXPECT_EQ(bad("[dataset.road]\npolylines = 100000\n"),
-            "tiny.toml: dataset.road.polylines: expected at most 256 polylines, got 100000");
+            "tiny.toml: dataset.road.polylines: expected an integer from 0 to 256, got 100000");
   EXPECT_EQ(bad("[dataset.road]\npoints = 5000\n"),
-            "tiny.toml: dataset.road.points: expected at most 1000 points, got 5000");
+            "tiny.toml: dataset.road.points: expected an integer from 2 to 1000, got 5000");
   EXPECT_EQ(bad("[dataset.road]\npoints = 'many'\n").rfind("tiny.toml: dataset.road.points: ", 0),
             0u);
   EXPECT_EQ(bad("[dataset.split]\nby = 'lane'\n"),
@@ -184,10 +184,11 @@ TEST(Dataset, EveryKeyHasItsCheck) {
       DatasetSpec::from_config(small("velocity = 'backward'\n").table("dataset")).windows.velocity,
       VelocitySource::kBackward);
   zoo::Config typo = small("strid = 3\n");
-  open_dataset(typo.table("dataset"), cache.path, nullptr);
-  EXPECT_EQ(
-      error_of([&] { typo.check_unused(); }),
-      "tiny.toml: dataset.windows.strid: unknown key (did you mean 'dataset.windows.stride'?)");
+  EXPECT_EQ(error_of([&] { open_dataset(typo.table("dataset"), cache.path, nullptr); })
+                .rfind("tiny.toml: dataset.windows.strid: [dataset.windows] has no key 'strid' "
+                       "(did you mean 'stride'? its keys: history, future, stride,",
+                       0),
+            0u);
 }
 
 TEST(Loader, BatchesCoverTheSplitShuffledBySeedAndEpoch) {

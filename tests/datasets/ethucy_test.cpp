@@ -141,7 +141,7 @@ TEST(EthUcy, EveryKeyHasItsCheck) {
             p + "windows.protocol: expected 'every-agent' or 'sgan', got 'all'");
   EXPECT_EQ(bad(files, "agents = 0\n"), p + "windows.agents: expected an integer >= 1, got 0");
   EXPECT_EQ(bad(files, "agents = 33\n"),
-            p + "windows.agents: expected at most 32 agent slots, got 33");
+            p + "windows.agents: expected an integer from 1 to 32, got 33");
   EXPECT_EQ(bad(files, "radius = 0.0\n"), p + "windows.radius: expected metres > 0");
   EXPECT_EQ(bad(files, "turn_degrees = 180.0\n"),
             p + "windows.turn_degrees: expected degrees in (0, 180), got 180");

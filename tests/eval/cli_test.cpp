@@ -103,7 +103,7 @@ TEST(Cli, ComponentTablesAreCheckedAgainstTheirSchemas) {
   EXPECT_NE(text.out.find("stage"), std::string::npos) << text.out;
   Result undeclared = run_zoo("config schema nosuch");
   EXPECT_EQ(undeclared.code, 1);
-  EXPECT_NE(undeclared.err.find("no component named 'nosuch'"), std::string::npos);
+  EXPECT_NE(undeclared.err.find("no table or component named 'nosuch'"), std::string::npos);
   Result json = run_zoo("plugins --json");
   const zoo::JsonValue v = zoo::parse_json(json.out, "plugins");
   int with_schema = 0;

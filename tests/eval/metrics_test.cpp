@@ -470,7 +470,7 @@ TEST(Metrics, BadConfigValuesAreOneLineErrors) {
   EXPECT_EQ(
       e, "m.toml: protocol: expected \"point\", \"best-of-K\" or \"mean-of-K\", got \"best-of-k\"");
   e = error_for("rmse", "horizons = [0, 10]\n");
-  EXPECT_EQ(e, "m.toml: horizons: expected future frames >= 1, got 0");
+  EXPECT_EQ(e, "m.toml: horizons: expected each integer from 1 to 100000, got 0");
   e = error_for("nll", "horizons = [10, 10]\n");
   EXPECT_EQ(e, "m.toml: horizons: horizon 10 is listed twice");
   e = error_for("nll", "horizons = []\n");

@@ -475,7 +475,7 @@ TEST(Pipeline, BadExperimentsAreOneLineErrors) {
   Result typo = run_with(head + "runs = ['cv']\nsede = 1\n[runs.cv]\nmodel = '" + kSource +
                          "/configs/models/cv.toml'\n");
   EXPECT_EQ(typo.code, 1);
-  EXPECT_NE(typo.err.find("experiment.sede: unknown key (did you mean 'experiment.seed'?)"),
+  EXPECT_NE(typo.err.find("experiment.sede: [experiment] has no key 'sede' (did you mean 'seed'?"),
             std::string::npos)
       << typo.err;
   Result missing_table = run_with(head + "runs = ['cv', 'gone']\n[runs.cv]\nmodel = '" + kSource +

@@ -46,7 +46,7 @@ TEST(RunOverrides, BadOnesAreOneLineNamingTheKey) {
       t.zoo("run " + experiment(t, "[experiment.run_overrides.train]\nepocs = 1").string() +
             " --out " + (t.dir.path / "a").string());
   EXPECT_NE(misspelt.code, 0);
-  EXPECT_NE(misspelt.err.find("train.epocs: unknown key (did you mean 'train.epochs'?)"),
+  EXPECT_NE(misspelt.err.find("train.epocs: [train] has no key 'epocs' (did you mean 'epochs'?"),
             std::string::npos)
       << misspelt.err;
   auto scalar = t.zoo("run " + experiment(t, "run_overrides = 3").string() + " --out " +

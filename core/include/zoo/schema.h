@@ -35,7 +35,9 @@ enum class KeyType {
   kChoice,
   kIntList,
   kNumberList,
+  kStringList,
   kPath,
+  kPathList,
   kTable,
   kStage,
 };
@@ -89,8 +91,15 @@ class Schema {
   // A list of integers, each from min to max.
   Schema& integers(const std::string& name, const std::vector<int64_t>& fallback, int64_t min,
                    int64_t max, const std::string& help);
+  // A list of numbers (no default: absent means what `help` says).
+  Schema& numbers(const std::string& name, const std::string& help);
+  // A list of strings, `fallback` when absent.
+  Schema& texts(const std::string& name, const std::vector<std::string>& fallback,
+                const std::string& help);
   // An optional file, resolved against the config that names it.
   Schema& path(const std::string& name, const std::string& help);
+  // Files: a string or a list of strings, each resolved like path().
+  Schema& paths(const std::string& name, const std::string& help);
   // A sub-table: another component's (checked when that one is built) or
   // one the component reads with Options::table and checks itself.
   Schema& table(const std::string& name, const std::string& help);
@@ -140,7 +149,10 @@ class Options {
   std::string text(const std::string& key) const;
   std::string choice(const std::string& key) const;
   std::vector<int64_t> integers(const std::string& key) const;
-  std::filesystem::path path(const std::string& key) const;  // empty when absent
+  std::vector<double> numbers(const std::string& key) const;  // empty when absent
+  std::vector<std::string> texts(const std::string& key) const;
+  std::vector<std::filesystem::path> paths(const std::string& key) const;  // empty when absent
+  std::filesystem::path path(const std::string& key) const;                // empty when absent
   Config table(const std::string& key) const;
   bool has(const std::string& key) const { return table_.has(key); }
   const Config& config() const { return table_; }

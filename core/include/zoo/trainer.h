@@ -76,6 +76,9 @@ struct TrainOptions {
   // schedule tables, built from `registries` (null: the built-in ones);
   // each bad value is a one-line error.
   static TrainOptions from_config(const Config& train, Registries* registries = nullptr);
+  // The [train] table's keys (zoo config schema train); the loader's
+  // batch_size, max_windows and val_max_windows among them.
+  static Schema schema();
 
   // The optimizer and schedule to use: the tables', or the defaults.
   std::shared_ptr<const Optimizer> optimizer_or_default() const;

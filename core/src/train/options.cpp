@@ -30,16 +30,42 @@ std::shared_ptr<const T> build_table(const Config& train, const std::string& key
 
 }  // namespace
 
+Schema TrainOptions::schema() {
+  const TrainOptions d;
+  return Schema()
+      .integer("epochs", d.epochs, 1, 100000, "epochs at most (early stopping may end sooner)")
+      .positive("lr", d.lr, "learning rate (the schedule's factor multiplies it)")
+      .number("lr_decay", d.lr_decay,
+              "in (0, 1]: the default step schedule's factor (without [train.schedule])")
+      .integer("lr_step", d.lr_step, 1, 100000, "epochs between two decays of the default schedule")
+      .number("grad_clip", d.grad_clip, ">= 0: the largest gradient norm (0: no clipping)")
+      .non_negative("weight_decay", d.weight_decay,
+                    "the default Adam's L2 decay (without [train.optimizer])")
+      .integer("patience", d.patience, 0, 100000,
+               "early stopping: epochs without an improvement (0: off)")
+      .non_negative("min_delta", d.min_delta, "an improvement is a fall of more than this")
+      .text("precision", "fp32",
+            "\"fp32\", \"bf16\", \"bf16-recurrent\" or \"auto\": the loss forward's products")
+      .table("optimizer", "[train.optimizer]: name = adam, adamw or sgd, and its keys")
+      .table("schedule", "[train.schedule]: name = step, cosine, plateau or none, and its keys")
+      .integer("batch_size", 64, 1, 1 << 20, "windows per training batch")
+      .integer("max_windows", 0, 0, int64_t{1} << 40,
+               "train on this many windows, a seeded draw (0: all)")
+      .integer("val_max_windows", 0, 0, int64_t{1} << 40, "validate on this many windows (0: all)");
+}
+
 TrainOptions TrainOptions::from_config(const Config& c, Registries* registries) {
+  schema().check(c, "[train]");
+  const Options in(c, schema());
   TrainOptions o;
-  o.epochs = c.get_int_at_least("epochs", 1, o.epochs);
-  o.lr = c.get_positive("lr", o.lr);
-  o.lr_decay = c.get_double("lr_decay", o.lr_decay);
-  o.lr_step = c.get_int_at_least("lr_step", 1, o.lr_step);
-  o.grad_clip = c.get_double("grad_clip", o.grad_clip);
-  o.weight_decay = c.get_non_negative("weight_decay", o.weight_decay);
-  o.patience = c.get_int_at_least("patience", 0, o.patience);
-  o.min_delta = c.get_non_negative("min_delta", o.min_delta);
+  o.epochs = in.integer("epochs");
+  o.lr = in.number("lr");
+  o.lr_decay = in.number("lr_decay");
+  o.lr_step = in.integer("lr_step");
+  o.grad_clip = in.number("grad_clip");
+  o.weight_decay = in.number("weight_decay");
+  o.patience = in.integer("patience");
+  o.min_delta = in.number("min_delta");
   o.precision = precision_from_config(c, "precision");
   if (!(o.lr_decay > 0 && o.lr_decay <= 1)) {
     c.fail("lr_decay", fmt::format("expected a number in (0, 1], got {}", o.lr_decay));

@@ -112,26 +112,38 @@ double miss_threshold_from_config(const Config& config) {
 
 }  // namespace
 
+static Schema protocol_keys() {
+  return Schema().text("protocol", "point",
+                       "\"point\", \"best-of-K\" or \"mean-of-K\": which prediction is scored");
+}
+static Schema horizon_keys() {
+  return Schema().integers("horizons", {10, 20, 30, 40, 50}, 1, 100000,
+                           "frames after t, each at most F");
+}
+
 void register_builtin_metrics(Registries& registries) {
   registries.metrics.add(
       "rmse",
       [](const Config& c, const BuildContext&) -> std::unique_ptr<Metric> {
         return std::make_unique<RmseMetric>(protocol_from_config(c), horizons_from_config(c));
       },
-      "RMSE of the target per horizon (rmse, rmse_lat, rmse_lon), metres");
+      "RMSE of the target per horizon (rmse, rmse_lat, rmse_lon), metres",
+      protocol_keys().extend(horizon_keys()));
   registries.metrics.add(
       "displacement",
       [](const Config& c, const BuildContext&) -> std::unique_ptr<Metric> {
         return std::make_unique<DisplacementMetric>(protocol_from_config(c),
                                                     miss_threshold_from_config(c));
       },
-      "ADE, FDE and miss rate of the target (min over K for best-of-K), metres");
+      "ADE, FDE and miss rate of the target (min over K for best-of-K), metres",
+      protocol_keys().number("miss_threshold", 2.0,
+                             "> 0: metres beyond which a final point is a miss"));
   registries.metrics.add(
       "nll",
       [](const Config& c, const BuildContext&) -> std::unique_ptr<Metric> {
         return std::make_unique<NllMetric>(horizons_from_config(c));
       },
-      "NLL of the target under the Gaussian mixture per horizon, nats");
+      "NLL of the target under the Gaussian mixture per horizon, nats", horizon_keys());
   registries.metrics.add(
       "intention",
       [](const Config&, const BuildContext&) -> std::unique_ptr<Metric> {

@@ -44,6 +44,13 @@ struct OpenedDataset {
 // Reads and checks every key of a [dataset] table, the format-specific ones
 // included, without reading or simulating anything (zoo config check). The
 // reader comes from `registries` (nullptr: the built-in readers).
+// The declared keys of [dataset] (those every reader takes) and of its
+// sub-tables windows, split and road (dataset_schema.cpp).
+Schema dataset_schema();
+Schema windows_schema();
+Schema split_schema();
+Schema road_schema();
+
 DatasetSpec check_dataset_config(const Config& dataset, Registries* registries = nullptr);
 
 // Where caches live: $ZOO_CACHE_DIR, else $XDG_CACHE_HOME/zoo, else ~/.cache/zoo.
