@@ -32,38 +32,25 @@ Betas betas_from(const Options& o) {
   return {o.number("beta1"), o.number("beta2"), o.number("eps"), o.number("weight_decay")};
 }
 
-// Adam; weight_decay is L2 added to the gradient (torch's Adam).
-class Adam : public Optimizer {
+// Adam (TorchOptimizer torch::optim::Adam: weight_decay is L2 added to
+// the gradient) or AdamW (torch::optim::AdamW: the decay acts on the
+// weights, apart from the gradient; Loshchilov and Hutter).
+template <class TorchOptimizer, class TorchOptions>
+class AdamFamily : public Optimizer {
  public:
-  explicit Adam(Betas b) : b_(b) {}
+  explicit AdamFamily(Betas b) : b_(b) {}
   std::unique_ptr<torch::optim::Optimizer> build(const std::vector<at::Tensor>& parameters,
                                                  double lr) const override {
-    return std::make_unique<torch::optim::Adam>(parameters, torch::optim::AdamOptions(lr)
-                                                                .betas({b_.beta1, b_.beta2})
-                                                                .eps(b_.eps)
-                                                                .weight_decay(b_.weight_decay));
+    return std::make_unique<TorchOptimizer>(
+        parameters,
+        TorchOptions(lr).betas({b_.beta1, b_.beta2}).eps(b_.eps).weight_decay(b_.weight_decay));
   }
 
  private:
   Betas b_;
 };
-
-// AdamW: the decay acts on the weights, apart from the gradient
-// (Loshchilov and Hutter).
-class AdamW : public Optimizer {
- public:
-  explicit AdamW(Betas b) : b_(b) {}
-  std::unique_ptr<torch::optim::Optimizer> build(const std::vector<at::Tensor>& parameters,
-                                                 double lr) const override {
-    return std::make_unique<torch::optim::AdamW>(parameters, torch::optim::AdamWOptions(lr)
-                                                                 .betas({b_.beta1, b_.beta2})
-                                                                 .eps(b_.eps)
-                                                                 .weight_decay(b_.weight_decay));
-  }
-
- private:
-  Betas b_;
-};
+using Adam = AdamFamily<torch::optim::Adam, torch::optim::AdamOptions>;
+using AdamW = AdamFamily<torch::optim::AdamW, torch::optim::AdamWOptions>;
 
 Schema sgd_schema() {
   return Schema()
