@@ -153,6 +153,10 @@ TEST(Trainer, InterruptSavesAndResumeContinuesExactly) {
   EXPECT_TRUE(first.interrupted);
   EXPECT_EQ(first.completed_epochs, 1);
   s2.interrupt_epoch_ = -1;
+  // The interrupted epoch's seconds so far travel in last.pt and count in
+  // the resumed epoch's time (timing.json, the wall-time tables).
+  const double before = zoo::Trainer::inspect(split_dir.path / "last.pt").partial_seconds;
+  EXPECT_GT(before, 0.0);
 
   torch::manual_seed(99);  // the checkpoint, not the seed, decides now
   TinyModel resumed;
@@ -162,6 +166,7 @@ TEST(Trainer, InterruptSavesAndResumeContinuesExactly) {
   ASSERT_EQ(second.epochs.size(), 2u);
   EXPECT_EQ(second.epochs[0].train.at("total"), full.epochs[1].train.at("total"));
   EXPECT_EQ(second.epochs[1].train.at("total"), full.epochs[2].train.at("total"));
+  EXPECT_GE(second.epochs[0].seconds, before);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_TRUE(
         torch::equal(resumed.module()->parameters()[i], straight.module()->parameters()[i]));

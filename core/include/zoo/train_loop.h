@@ -55,6 +55,7 @@ struct TrainState {
   int64_t best_epoch = 0;  // 1-based epoch of `best`; the phase's start epoch after a reset
   bool stopped = false;    // early stopped: no epoch is left to run
   LossSums partial;
+  double partial_seconds = 0.0;   // the training seconds of `partial` (an interrupted epoch)
   std::vector<CurvePoint> curve;  // every completed epoch
   std::string window;             // WindowSpec::describe() of the training batches
 };

@@ -145,8 +145,9 @@ class Trainer {
   TrainResult fit(Model& model, BatchSource& train, BatchSource* val, bool resume);
 
   struct CheckpointInfo {
-    int64_t epochs = 0;  // epochs completed
-    int64_t batch = 0;   // batches of the next epoch already done (interrupted)
+    int64_t epochs = 0;            // epochs completed
+    int64_t batch = 0;             // batches of the next epoch already done (interrupted)
+    double partial_seconds = 0.0;  // and their training seconds
     std::string config_hash;
     int64_t best_epoch = 0;         // 0: not recorded (a checkpoint from before early stopping)
     bool stopped_early = false;     // training is over before the maximum epochs

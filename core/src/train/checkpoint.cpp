@@ -191,6 +191,7 @@ void save_checkpoint(const fs::path& file, Model& model, torch::optim::Optimizer
   archive.write("partial_names", c10::IValue(join(names, ",")));
   archive.write("partial_sums", torch::tensor(sums, torch::kDouble));
   archive.write("partial_batches", torch::tensor(s.partial.batches));
+  archive.write("partial_seconds", torch::tensor(s.partial_seconds, torch::kDouble));
   archive.write("rng", at::detail::getDefaultCPUGenerator().get_state());
 
   write_atomically(archive, file);
@@ -220,6 +221,9 @@ TrainState resume_from(const fs::path& last, Model& model, torch::optim::Optimiz
     state.best = tensor("best").item<double>();
     read_progress(archive, state.best_epoch, state.stopped, state.curve);
     state.partial.batches = tensor("partial_batches").item<int64_t>();
+    torch::Tensor seconds;  // absent from checkpoints before it was recorded
+    if (archive.try_read("partial_seconds", seconds))
+      state.partial_seconds = seconds.item<double>();
     torch::Tensor sums = tensor("partial_sums");
     c10::IValue names;
     archive.read("partial_names", names);
@@ -271,6 +275,8 @@ Trainer::CheckpointInfo Trainer::inspect(const fs::path& checkpoint) {
     archive.read("batch", batch);
     info.epochs = epoch.item<int64_t>();
     info.batch = batch.item<int64_t>();
+    torch::Tensor seconds;
+    if (archive.try_read("partial_seconds", seconds)) info.partial_seconds = seconds.item<double>();
     read_progress(archive, info.best_epoch, info.stopped_early, info.curve);
     return info;
   });

@@ -109,12 +109,15 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     hooks.each([&](TrainHook& h) { h.before_epoch(c); });
     module->train();
     c.windows_done = 0;
+    // An epoch resumed after an interrupt counts the seconds before it too.
+    const double carried = state.partial_seconds;
     const auto start = std::chrono::steady_clock::now();
     BatchPrefetcher batches(source, state.batch, epoch);  // built while the model runs
     for (int64_t b = state.batch; b < train.num_batches(); ++b) {
       c.batch = b;
       if (hooks.should_stop(c)) {
         state.epoch = epoch, state.batch = b;
+        state.partial_seconds = carried + seconds_since(start);
         hooks.each([&](TrainHook& h) { h.on_interrupt(c); });
         result.interrupted = true;
         return finish();
@@ -134,7 +137,7 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
       c.windows_done += c.step_windows;
       hooks.each([&](TrainHook& h) { h.after_step(c); });
     }
-    c.train_seconds = seconds_since(start);
+    c.train_seconds = carried + seconds_since(start);
     hooks.each([&](TrainHook& h) { h.after_steps(c); });
     const auto validation_start = std::chrono::steady_clock::now();
     hooks.each([&](TrainHook& h) { h.validate(c); });
@@ -148,7 +151,7 @@ TrainResult Trainer::fit(Model& model, BatchSource& train, BatchSource* val, boo
     entry.seconds = c.train_seconds;
     entry.windows_per_second =
         static_cast<double>(train.num_windows()) / std::max(1e-9, entry.seconds);
-    state.epoch = epoch + 1, state.batch = 0, state.partial = LossSums{};
+    state.epoch = epoch + 1, state.batch = 0, state.partial = LossSums{}, state.partial_seconds = 0;
     state.curve.push_back({entry.epoch, entry.train["total"],
                            entry.val.empty() ? std::nan("") : entry.val["total"], entry.lr,
                            c.epoch_seconds});
