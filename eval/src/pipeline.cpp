@@ -164,10 +164,8 @@ RunPlan read_plan(const Config& c, const WindowSpec& window, uint64_t seed,
   {
     // The declared keys, and one [eval.NAME] table per registered metric listed.
     Schema declared = eval_schema();
-    for (const std::string& name : Options(e, eval_schema()).texts("metrics"))
-      if (std::count(builtin_metric_names().begin(), builtin_metric_names().end(), name) == 0 &&
-          !declared.has(name))
-        declared.table(name, "metric '" + name + "'");
+    for (const auto& [name, metric] : plan.metrics)  // the registered ones, built above
+      if (!declared.has(name)) declared.table(name, "metric '" + name + "'");
     declared.check(e, "[eval]");
   }
   plan.predict.samples = e.get_int("samples", 0);
