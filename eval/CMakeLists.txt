@@ -1,51 +1,79 @@
-# The `zoo` command. Subcommands live one per file in src/cmd_*.cpp and are
-# listed in src/main.cpp. Metrics are their own library in metrics/.
-add_subdirectory(metrics)
-add_subdirectory(testing)
+# eval/: everything after a model is built. One folder and one library per
+# purpose; README.md draws the arrows between them. A library sees only the
+# headers of the libraries it links, so an arrow the README does not draw
+# fails to compile (scripts/check-layers.py checks the includes as well).
+add_subdirectory(metrics)  # zoo_metrics (SDK, shared): RMSE, ADE/FDE, NLL, ...
+add_subdirectory(testing)  # zoo_testing (SDK, shared): the conformance check
 
-# Everything of the command but main(): a static library, so that the fuzz
-# target of the published-figures reader (tests/fuzz) links the reader and
-# what it uses without the rest.
-add_library(zoo_cli STATIC
-  src/cli.cpp
-  src/bootstrap.cpp
-  src/cmd_bench.cpp
-  src/op_profile.cpp
-  src/check_inputs.cpp
-  src/cmd_check.cpp
-  src/cmd_config.cpp
-  src/cmd_config_schema.cpp
-  src/cmd_data.cpp
-  src/cmd_demo.cpp
-  src/cmd_eval.cpp
-  src/cmd_plugins.cpp
-  src/cmd_report.cpp
-  src/cmd_run.cpp
-  src/cmd_train.cpp
-  src/evaluate.cpp
-  src/experiment.cpp
-  src/experiment_runner.cpp
-  src/parallel_runs.cpp
-  src/ranks.cpp
-  src/pipeline.cpp
-  src/published.cpp
-  src/published_scenes.cpp
-  src/report.cpp
-  src/report_columns.cpp
-  src/report_figures.cpp
-  src/report_datasets.cpp
-  src/report_intervals.cpp
-  src/report_latex.cpp
-  src/report_training.cpp
-  src/run_timing.cpp
-  src/scene_figures.cpp
-  src/svg.cpp
-  src/sweep.cpp)
-target_include_directories(zoo_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(zoo_cli PUBLIC zoo::core zoo_datasets zoo_synthetic zoo_metrics zoo_testing
-  Boost::program_options fmt::fmt)
-add_executable(zoo src/main.cpp)
-target_link_libraries(zoo PRIVATE zoo_cli)
+# Helper: a static library of one folder whose headers its users include
+# by file name ("report.h").
+function(zoo_eval_library name folder)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${folder})
+endfunction()
+
+# session: the common flags of every subcommand and the Session that loads
+# the plugins and a config.
+zoo_eval_library(zoo_session session session/cli.cpp)
+target_link_libraries(zoo_session PUBLIC zoo::core Boost::program_options
+  PRIVATE zoo_datasets zoo_metrics fmt::fmt)
+
+# pipeline: a dataset and a model from their configs, training and
+# evaluation of one run, ranks of data-parallel training, the check of
+# the inputs a model reads.
+zoo_eval_library(zoo_pipeline pipeline
+  pipeline/check_inputs.cpp
+  pipeline/evaluate.cpp
+  pipeline/parallel_runs.cpp
+  pipeline/pipeline.cpp
+  pipeline/ranks.cpp)
+target_link_libraries(zoo_pipeline PUBLIC zoo_session zoo_datasets zoo_synthetic zoo_metrics zoo_testing
+  PRIVATE fmt::fmt)
+
+# report: the report of finished runs (tables, intervals, LaTeX, SVG
+# figures, published figures beside ours). Reads metrics.json files only.
+zoo_eval_library(zoo_report report
+  report/bootstrap.cpp
+  report/published.cpp
+  report/published_scenes.cpp
+  report/report.cpp
+  report/report_columns.cpp
+  report/report_datasets.cpp
+  report/report_figures.cpp
+  report/report_intervals.cpp
+  report/report_latex.cpp
+  report/report_training.cpp
+  report/run_timing.cpp
+  report/scene_figures.cpp
+  report/svg.cpp)
+target_link_libraries(zoo_report PUBLIC zoo::core PRIVATE fmt::fmt)
+
+# experiment: experiment files, profiles and sweeps, and the runner that
+# trains their runs (in parallel, resumable) and writes the report.
+zoo_eval_library(zoo_experiment experiment
+  experiment/experiment.cpp
+  experiment/experiment_runner.cpp
+  experiment/sweep.cpp)
+target_link_libraries(zoo_experiment PUBLIC zoo_pipeline zoo_report PRIVATE fmt::fmt)
+
+# command: the `zoo` subcommands, one per cmd_*.cpp, listed in main.cpp.
+# All but main() is a library so that the tests link the commands.
+zoo_eval_library(zoo_command command
+  command/cmd_bench.cpp
+  command/cmd_check.cpp
+  command/cmd_config.cpp
+  command/cmd_config_schema.cpp
+  command/cmd_data.cpp
+  command/cmd_demo.cpp
+  command/cmd_eval.cpp
+  command/cmd_plugins.cpp
+  command/cmd_report.cpp
+  command/cmd_run.cpp
+  command/cmd_train.cpp
+  command/op_profile.cpp)
+target_link_libraries(zoo_command PUBLIC zoo_experiment PRIVATE fmt::fmt)
+add_executable(zoo command/main.cpp)
+target_link_libraries(zoo PRIVATE zoo_command)
 set_target_properties(zoo PROPERTIES
   BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

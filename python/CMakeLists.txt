@@ -64,7 +64,7 @@ set_target_properties(zoo_python PROPERTIES
   OUTPUT_NAME _zoo
   LIBRARY_OUTPUT_DIRECTORY ${ZOO_PYTHON_DIR}/zoo
   BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
-target_link_libraries(zoo_python PRIVATE zoo_cli ${ZOO_TORCH_PYTHON})
+target_link_libraries(zoo_python PRIVATE zoo_pipeline zoo_report ${ZOO_TORCH_PYTHON})
 
 # The package's Python files beside the extension, refreshed on each build.
 file(GLOB zoo_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zoo/*.py)

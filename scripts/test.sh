@@ -15,9 +15,7 @@ if [ "${1:-}" = "--sanitize" ]; then
       || { cat build-sanitize.configure.log >&2; exit 1; }
     mv build-sanitize.configure.log build-sanitize/configure.log
   fi
-  # The published-figures replay links the whole command (zoo_cli): left to
-  # the fuzz build, which runs that reader under the same sanitizers.
-  fuzz=(csv ngsim highd ethucy config json window_cache checkpoint)
+  fuzz=(csv ngsim highd ethucy config json window_cache checkpoint published)
   cmake --build build-sanitize -j"$jobs" --target zoo_core_tests zoo_datasets_tests \
     "${fuzz[@]/#/zoo_fuzz_replay_}"
   # scripts/leaks.supp says what is suppressed and why.

@@ -41,3 +41,8 @@ add_test(NAME docs.links
 add_test(NAME docs.schemas
   COMMAND ${CMAKE_COMMAND} -E env ZOO=$<TARGET_FILE:zoo>
     bash ${PROJECT_SOURCE_DIR}/scripts/update-readme-schemas.sh --check)
+
+# eval/'s libraries include one another only down the arrows of the table
+# in eval/README.md, and the table has no cycle.
+add_test(NAME docs.layers
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers.py)

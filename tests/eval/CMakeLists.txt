@@ -1,11 +1,12 @@
 # The eval suite: every *_test.cpp here (the CLI end to end, metrics, ...).
 file(GLOB ZOO_EVAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 # The command's own code (sweep, bootstrap, svg, scene figures, the op
-# profile, ...) comes with zoo_cli, which the zoo executable is main() of.
+# profile, ...) comes with zoo_command, which the zoo executable is main()
+# of, and the libraries it links (eval/README.md).
 add_executable(zoo_eval_tests ${ZOO_EVAL_TEST_SOURCES})
 target_include_directories(zoo_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 find_package(ZLIB REQUIRED)  # cv_reference_test reads the shipped sample itself
-target_link_libraries(zoo_eval_tests PRIVATE zoo_cli zoo::core zoo_metrics zoo_testing fmt::fmt GTest::gtest_main
+target_link_libraries(zoo_eval_tests PRIVATE zoo_command zoo::core zoo_metrics zoo_testing fmt::fmt GTest::gtest_main
   ZLIB::ZLIB)
 target_compile_definitions(zoo_eval_tests PRIVATE
   ZOO_BINARY="$<TARGET_FILE:zoo>"

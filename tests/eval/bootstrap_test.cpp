@@ -1,4 +1,4 @@
-// The paired bootstrap of RMSE differences (eval/src/bootstrap.h) on
+// The paired bootstrap of RMSE differences (eval/report/bootstrap.h) on
 // window errors made here: identical runs, a run worse on every window, a
 // difference that is chance, determinism, and bad files.
 #include <gtest/gtest.h>

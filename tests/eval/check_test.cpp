@@ -1,4 +1,4 @@
-// zoo check (eval/src/conformance.h): the flawed fixture plugin breaks one
+// zoo check (eval/testing/.../conformance.h): the flawed fixture plugin breaks one
 // property per flaw and the check's line for it fails with exit 1; a
 // declared exception is reported, not failed; real windows; bad input.
 // Every shipped model's own check is a ctest of its own (check.NAME).

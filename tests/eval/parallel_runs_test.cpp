@@ -1,4 +1,4 @@
-// zoo run --jobs N and --only RUN end to end (eval/src/parallel_runs.cpp):
+// zoo run --jobs N and --only RUN end to end (eval/pipeline/parallel_runs.cpp):
 // the numbers of one process, runs after their stage, failures named, and
 // Ctrl-C passed on to every child.
 #include <fmt/format.h>

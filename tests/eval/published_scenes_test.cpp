@@ -1,4 +1,4 @@
-// Published per-scene figures (eval/src/published_scenes.h): the reader's
+// Published per-scene figures (eval/report/published_scenes.h): the reader's
 // bad input, one line naming the file and key, and the shipped ETH/UCY files.
 #include "published_scenes.h"
 

@@ -1,5 +1,5 @@
 // experiment.published: published figures beside the report's columns
-// (eval/src/published.cpp), end to end through `zoo run` and `zoo report`
+// (eval/report/published.cpp), end to end through `zoo run` and `zoo report`
 // on the tiny synthetic dataset with constant velocity only (no training).
 #include <fmt/format.h>
 #include <gtest/gtest.h>

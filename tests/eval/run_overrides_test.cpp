@@ -1,5 +1,5 @@
 // [experiment.run_overrides]: merged over every run's model config before
-// the run's own overrides (eval/src/experiment.cpp), and its bad keys.
+// the run's own overrides (eval/experiment/experiment.cpp), and its bad keys.
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -1,4 +1,4 @@
-// zoo report --scene's figures (eval/src/scene_figures.cpp) on hand-made
+// zoo report --scene's figures (eval/report/scene_figures.cpp) on hand-made
 // scenes: well-formed SVG with one panel per run and the expected series.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The SVG writer (eval/src/svg.cpp) and the XML reader the figure tests use.
+// The SVG writer (eval/report/svg.cpp) and the XML reader the figure tests use.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Sweep expansion (eval/src/sweep.cpp) and a swept experiment end to end.
+// Sweep expansion (eval/experiment/sweep.cpp) and a swept experiment end to end.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>

@@ -10,7 +10,7 @@ set(ZOO_FUZZ_TARGETS csv ngsim highd ethucy config json window_cache checkpoint 
 
 function(zoo_fuzz_link target name)
   if(name STREQUAL "published")
-    target_link_libraries(${target} PRIVATE zoo_cli)
+    target_link_libraries(${target} PRIVATE zoo_report)
   endif()
   target_link_libraries(${target} PRIVATE zoo::core zoo_datasets fmt::fmt)
   set_target_properties(${target} PROPERTIES

@@ -1,4 +1,4 @@
-// The published-figures readers (eval/src/published.h, published_scenes.h):
+// The published-figures readers (eval/report/published.h, published_scenes.h):
 // TOML files of the numbers papers report, which an experiment sets beside
 // its own. Each input goes to both.
 #include "published.h"

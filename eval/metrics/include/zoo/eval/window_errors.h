@@ -2,7 +2,7 @@
 // WindowErrors: each scored window's squared displacement error of the
 // target at every horizon, per protocol, kept so that two runs scored on
 // the same windows can be compared window by window (a paired bootstrap of
-// their RMSE difference, eval/src/bootstrap.h) without re-running models.
+// their RMSE difference, eval/report/bootstrap.h) without re-running models.
 // RMSE(h) of a protocol is the root of the mean of its column h over the
 // windows where it is not NaN: the same number DisplacementSums gives. Each
 // window's ADE and FDE (best-of-K: the target's own best candidate, the
