@@ -12,7 +12,20 @@ function(zoo_add_plugin name)
     message(FATAL_ERROR "zoo_add_plugin(${name}): SOURCES is empty")
   endif()
   add_library(${name} MODULE ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE zoo::core ${ARG_LIBRARIES})
+  target_link_libraries(${name} PRIVATE zoo::core)
+  # A zoo_add_plugin_library goes in whole: its components register
+  # themselves (ZOO_REGISTER), and nothing else may reference their objects.
+  foreach(lib IN LISTS ARG_LIBRARIES)
+    set(parts OFF)
+    if(TARGET ${lib})
+      get_target_property(parts ${lib} ZOO_PLUGIN_PARTS)
+    endif()
+    if(parts)
+      target_link_libraries(${name} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${lib}>")
+    else()
+      target_link_libraries(${name} PRIVATE ${lib})
+    endif()
+  endforeach()
   if(ARG_INCLUDE_DIRS)
     target_include_directories(${name} PRIVATE ${ARG_INCLUDE_DIRS})
   endif()
@@ -41,8 +54,9 @@ endfunction()
 
 # zoo_add_plugin_library(NAME SOURCES a.cpp ... [INCLUDE_DIR dir]): a static
 # library of a plugin's parts, built like the plugin (PIC, hidden symbols,
-# -fno-gnu-unique), for linking into the plugin (zoo_add_plugin LIBRARIES)
-# and into a test that checks those parts directly.
+# -fno-gnu-unique), for linking into the plugin (zoo_add_plugin LIBRARIES,
+# whole-archive: CMake 3.24) and into a test that checks those parts
+# directly.
 function(zoo_add_plugin_library name)
   cmake_parse_arguments(ARG "" "INCLUDE_DIR" "SOURCES" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
@@ -52,6 +66,7 @@ function(zoo_add_plugin_library name)
   endif()
   target_compile_options(${name} PRIVATE -fno-gnu-unique)
   set_target_properties(${name} PROPERTIES
+    ZOO_PLUGIN_PARTS ON
     POSITION_INDEPENDENT_CODE ON
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)

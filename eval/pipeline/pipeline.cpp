@@ -261,6 +261,7 @@ eval::TrainingSummary training_summary(const Trainer::CheckpointInfo& info,
   t.stopped_early = info.stopped_early;
   t.patience = options.patience;
   t.min_delta = options.min_delta;
+  t.smoke_test = options.smoke_test;
   for (const CurvePoint& p : info.curve)
     t.curve.push_back({p.epoch, p.train, p.val, p.lr});
   return t;

@@ -308,6 +308,7 @@ std::string write_report(const fs::path& dir) {
       m.seeds.size() > 1 ? " Each value is the mean ± the sample standard deviation over the "
                            "seeds (results.csv: a `NAME std` column beside each mean)."
                          : "");
+  md << smoke_test_sentence(runs);
   write_run_notes(runs, md);
   csv << "metric,protocol,horizon";
   for (const Column& c : runs)

@@ -57,6 +57,21 @@ std::string convergence_cell(const RunMetrics& r) {
                      kConvergenceWindow);
 }
 
+std::string smoke_test_sentence(const std::vector<Column>& columns) {
+  std::string names;
+  for (const Column& c : columns) {
+    const JsonValue* t = training_of(c.first());
+    if (t && t->has("smoke_test") && t->object.at("smoke_test").boolean)
+      names += (names.empty() ? "`" : ", `") + c.name + "`";
+  }
+  if (names.empty()) return "";
+  return fmt::format(
+      "**Smoke tests, not results: {}.** Their configs mark this training as too short for its "
+      "scores to mean anything about the model (a quick profile that does not beat constant "
+      "velocity); `--profile paper` trains them fully.\n\n",
+      names);
+}
+
 std::string training_markdown(const std::vector<Column>& columns) {
   std::ostringstream md;
   bool any = false;

@@ -17,6 +17,10 @@ namespace zoo::cli {
 
 std::string training_markdown(const std::vector<Column>& columns);
 
+// The header's sentence naming the runs whose [train] smoke_test marks
+// them as smoke tests, not results ("" when there are none).
+std::string smoke_test_sentence(const std::vector<Column>& columns);
+
 // The convergence rule: a run that ends at its maximum epochs (not by early
 // stopping) has converged when its last kConvergenceWindow epochs lowered
 // the best validation loss by less than kConvergenceFall of the loss's

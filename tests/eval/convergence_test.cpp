@@ -11,6 +11,7 @@
 #include "report_training.h"
 #include "run_timing.h"
 #include "test_util.h"
+#include "tiny_experiment.h"
 
 using zoo::cli::recent_fall;
 
@@ -62,4 +63,33 @@ TEST(Convergence, TimingSumsTheRecordedEpochsAndRefusesADamagedFile) {
       EXPECT_NE(std::string(e.what()).find("timing.json"), std::string::npos) << e.what();
     }
   }
+}
+
+// [train] smoke_test travels into metrics.json and the report's header
+// names the run; a run without it is named nowhere, and a report without
+// such runs has no such sentence.
+TEST(Convergence, ASmokeTestProfileIsNamedInTheReportHeader) {
+  zoo::test::Tiny t;
+  zoo::test::Result r =
+      t.zoo("run " + t.experiment.string() + " --out " + (t.dir.path / "plain").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(zoo::test::slurp(t.dir.path / "plain/report.md").find("Smoke tests"),
+            std::string::npos);
+  EXPECT_EQ(zoo::test::slurp(t.dir.path / "plain/vlstm/metrics.json").find("smoke_test"),
+            std::string::npos);
+
+  r = t.zoo("run " + t.experiment.string() + " --out " + (t.dir.path / "smoke").string() +
+            " --set experiment.run_overrides.train.smoke_test=true");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string report = zoo::test::slurp(t.dir.path / "smoke/report.md");
+  const std::string header = report.substr(0, report.find("## "));
+  EXPECT_NE(header.find("**Smoke tests, not results: `vlstm`.**"), std::string::npos) << header;
+  EXPECT_EQ(header.find("`cv`"), std::string::npos) << "CV does not train: " << header;
+  EXPECT_NE(zoo::test::slurp(t.dir.path / "smoke/vlstm/metrics.json").find("\"smoke_test\":true"),
+            std::string::npos);
+
+  r = t.zoo("config check " + t.vlstm.string() + " --set train.smoke_test=3");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("smoke_test"), std::string::npos) << r.err;
 }

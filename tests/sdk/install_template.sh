@@ -10,7 +10,7 @@ build=$1
 src=$2
 work=$(cd "$build" && pwd)/sdk-test  # fixed paths, so ccache hits on the next run
 src=$(cd "$src" && pwd)
-rm -rf "$work/prefix" "$work/my-model/src" "$work/runs"
+rm -rf "$work/prefix" "$work/my-model/src" "$work/my-model/config" "$work/runs"
 mkdir -p "$work"
 export ZOO_CACHE_DIR="$work/cache"  # the sample's windows, kept between runs
 step() { echo "sdk: $1 ($SECONDS s)"; }
@@ -53,6 +53,37 @@ if ! "$zoo" check "$work/my-model/build/model.toml" --threads 2 > "$work/check.l
 fi
 grep -q "my-model: 8 of 8 properties passed" "$work/check.log" || { cat "$work/check.log"; exit 1; }
 step "zoo check passed"
+
+# A second model in the same plugin, as its README says: its own two files,
+# its config, and its .cpp in the plugin's source list. No other file is
+# edited: the model registers itself (ZOO_REGISTER), no central list names it.
+m="$work/my-model"
+files() { (cd "$m" && find . -path ./build -prune -o -type f -print | sort | xargs md5sum); }
+files > "$work/before.md5"
+cp "$m/CMakeLists.txt" "$work/CMakeLists.before"
+rename=(-e 's/LinearMotionModel/SecondMotionModel/g' -e 's/NetImpl/SecondNetImpl/g'
+  -e 's/\bNet\b/SecondNet/g' -e 's/"model.h"/"second.h"/' -e 's/ZOO_MODEL_NAME/"my-second-model"/')
+sed "${rename[@]}" "$m/src/model.h" > "$m/src/second.h"
+sed "${rename[@]}" "$m/src/model.cpp" > "$m/src/second.cpp"
+sed -i 's#SOURCES src/model.cpp src/plugin.cpp#SOURCES src/model.cpp src/second.cpp src/plugin.cpp#' \
+  "$m/CMakeLists.txt"
+sed 's/^name = "my-model"/name = "my-second-model"/' "$m/build/model.toml" > "$m/config/second.toml"
+changed=$(files | { diff "$work/before.md5" - || true; } | grep '^[<>]' | awk '{print $3}' |
+  sort -u | tr '\n' ' ')
+[ "$changed" = "./CMakeLists.txt ./config/second.toml ./src/second.cpp ./src/second.h " ] ||
+  { echo "a second model touched: $changed"; exit 1; }
+[ "$({ diff "$work/CMakeLists.before" "$m/CMakeLists.txt" || true; } | grep -c '^[<>]')" = 2 ] ||
+  { echo "CMakeLists.txt changed beyond its source list"; exit 1; }
+cmake --build "$m/build" -j2 > "$work/build2.log" || { cat "$work/build2.log"; exit 1; }
+json=$("$zoo" plugins --json)
+grep -q '"name":"my-second-model"' <<< "$json" || { echo "my-second-model not listed: $json"; exit 1; }
+grep -q '"name":"my-model"' <<< "$json" || { echo "my-model lost: $json"; exit 1; }
+if ! "$zoo" check "$m/config/second.toml" --threads 2 > "$work/check2.log" 2>&1; then
+  cat "$work/check2.log"; exit 1
+fi
+grep -q "my-second-model: 8 of 8 properties passed" "$work/check2.log" ||
+  { cat "$work/check2.log"; exit 1; }
+step "a second model: four files, zoo check passed"
 
 # The comparison with constant velocity on the installed US-101 sample.
 (cd "$work" && "$zoo" run my-model/build/compare.toml --threads 2 --quiet) > "$work/run.log" 2>&1 ||

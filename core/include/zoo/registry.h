@@ -190,4 +190,37 @@ struct Registries {
   std::shared_ptr<Model> create_model(const Config& root, const WindowSpec& window);
 };
 
+// Self-registration: a component's own .cpp registers it, so that adding a
+// model to a plugin touches the model's files and the plugin's source list,
+// never a central list:
+//
+//   ZOO_REGISTER(models, VanillaLstmModel, "vlstm", "V-LSTM: ...");
+//
+// Each line adds a call of add_component to this shared library's list at
+// load time; ZOO_PLUGIN's registration runs the list after the plugin's own
+// function. The list is hidden, so every plugin has its own. A registering
+// .cpp must be linked whole into the plugin: one of its SOURCES, or of a
+// zoo_add_plugin_library (linked whole-archive), not of another archive.
+namespace detail {
+using RegisterFunction = void (*)(Registries& registries);
+[[gnu::visibility("hidden")]] inline std::vector<RegisterFunction>& self_registered() {
+  static std::vector<RegisterFunction> functions;
+  return functions;
+}
+struct SelfRegistration {
+  explicit SelfRegistration(RegisterFunction f) { self_registered().push_back(f); }
+};
+}  // namespace detail
+
+// The register function of a plugin whose components all use ZOO_REGISTER.
+inline void no_other_components(Registries&) {}
+
 }  // namespace zoo
+
+#define ZOO_DETAIL_CONCAT2(a, b) a##b
+#define ZOO_DETAIL_CONCAT(a, b) ZOO_DETAIL_CONCAT2(a, b)
+#define ZOO_REGISTER(REGISTRY, CLASS, NAME, HELP)                         \
+  static const ::zoo::detail::SelfRegistration ZOO_DETAIL_CONCAT(         \
+      zoo_registration_, __COUNTER__)([](::zoo::Registries& registries) { \
+    ::zoo::add_component<CLASS>(registries.REGISTRY, NAME, HELP);         \
+  })

@@ -70,6 +70,10 @@ struct TrainOptions {
   // follows it): "bf16" about halves a RHINO step on CPUs with AVX-512 BF16
   // (docs/results/README.md, "Precision"); fp32 by default.
   Precision precision = Precision::kFloat32;
+  // A label, not a setting of the loop: this training is too short for its
+  // scores to be results (a quick profile that does not beat constant
+  // velocity). Reports list such runs as smoke tests in their header.
+  bool smoke_test = false;
 
   // Reads the [train] table: epochs, lr, lr_decay, lr_step, grad_clip,
   // weight_decay, patience, min_delta, precision, and the optimizer and

@@ -46,6 +46,8 @@ Schema TrainOptions::schema() {
       .non_negative("min_delta", d.min_delta, "an improvement is a fall of more than this")
       .text("precision", "fp32",
             "\"fp32\", \"bf16\", \"bf16-recurrent\" or \"auto\": the loss forward's products")
+      .flag("smoke_test", d.smoke_test,
+            "too short a training for results: reports mark the run as a smoke test")
       .table("optimizer", "[train.optimizer]: name = adam, adamw or sgd, and its keys")
       .table("schedule", "[train.schedule]: name = step, cosine, plateau or none, and its keys")
       .integer("batch_size", 64, 1, 1 << 20, "windows per training batch")
@@ -67,6 +69,7 @@ TrainOptions TrainOptions::from_config(const Config& c, Registries* registries) 
   o.patience = in.integer("patience");
   o.min_delta = in.number("min_delta");
   o.precision = precision_from_config(c, "precision");
+  o.smoke_test = in.flag("smoke_test");
   if (!(o.lr_decay > 0 && o.lr_decay <= 1)) {
     c.fail("lr_decay", fmt::format("expected a number in (0, 1], got {}", o.lr_decay));
   }

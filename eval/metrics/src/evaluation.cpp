@@ -195,6 +195,7 @@ void write_training(JsonWriter& w, const TrainingSummary& t) {
   w.key("max_epochs").value(t.max_epochs).key("epochs").value(t.epochs);
   w.key("best_epoch").value(t.best_epoch).key("stopped_early").value(t.stopped_early);
   w.key("patience").value(t.patience).key("min_delta").value(t.min_delta);
+  if (t.smoke_test) w.key("smoke_test").value(true);
   w.key("curve").begin_array();
   for (const TrainingSummary::Point& p : t.curve) {
     w.begin_object().key("epoch").value(p.epoch).key("train").value(p.train);

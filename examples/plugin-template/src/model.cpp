@@ -13,6 +13,7 @@
 #include <zoo/error.h>
 #include <zoo/nn/eval_scope.h>
 #include <zoo/nn/rollout.h>
+#include <zoo/registry.h>
 
 namespace zoo_model {
 
@@ -83,5 +84,10 @@ at::Tensor LinearMotionModel::forward(const zoo::Batch& batch) {
   auto correction = net_->decode(hidden).view({B, N, future_frames_, 2}) * scale_;
   return zoo::nn::constant_velocity_rollout(batch) + correction;  // [B, N, F, 2]
 }
+
+// The model under the name CMakeLists.txt sets: its schema and constructor
+// (zoo::add_component) added to the plugin when zoo loads it.
+ZOO_REGISTER(models, LinearMotionModel, ZOO_MODEL_NAME,
+             "an out-of-tree model plugin (examples/plugin-template)");
 
 }  // namespace zoo_model

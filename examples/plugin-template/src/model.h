@@ -1,8 +1,8 @@
 #pragma once
-// The model's declaration (model.cpp defines it). plugin.cpp registers the
-// class with zoo::add_component: its keys are schema(), and it is built from
-// its [model] table and the dataset's window shape. ZOO_MODEL_NAME comes
-// from CMakeLists.txt.
+// The model's declaration (model.cpp defines it, and registers it at its
+// end with ZOO_REGISTER): its keys are schema(), and it is built from its
+// [model] table and the dataset's window shape. ZOO_MODEL_NAME comes from
+// CMakeLists.txt.
 #include <torch/torch.h>
 
 #include <memory>

@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <zoo/nn/rollout.h>
+#include <zoo/registry.h>
 
 namespace zoo::baselines {
 
@@ -25,5 +26,8 @@ Prediction ConstantVelocityModel::predict(const Batch& batch, const PredictOptio
   out.point = zoo::nn::constant_velocity_rollout(batch, frames_);  // [B, N, F, 2]
   return out;
 }
+
+ZOO_REGISTER(models, ConstantVelocityModel, "cv",
+             "constant velocity: each agent's recent mean velocity, extrapolated");
 
 }  // namespace zoo::baselines

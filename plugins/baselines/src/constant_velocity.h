@@ -1,5 +1,8 @@
 #pragma once
 // ConstantVelocityModel ("cv"): every agent keeps its recent velocity.
+#include <map>
+#include <string>
+
 #include <zoo/config.h>
 #include <zoo/model.h>
 #include <zoo/schema.h>
@@ -16,6 +19,10 @@ class ConstantVelocityModel : public Model {
 
   std::string name() const override { return "cv"; }
   Prediction predict(const Batch& batch, const PredictOptions& options) override;
+  std::map<std::string, std::string> notes() const override {
+    return {{"point", "the mean velocity of the last " + std::to_string(frames_) +
+                          " observed frame(s), held"}};
+  }
 
  private:
   int64_t frames_;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 #include <zoo/nn/attention.h>
+#include <zoo/registry.h>
 
 #include <zoo/batch.h>
 
@@ -188,5 +189,8 @@ at::Tensor GavaModel::encode(const Batch& batch) {
   auto observed = net_->observe(h, neighbours, w);               // [B, H]
   return torch::cat({observed, leaky(net_->dynamics(h))}, -1);   // [B, H + dyn]
 }
+
+ZOO_REGISTER(models, GavaModel, "gava",
+             "GaVa: speed-adaptive visual-sector attention over the neighbours, maneuver decoder");
 
 }  // namespace zoo::baselines

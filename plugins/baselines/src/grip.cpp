@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include <zoo/nn/eval_scope.h>
+#include <zoo/registry.h>
 
 namespace zoo::baselines {
 
@@ -255,5 +256,8 @@ LossTerms GripModel::loss(const Batch& batch) {
   auto mse = torch::where(mask, error, torch::zeros({}, error.options())).sum() / count;
   return {{"total", mse}, {"mse", mse}};
 }
+
+ZOO_REGISTER(models, GripModel, "grip",
+             "GRIP: graph convolution over the window's agents, GRU seq2seq for every agent");
 
 }  // namespace zoo::baselines

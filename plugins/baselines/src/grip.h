@@ -6,6 +6,7 @@
 // history into per-agent features, and a GRU encoder-decoder rolls out
 // every agent's future. The torch module lives in grip.cpp.
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -33,6 +34,9 @@ class GripModel : public Model {
   Prediction predict(const Batch& batch, const PredictOptions& options) override;
   LossTerms loss(const Batch& batch) override;
   bool trainable() const override { return true; }
+  std::map<std::string, std::string> notes() const override {
+    return {{"point", "the regressed trajectory (one mode)"}};
+  }
   std::shared_ptr<torch::nn::Module> module() override;
 
   // The hop-k graph operators [B, K + 1, N, N] of each window: slot pairs

@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include <zoo/nn/rollout.h>
+#include <zoo/registry.h>
 #include <zoo/slots.h>
 
 #include "maneuver_parts.h"
@@ -253,5 +254,9 @@ at::Tensor PipModel::encode(const Batch& batch) {
   auto grid = social_tensor(values, cells_with_target(cells, L), L);  // [B, C, L, 3]
   return torch::cat({target, net_->fuse(grid, row)}, -1);             // [B, 2C]
 }
+
+ZOO_REGISTER(
+    models, PipModel, "pip",
+    "PiP: planning coupling with a neighbour's plan, target fusion, maneuver-based decoder");
 
 }  // namespace zoo::baselines

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <torch/torch.h>
+#include <zoo/registry.h>
 
 #include "maneuver_parts.h"
 
@@ -162,5 +163,11 @@ at::Tensor SocialLstmModel::encode(const Batch& batch) {
   return net_->encode(input_features(batch), metric_ ? metric_grid_cells(batch, metric_grid_)
                                                      : social_grid_cells(batch, grid_));
 }
+
+ZOO_REGISTER(models, SLstmModel, "slstm",
+             "S-LSTM: LSTM encoders, fully connected social pooling over a 13 x 3 lane grid (or "
+             "Alahi et al.'s metric grid), LSTM decoder");
+ZOO_REGISTER(models, CsLstmModel, "cslstm",
+             "CS-LSTM: convolutional social pooling, 3 x 2 maneuver-based Gaussian decoder");
 
 }  // namespace zoo::baselines

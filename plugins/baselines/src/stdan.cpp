@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 #include <zoo/nn/attention.h>
+#include <zoo/registry.h>
 
 #include "maneuver_parts.h"
 
@@ -151,5 +152,9 @@ at::Tensor StdanModel::encode(const Batch& batch) {
                                     x + net_->temporal_gate(net_->temporal(x)));  // [B, T', H]
   return y.select(1, T - 1);                                                      // [B, H]
 }
+
+ZOO_REGISTER(
+    models, StdanModel, "stdan",
+    "STDAN: spatial and temporal multi-head attention, gated fusion, intention-based decoder");
 
 }  // namespace zoo::baselines

@@ -9,6 +9,7 @@
 #include <zoo/loss_weight.h>
 #include <zoo/nn/eval_scope.h>
 #include <zoo/nn/gaussian.h>
+#include <zoo/registry.h>
 #include <zoo/select.h>
 
 namespace zoo::baselines {
@@ -196,5 +197,8 @@ LossTerms VanillaLstmModel::loss(const Batch& batch) {
   auto mean_nll = torch::where(mask, nll, zeros).sum() / count;
   return {{"total", mean_nll}, {"nll", mean_nll}, {"mse", mse.detach()}, {kLossWeightTerm, weight}};
 }
+
+ZOO_REGISTER(models, VanillaLstmModel, "vlstm",
+             "V-LSTM: LSTM encoder-decoder over each agent's own history (no interaction)");
 
 }  // namespace zoo::baselines

@@ -4,7 +4,9 @@
 // agent sees another (no interaction). The torch module, VanillaLstmImpl,
 // lives in vlstm.cpp so that this header stays free of torch.
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <string>
 
 #include <zoo/config.h>
 #include <zoo/model.h>
@@ -29,6 +31,9 @@ class VanillaLstmModel : public Model {
   Prediction predict(const Batch& batch, const PredictOptions& options) override;
   LossTerms loss(const Batch& batch) override;
   bool trainable() const override { return true; }
+  std::map<std::string, std::string> notes() const override {
+    return {{"point", gaussian_ ? "Gaussian mean" : "the regressed trajectory (one mode)"}};
+  }
   std::shared_ptr<torch::nn::Module> module() override;
 
  private:

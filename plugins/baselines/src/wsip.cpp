@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <torch/torch.h>
+#include <zoo/registry.h>
 
 #include "maneuver_parts.h"
 
@@ -186,5 +187,9 @@ at::Tensor WsipModel::encode(const Batch& batch) {
   auto pooled = x.select(3, 1).select(2, row);  // [B, H]: the target's cell
   return torch::cat({pooled, leaky(net_->dynamics(all.select(1, 0)))}, -1);  // [B, H + dyn]
 }
+
+ZOO_REGISTER(
+    models, WsipModel, "wsip",
+    "WSiP: vehicles as waves, local and global wave-superposition pooling, maneuver decoder");
 
 }  // namespace zoo::baselines

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <zoo/error.h>
+#include <zoo/registry.h>
 
 #include "components.h"
 #include "nets.h"
@@ -58,5 +59,9 @@ torch::Tensor behavior_features(const torch::Tensor& h, const torch::Tensor& mod
                      x.reshape({B, N, M, 2 * F})},
                     -1);  // [B, N, 3, D + 1 + 2F]
 }
+
+ZOO_REGISTER(graph_builders, BehaviorGraphBuilder, "giraffe_behavior_graph",
+             "Agent-Behavior graph: A^b = A^a (x) Lambda over agent x L/K/R nodes, infeasible "
+             "behaviours isolated");
 
 }  // namespace zoo::giraffe

@@ -4,6 +4,7 @@
 
 #include <zoo/nn/gaussian.h>
 #include <zoo/nn/linear.h>
+#include <zoo/registry.h>
 
 #include "components.h"
 #include "nets.h"
@@ -172,5 +173,8 @@ LossTerms GiraffeGenerator::loss(const Prediction& prediction, const Batch& batc
           {"pred", l_pred},
           {"int", l_int}};
 }
+
+ZOO_REGISTER(generators, GiraffeGenerator, "giraffe_decoder",
+             "GIRAFFE's intention predictor (masked L/K/R) and multi-modal Gaussian decoder");
 
 }  // namespace zoo::giraffe

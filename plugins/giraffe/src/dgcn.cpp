@@ -8,6 +8,7 @@
 
 #include <zoo/error.h>
 #include <zoo/nn/linear.h>
+#include <zoo/registry.h>
 
 #include "components.h"
 #include "nets.h"
@@ -133,5 +134,10 @@ at::Tensor DgcnEncoder::encode(const Batch& batch, const Graph* graph) {
     return net_->forward(batch, graph->adjacency).h;
   return net_->forward(batch, agent_adjacency(batch, *options_)).h;  // [B, N, 2H]
 }
+
+ZOO_REGISTER(encoders, DiffusionConvEncoder, "giraffe_diffusion_conv",
+             "one DGCN layer over a graph's adjacency and node features (Graph::features)");
+ZOO_REGISTER(encoders, DgcnEncoder, "giraffe_dgcn",
+             "GIRAFFE's DGCN interaction encoder: history GRU, observed and future branches");
 
 }  // namespace zoo::giraffe

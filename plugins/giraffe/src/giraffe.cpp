@@ -1,5 +1,6 @@
 // The model "giraffe": agent graph -> DGCN encoder -> intention predictor and
 // multi-modal decoder; loss w_pred L_pred + w_int L_int + w_fut L_fut.
+#include <zoo/registry.h>
 #include <optional>
 
 #include "components.h"
@@ -72,5 +73,8 @@ LossTerms GiraffeModel::loss(const Batch& batch) {
   auto total = o.w_pred * l_pred + o.w_int * l_int + o.w_fut * l_fut;
   return {{"total", total}, {"pred", l_pred}, {"int", l_int}, {"fut", l_fut}};
 }
+
+ZOO_REGISTER(models, GiraffeModel, "giraffe",
+             "GIRAFFE: DGCN interaction encoder, intention predictor, multi-modal decoder");
 
 }  // namespace zoo::giraffe

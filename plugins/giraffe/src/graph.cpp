@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <zoo/nn/small_bmm.h>
+#include <zoo/registry.h>
 
 #include "components.h"
 #include "nets.h"
@@ -76,5 +77,9 @@ Graph AgentGraphBuilder::build(const Batch& batch, const at::Tensor&) {
   g.extras["backward"] = backward;  // [B, N, N] P_b
   return g;
 }
+
+ZOO_REGISTER(graph_builders, AgentGraphBuilder, "giraffe_agent_graph",
+             "agent graph: exp(-d / graph_scale) among present agents within graph_radius, with "
+             "the DGCN transition matrices");
 
 }  // namespace zoo::giraffe

@@ -4,6 +4,7 @@
 #include <torch/torch.h>
 
 #include <zoo/nn/eval_scope.h>
+#include <zoo/registry.h>
 
 #include "gameformer_net.h"
 #include "mixture.h"
@@ -142,5 +143,8 @@ LossTerms GameFormerModel::loss(const Batch& batch) {
   terms["total"] = total;
   return terms;
 }
+
+ZOO_REGISTER(models, GameFormerModel, "gameformer",
+             "GameFormer: Transformer over agents and lane segments, level-k interactive decoding");
 
 }  // namespace zoo::mapaware

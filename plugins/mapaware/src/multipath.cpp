@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include <zoo/nn/eval_scope.h>
+#include <zoo/registry.h>
 
 #include "aggregation.h"
 #include "context_gating.h"
@@ -224,5 +225,9 @@ LossTerms MultiPathModel::loss(const Batch& batch) {
   const double E = static_cast<double>(heads.size());
   return {{"total", nll + ce}, {"nll", nll / E}, {"ce", ce / E}};
 }
+
+ZOO_REGISTER(models, MultiPathModel, "multipath",
+             "MultiPath++: context-gating encoders of history, agents and lanes, learned anchors, "
+             "Gaussian mixture, trajectory aggregation");
 
 }  // namespace zoo::mapaware

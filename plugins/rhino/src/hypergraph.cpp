@@ -9,6 +9,7 @@
 #include <zoo/error.h>
 #include <zoo/nn/linear.h>
 #include <zoo/nn/small_bmm.h>
+#include <zoo/registry.h>
 
 #include "components.h"
 #include "nets.h"
@@ -116,5 +117,9 @@ at::Tensor HypergraphEncoder::encode(const Batch& batch, const Graph* graph) {
 Graph HypergraphEncoder::last_hypergraph() const {
   return last_ ? *last_ : Graph{};
 }
+
+ZOO_REGISTER(encoders, HypergraphEncoder, "rhino_hypergraph_encoder",
+             "hypergraph relational encoder: node-to-hyperedge (strength, Gumbel categories), "
+             "hyperedge-to-node, scales concatenated");
 
 }  // namespace zoo::rhino

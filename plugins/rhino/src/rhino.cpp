@@ -9,6 +9,7 @@
 #include <zoo/error.h>
 #include <zoo/nn/eval_scope.h>
 #include <zoo/nn/rollout.h>
+#include <zoo/registry.h>
 #include <zoo/trainer.h>
 
 #include "components.h"
@@ -352,5 +353,9 @@ LossTerms RhinoModel::loss(const Batch& batch) {
   terms["total"] = total;
   return terms;
 }
+
+ZOO_REGISTER(models, RhinoModel, "rhino",
+             "RHINO: hypergraph relational reasoning over GIRAFFE's L/K/R candidates, CVAE, "
+             "two-stage residual motion generator (K samples)");
 
 }  // namespace zoo::rhino

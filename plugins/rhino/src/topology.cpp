@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <zoo/error.h>
+#include <zoo/registry.h>
 
 #include "components.h"
 #include "nets.h"
@@ -90,5 +91,9 @@ Graph HypergraphTopologyBuilder::build(const Batch& batch, const at::Tensor& nod
   g.extras["group_sizes"] = torch::tensor(t.group_sizes);
   return g;
 }
+
+ZOO_REGISTER(graph_builders, HypergraphTopologyBuilder, "rhino_hypergraph_topology",
+             "multi-scale hypergraph topology: per node and scale its J most affine nodes (cosine "
+             "affinity), scale 0 pairwise");
 
 }  // namespace zoo::rhino

@@ -30,6 +30,7 @@ struct TrainingSummary {
   bool stopped_early = false;
   int64_t patience = 0;  // 0 = early stopping off
   double min_delta = 0.0;
+  bool smoke_test = false;  // [train] smoke_test: written only when true
   struct Point {
     int64_t epoch;
     double train, val, lr;  // total losses; val NaN without validation
