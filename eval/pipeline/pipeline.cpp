@@ -56,8 +56,18 @@ std::string training_hash(const Config& c, const data::OpenedDataset& dataset, u
   // under, not by where its checkpoint lies: moving runs/ keeps every hash.
   Config model = Config::parse(c.table("model").to_toml(), "hash");
   if (model.has("stage.checkpoint_hash")) model.set("stage.checkpoint", "\"(by its hash)\"");
-  return fnv1a_hex(fmt::format("{}\n{}\n{}\nseed {}", model.to_toml(), c.table("train").to_toml(),
-                               dataset.spec.key, seed));
+  // [train] smoke_test is a label for reports, not a setting: marking a
+  // profile as a smoke test keeps its trained checkpoints.
+  std::string train = c.table("train").to_toml();
+  for (size_t at = train.find("smoke_test ="); at != std::string::npos;
+       at = train.find("smoke_test =", at + 1)) {
+    if (at > 0 && train[at - 1] != '\n') continue;  // a key ending in "smoke_test"
+    const size_t end = train.find('\n', at);
+    train.erase(at, end == std::string::npos ? std::string::npos : end - at + 1);
+    break;
+  }
+  return fnv1a_hex(
+      fmt::format("{}\n{}\n{}\nseed {}", model.to_toml(), train, dataset.spec.key, seed));
 }
 
 namespace {

@@ -87,6 +87,10 @@ TEST(Convergence, ASmokeTestProfileIsNamedInTheReportHeader) {
   EXPECT_EQ(header.find("`cv`"), std::string::npos) << "CV does not train: " << header;
   EXPECT_NE(zoo::test::slurp(t.dir.path / "smoke/vlstm/metrics.json").find("\"smoke_test\":true"),
             std::string::npos);
+  // The label is not a setting: the plain run's checkpoint serves the
+  // smoke-test run of the same config (the hash leaves the label out).
+  EXPECT_NE(zoo::test::slurp(t.dir.path / "smoke/vlstm/train.log").find("# checkpoint copied from"),
+            std::string::npos);
 
   r = t.zoo("config check " + t.vlstm.string() + " --set train.smoke_test=3");
   EXPECT_EQ(r.code, 1) << r.err;
