@@ -20,8 +20,9 @@ class ConstantVelocityModel : public Model {
   std::string name() const override { return "cv"; }
   Prediction predict(const Batch& batch, const PredictOptions& options) override;
   std::map<std::string, std::string> notes() const override {
-    return {{"point", "the mean velocity of the last " + std::to_string(frames_) +
-                          " observed frame(s), held"}};
+    return {{"point", frames_ == 1 ? std::string("the last observed velocity, held")
+                                   : "the mean velocity of the last " + std::to_string(frames_) +
+                                         " observed frames, held"}};
   }
 
  private:
