@@ -172,6 +172,11 @@ Experiment Experiment::read(const Config& file, std::optional<uint64_t> seed, in
   if (!sweep.run.empty() && std::find(listed.begin(), listed.end(), sweep.run) == listed.end())
     file.table("sweep").fail(
         "run", fmt::format("expected a run listed in experiment.runs, got '{}'", sweep.run));
+  for (size_t i = 0; i < listed.size(); ++i) {
+    if (std::find(listed.begin(), listed.begin() + i, listed[i]) != listed.begin() + i)
+      e.fail("runs", fmt::format("'{}' is listed twice (each run once: one column, one folder)",
+                                 listed[i]));
+  }
   for (const std::string& name : listed)
     read_run(file, name, sweep, x.seeds, x.runs);
   if (x.runs.empty()) e.fail("runs", "expected at least one run");

@@ -487,6 +487,12 @@ TEST(Pipeline, BadExperimentsAreOneLineErrors) {
                              "/configs/models/cv.toml'\n[runs.other]\nmodel = 'x.toml'\n");
   EXPECT_NE(unlisted.err.find("runs.other: a run not listed in experiment.runs"), std::string::npos)
       << unlisted.err;
+  Result twice = run_with(head + "runs = ['cv', 'cv']\n[runs.cv]\nmodel = '" + kSource +
+                          "/configs/models/cv.toml'\n");
+  EXPECT_EQ(twice.code, 1);
+  EXPECT_EQ(twice.err_lines(), 1) << twice.err;
+  EXPECT_NE(twice.err.find("experiment.runs: 'cv' is listed twice"), std::string::npos)
+      << twice.err;
   Result no_data = run_with("[experiment]\nname = 'b'\ndataset = 'none.toml'\nruns = ['cv']\n");
   EXPECT_EQ(no_data.code, 1);
   EXPECT_NE(no_data.err.find("none.toml: cannot open config file"), std::string::npos)
