@@ -22,6 +22,7 @@ target_link_libraries(zoo_session PUBLIC zoo::core Boost::program_options
 # evaluation of one run, ranks of data-parallel training, the check of
 # the inputs a model reads.
 zoo_eval_library(zoo_pipeline pipeline
+  pipeline/augment.cpp
   pipeline/check_inputs.cpp
   pipeline/evaluate.cpp
   pipeline/parallel_runs.cpp

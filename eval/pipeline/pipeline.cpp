@@ -1,5 +1,6 @@
 #include "pipeline.h"
 
+#include "augment.h"
 #include "ranks.h"
 
 #include <fmt/format.h>
@@ -155,6 +156,7 @@ RunPlan read_plan(const Config& c, const WindowSpec& window, uint64_t seed,
   plan.train_loader = loader_options(train, 64, seed, true);
   plan.val_max_windows = train.get_int("val_max_windows", 0);
   if (plan.val_max_windows < 0) train.fail("val_max_windows", "expected 0 (all) or more");
+  plan.rotate = train.get_choice("augment", {"none", "rotate"}, "none") == "rotate";
   Config e = c.table("eval");
   plan.eval_loader = loader_options(e, 256, 0, false);
   plan.horizons =
@@ -246,7 +248,9 @@ TrainOutcome train_model(Model& model, const RunPlan& plan, const std::string& h
   Trainer trainer(plan.train, checkpoints, hash, common.quiet ? nullptr : &std::cerr, &log);
   trainer.set_process_group(group);
   trainer.set_window(dataset.spec.window());
-  out.result = trainer.fit(model, train_source, &val_source, resume);
+  RotatedSource rotated(train_source, seed);
+  BatchSource& training = plan.rotate ? static_cast<BatchSource&>(rotated) : train_source;
+  out.result = trainer.fit(model, training, &val_source, resume);
   if (group) group->barrier();  // rank 0 has written the checkpoints the others may read next
   out.trained = true;
   if (out.result.interrupted) {

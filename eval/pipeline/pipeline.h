@@ -54,6 +54,7 @@ struct RunPlan {
   TrainOptions train;
   data::LoaderOptions train_loader;  // batch_size, max_windows
   int64_t val_max_windows = 0;
+  bool rotate = false;  // [train] augment = "rotate" (augment.h): training windows only
   data::LoaderOptions eval_loader;  // [eval] batch_size, max_windows
   eval::Horizons horizons;
   double miss_threshold = 2.0;

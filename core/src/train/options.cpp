@@ -51,6 +51,8 @@ Schema TrainOptions::schema() {
       .table("optimizer", "[train.optimizer]: name = adam, adamw or sgd, and its keys")
       .table("schedule", "[train.schedule]: name = step, cosine, plateau or none, and its keys")
       .integer("batch_size", 64, 1, 1 << 20, "windows per training batch")
+      .choice("augment", {"none", "rotate"}, "none",
+              "rotate: each training window turned by a random angle about the target at t")
       .integer("max_windows", 0, 0, int64_t{1} << 40,
                "train on this many windows, a seeded draw (0: all)")
       .integer("val_max_windows", 0, 0, int64_t{1} << 40, "validate on this many windows (0: all)");
