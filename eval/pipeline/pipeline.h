@@ -54,7 +54,8 @@ struct RunPlan {
   TrainOptions train;
   data::LoaderOptions train_loader;  // batch_size, max_windows
   int64_t val_max_windows = 0;
-  bool rotate = false;  // [train] augment = "rotate" (augment.h): training windows only
+  // [train] augment = "rotate" (augment.h): the training windows turned.
+  bool rotate = false;
   data::LoaderOptions eval_loader;  // [eval] batch_size, max_windows
   eval::Horizons horizons;
   double miss_threshold = 2.0;
