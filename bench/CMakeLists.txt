@@ -21,3 +21,12 @@ target_link_libraries(zoo_gemm_bench PRIVATE zoo::core ${TORCH_LIBRARIES} benchm
   OpenMP::OpenMP_CXX)
 set_target_properties(zoo_gemm_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench
   BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+
+# oneDNN's matmul and GRU primitives beside zoo's kernels at the models'
+# shapes (docs/kernels.md): build/bench/zoo_dnnl_bench --threads 2
+find_package(dnnl CONFIG REQUIRED)
+add_executable(zoo_dnnl_bench dnnl_bench.cpp)
+target_link_libraries(zoo_dnnl_bench PRIVATE zoo::core ${TORCH_LIBRARIES} DNNL::dnnl
+  benchmark::benchmark OpenMP::OpenMP_CXX)
+set_target_properties(zoo_dnnl_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench
+  BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")

@@ -15,6 +15,7 @@
 #include <cstring>
 
 #include "../core/src/nn/packed_gemm.h"
+#include "zoo/cpu.h"
 
 namespace {
 
@@ -104,6 +105,7 @@ BENCHMARK(packed_fp32_each_call)->Apply(small_shapes);
 
 // --threads N (default 2): LibTorch's intra-op threads, as zoo bench --threads.
 int main(int argc, char** argv) {
+  zoo::cpu::apply_environment();  // ZOO_CPU_FEATURES=avx2: the AVX2 paths (zoo/cpu.h)
   int threads = 2;
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], "--threads") == 0) threads = std::atoi(argv[i + 1]);

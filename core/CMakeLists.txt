@@ -1,5 +1,6 @@
 configure_file(include/zoo/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/zoo/version.h @ONLY)
 
+find_package(dnnl CONFIG REQUIRED)  # oneDNN: zoo::nn::linear's products (src/nn/onednn_matmul.h)
 find_package(ZLIB REQUIRED)  # CRC-32 of checksummed files (zoo/checksum.h)
 add_library(zoo_core SHARED
   src/atomic_file.cpp
@@ -9,6 +10,7 @@ add_library(zoo_core SHARED
   src/config.cpp
   src/config_checked.cpp
   src/config_edit.cpp
+  src/cpu.cpp
   src/data_parallel.cpp
   src/distributed.cpp
   src/error.cpp
@@ -24,6 +26,7 @@ add_library(zoo_core SHARED
   src/nn/gru_projected.cpp
   src/nn/linear.cpp
   src/nn/lstm.cpp
+  src/nn/onednn_matmul.cpp
   src/nn/rollout.cpp
   src/nn/small_bmm.cpp
   src/plugin_loader.cpp
@@ -55,7 +58,7 @@ target_compile_definitions(zoo_core PUBLIC BOOST_DLL_USE_STD_FS)
 # Boost.DLL is header-only; its headers come with the SDK's plugin.h.
 target_link_libraries(zoo_core
   PUBLIC ${TORCH_LIBRARIES} fmt::fmt ${CMAKE_DL_LIBS}
-  PRIVATE tomlplusplus::tomlplusplus ZLIB::ZLIB)
+  PRIVATE tomlplusplus::tomlplusplus ZLIB::ZLIB DNNL::dnnl)
 target_link_options(zoo_core PRIVATE ${ZOO_NO_UNDEFINED})
 # omp_set_num_threads (src/nn/gru.cpp): the OpenMP runtime LibTorch and
 # OpenBLAS already use.

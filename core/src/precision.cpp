@@ -6,6 +6,7 @@
 
 #include <optional>
 
+#include "zoo/cpu.h"
 #include "zoo/error.h"
 
 namespace zoo {
@@ -52,11 +53,7 @@ std::string precision_name(Precision precision) {
 }
 
 bool cpu_has_bf16() {
-#if defined(__x86_64__) && defined(__GNUC__)
-  return __builtin_cpu_supports("avx512bf16");
-#else
-  return false;
-#endif
+  return cpu::features().avx512_bf16;  // capped by ZOO_CPU_FEATURES (zoo/cpu.h)
 }
 
 namespace {

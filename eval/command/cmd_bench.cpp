@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 
+#include <zoo/cpu.h>
 #include <zoo/datasets/road.h>
 #include <zoo/error.h>
 #include <zoo/json.h>
@@ -23,6 +24,15 @@
 
 namespace zoo::cli {
 namespace {
+
+// The instruction sets and kernels in effect (zoo/cpu.h), e.g. "avx512, zoo kernels".
+std::string cpu_label() {
+  const auto& f = zoo::cpu::features();
+  const char* isa = f.isa == zoo::cpu::Isa::kAvx512 ? (f.avx512_bf16 ? "avx512+bf16" : "avx512")
+                    : f.isa == zoo::cpu::Isa::kAvx2 ? "avx2"
+                                                    : "baseline";
+  return fmt::format("{}, {} kernels", isa, f.zoo_kernels ? "zoo" : "torch");
+}
 
 // B windows of nine vehicles on three lanes, driving at 20-30 m/s with
 // small lateral drift: plausible input without any dataset.
@@ -247,6 +257,7 @@ int run(const Command& self, const std::vector<std::string>& args) {
     w.begin_object().key("model").value(model->name()).key("device").value(common.device);
     w.key("precision").value(precision_name(precision));
     w.key("train_precision").value(precision_name(train_precision));
+    w.key("cpu").value(cpu_label());
     w.key("threads")
         .value(at::get_num_threads())
         .key("history")
@@ -279,10 +290,10 @@ int run(const Command& self, const std::vector<std::string>& args) {
     return kExitOk;
   }
   std::cout << fmt::format(
-      "{} on {} ({} threads, {} inference, {} training), T={} F={}, median of {} after {} "
+      "{} on {} ({} threads, {} inference, {} training, {}), T={} F={}, median of {} after {} "
       "warm-up\n",
       model->name(), common.device, at::get_num_threads(), precision_name(precision),
-      precision_name(train_precision), history, future, repeats, warmup);
+      precision_name(train_precision), cpu_label(), history, future, repeats, warmup);
   std::cout
       << "batch  inference ms/batch  ms/window  windows/s   train ms/batch  ms/window  windows/s\n";
   for (const Timing& t : timings) {

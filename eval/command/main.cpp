@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include <zoo/cpu.h>
 #include <zoo/error.h>
 #include <zoo/runtime.h>
 #include <zoo/text.h>
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
   }
   args.erase(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(words));
   try {
+    zoo::cpu::apply_environment();  // ZOO_CPU_FEATURES, ZOO_KERNELS (zoo/cpu.h)
     return command->run(args);
   } catch (const zoo::cli::UsageError& e) {
     std::cerr << "zoo " << command->name << ": " << e.what() << "\n"

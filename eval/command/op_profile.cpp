@@ -93,7 +93,9 @@ double matmul_flops(const std::string& op, const std::vector<std::vector<int64_t
       n *= static_cast<double>(s);
     return n;
   };
-  if (op == "aten::mm" || op == "aten::bmm" || op == "zoo::packed_mm" || op == "zoo::dot_products")
+  // zoo::nn::linear's products on oneDNN (core/src/nn/linear.cpp) and the GRU backward's on a
+  // packed weight (core/src/nn/gru_sequence.cpp): a [M, K] x b [K, N].
+  if (op == "aten::mm" || op == "aten::bmm" || op == "zoo::onednn_mm" || op == "zoo::packed_mm")
     return product(0, 1);
   // zoo's GRU step on a packed weight (core/src/nn/packed_step.cpp): h [R, H] x W_hh^T [H, 3H].
   // The training node that projects each step (core/src/nn/gru_projected.cpp), inputs x [R, T,
@@ -106,20 +108,6 @@ double matmul_flops(const std::string& op, const std::vector<std::vector<int64_t
     const double forward = 6.0 * T * R * H * (I + H);
     return op == "zoo::gru_projected" ? forward : 2.0 * forward;
   }
-  // Two linear layers in one pass (core/src/nn/linear.cpp): x [.., K], W1 [N1, K], W2 [N2, N1].
-  if (op == "zoo::packed_mlp" && shapes.size() >= 3 && !shapes[0].empty() &&
-      shapes[1].size() == 2 && shapes[2].size() == 2) {
-    double rows = 1.0;
-    for (std::size_t i = 0; i + 1 < shapes[0].size(); ++i)
-      rows *= static_cast<double>(shapes[0][i]);
-    const double K = static_cast<double>(shapes[1][1]), N1 = static_cast<double>(shapes[1][0]),
-                 N2 = static_cast<double>(shapes[2][0]);
-    return 2.0 * rows * N1 * (K + N2);
-  }
-  // A weight gradient summed over rows (core/src/nn/linear.cpp): a [M, N], b [M, K] -> [N, K].
-  if (op == "zoo::outer_sum" && shapes.size() >= 2 && shapes[0].size() == 2 &&
-      shapes[1].size() == 2)
-    return 2.0 * static_cast<double>(shapes[0][0] * shapes[0][1] * shapes[1][1]);
   if (op == "zoo::gru_packed_step" && !shapes.empty() && shapes[0].size() == 2)
     return 6.0 * static_cast<double>(shapes[0][0]) *
            static_cast<double>(shapes[0][1] * shapes[0][1]);

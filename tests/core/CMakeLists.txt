@@ -25,6 +25,7 @@ add_executable(zoo_core_tests
   batch_test.cpp
   checksum_test.cpp
   config_test.cpp
+  cpu_test.cpp
   distributed_test.cpp
   gru_sequence_test.cpp
   gru_test.cpp

@@ -1,14 +1,15 @@
 // zoo::nn::linear (core/src/nn/linear.cpp) against torch's Linear: the
-// same outputs and gradients of x, W and b on the packed kernels (large
+// same outputs and gradients of x, W and b on oneDNN's products (large
 // fp32 products), with and without a bias, through leading dimensions; and
-// exactly torch's result where it does not take them (tiny, autocast).
+// exactly torch's result where it does not take them (tiny, autocast,
+// ZOO_KERNELS=torch).
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <zoo/nn/linear.h>
 #include <zoo/precision.h>
 
-#include "../../core/src/nn/packed_gemm.h"
+#include <zoo/cpu.h>
 #include "ops_run.h"
 
 namespace {
@@ -17,29 +18,28 @@ double max_diff(const torch::Tensor& a, const torch::Tensor& b) {
   return (a.to(torch::kDouble) - b.to(torch::kDouble)).abs().max().item<double>();
 }
 
-// On one thread and on two (the weight gradient summed by each thread over
-// its rows, zoo::outer_sum, then added).
+// On one thread and on two.
 TEST(Linear, EqualsTorchsLinearAndItsGradientsOnLargeProducts) {
   torch::manual_seed(31);
   const int threads = at::get_num_threads();
-  const bool packed = zoo::nn::kernel::packed_products_supported(false);
+  const bool onednn = zoo::cpu::features().zoo_kernels;
   for (int t : {1, 2})
     for (bool bias : {true, false}) {
       SCOPED_TRACE(std::to_string(t) + " threads");
       at::set_num_threads(t);
       torch::nn::Linear layer(torch::nn::LinearOptions(64, 130).bias(bias));
-      auto x = torch::randn({3, 201, 64});  // 603 rows x 64 x 130: the packed kernels' size
+      auto x = torch::randn({3, 201, 64});  // 603 rows x 64 x 130: oneDNN's size
       auto up = torch::randn({3, 201, 130});
       auto x1 = x.clone().requires_grad_(), x2 = x.clone().requires_grad_();
       auto ours = zoo::nn::linear(*layer, x1);
       ASSERT_EQ(ours.sizes(), (std::vector<int64_t>{3, 201, 130}));
-      if (packed) {  // the view of the packed product
+      if (onednn) {  // the view of oneDNN's product
         const auto& edge = ours.grad_fn()->next_edges().at(0);
-        EXPECT_NE(edge.function->name().find("PackedLinear"), std::string::npos)
+        EXPECT_NE(edge.function->name().find("OneDnnLinear"), std::string::npos)
             << edge.function->name();
       }
       const auto ops = zoo::testing::ops_run([&] { (ours.relu() * up).sum().backward(); });
-      EXPECT_EQ(ops.count("zoo::outer_sum"), packed ? 1u : 0u);
+      EXPECT_EQ(ops.count("zoo::onednn_mm"), onednn ? 1u : 0u);  // dx and dW
       auto grads = [&] {
         std::vector<torch::Tensor> g{layer->weight.grad().clone()};
         if (bias) g.push_back(layer->bias.grad().clone());
@@ -62,27 +62,27 @@ TEST(Linear, EqualsTorchsLinearAndItsGradientsOnLargeProducts) {
   at::set_num_threads(threads);
 }
 
-// Without autograd: a tiny product is torch's own; a few rows (< 16) run
-// as dot products, 16 or more on the packed tiles; under autocast torch's
-// again. With autograd, 100 rows stay torch's (PackedLinear from 256).
+// Without autograd: a tiny product is torch's own; a few rows (< 16) of a
+// large weight or 16 rows and more run on oneDNN; under autocast torch's
+// again. With autograd, 100 rows stay torch's (OneDnnLinear from 256).
 TEST(Linear, PicksItsKernelBySizeAndIsTorchsUnderAutocast) {
   torch::manual_seed(32);
-  const bool packed = zoo::nn::kernel::packed_products_supported(false);
+  const bool onednn = zoo::cpu::features().zoo_kernels;
   torch::nn::Linear layer(64, 130), tiny(8, 4);
   struct Case {
     torch::nn::Linear layer;
     int64_t rows;
     const char* op;  // the zoo op that ran, or none
   };
-  for (Case c : {Case{tiny, 10, ""}, Case{layer, 10, "zoo::dot_products"},
-                 Case{layer, 3, "zoo::dot_products"}, Case{layer, 100, "zoo::packed_mm"}}) {
+  for (Case c : {Case{tiny, 10, ""}, Case{layer, 10, "zoo::onednn_mm"},
+                 Case{layer, 3, "zoo::onednn_mm"}, Case{layer, 100, "zoo::onednn_mm"}}) {
     SCOPED_TRACE(std::to_string(c.rows) + " rows, " + c.op);
     torch::NoGradGuard no_grad;
     auto x = torch::randn({c.rows, c.layer->weight.size(1)});
     torch::Tensor ours;
     const auto ops = zoo::testing::ops_run([&] { ours = zoo::nn::linear(*c.layer, x); });
     const auto theirs = c.layer->forward(x);
-    if (std::string(c.op).empty() || !packed) {
+    if (std::string(c.op).empty() || !onednn) {
       EXPECT_TRUE(ours.equal(theirs));
       continue;
     }
@@ -93,7 +93,7 @@ TEST(Linear, PicksItsKernelBySizeAndIsTorchsUnderAutocast) {
     auto x = torch::randn({100, 64});
     torch::Tensor ours;
     const auto ops = zoo::testing::ops_run([&] { ours = zoo::nn::linear(*layer, x); });
-    EXPECT_EQ(ops.count("zoo::packed_mm") + ops.count("zoo::dot_products"), 0u);
+    EXPECT_EQ(ops.count("zoo::onednn_mm"), 0u);
     EXPECT_TRUE(ours.equal(layer(x)));
   }
   torch::NoGradGuard no_grad;
@@ -119,15 +119,14 @@ TEST(LinearReluLinear, EqualsTorchsLayersFusedOrNot) {
       SCOPED_TRACE("out " + std::to_string(out) + " bias " + std::to_string(bias));
       torch::nn::Linear first(torch::nn::LinearOptions(64, 128).bias(bias));
       torch::nn::Linear second(torch::nn::LinearOptions(128, out).bias(bias));
-      auto x = torch::randn({3, 337, 64});  // 1011 rows: 21 blocks of 48 and 3 rows
+      auto x = torch::randn({3, 1000, 64});  // 3000 rows: a block of 2048 and 952 rows
       auto expected = second(torch::relu(first(x)));
       torch::Tensor fused;
       const auto ops = zoo::testing::ops_run([&] {
         torch::NoGradGuard no_grad;
         fused = zoo::nn::linear_relu_linear(*first, *second, x);
       });
-      EXPECT_EQ(ops.count("zoo::packed_mlp"),
-                zoo::nn::kernel::packed_products_supported(false) ? 1u : 0u);
+      EXPECT_EQ(ops.count("zoo::onednn_mm"), zoo::cpu::features().zoo_kernels ? 1u : 0u);
       ASSERT_EQ(fused.sizes(), expected.sizes());
       EXPECT_LT(max_diff(fused, expected), 1e-4);
       auto trained = zoo::nn::linear_relu_linear(*first, *second, x);
@@ -187,8 +186,8 @@ TEST(Linear, TakesAComputedWeightAndItsGradientFlowsBack) {
   EXPECT_LT(max_diff(ours, theirs), 1e-4);
   EXPECT_LT(max_diff(ours_base, base.grad()), 1e-2);  // sums of 700 rows
   EXPECT_LT(max_diff(ours_b, b.grad()), 1e-3);
-  if (zoo::nn::kernel::packed_products_supported(false)) {
-    EXPECT_NE(ours.grad_fn()->next_edges().at(0).function->name().find("PackedLinear"),
+  if (zoo::cpu::features().zoo_kernels) {
+    EXPECT_NE(ours.grad_fn()->next_edges().at(0).function->name().find("OneDnnLinear"),
               std::string::npos);
   }
 }

@@ -28,12 +28,10 @@ TEST(OpProfile, CountsTwoMknPerProduct) {
   EXPECT_EQ(matmul_flops("aten::baddbmm", {{3, 4, 6}, {3, 4, 5}, {3, 5, 6}}), 2.0 * 3 * 4 * 5 * 6);
   EXPECT_EQ(matmul_flops("aten::mv", {{4, 5}, {5}}), 2.0 * 4 * 5);
   EXPECT_EQ(matmul_flops("aten::addmv", {{4}, {4, 5}, {5}}), 2.0 * 4 * 5);
-  // zoo's own: the backward's product on a packed weight, the GRU step (h [R, H] x [H, 3H]).
+  // zoo's own: a layer's product on oneDNN, the GRU step (h [R, H] x [H, 3H]).
+  EXPECT_EQ(matmul_flops("zoo::onednn_mm", {{4, 5}, {5, 6}}), 2.0 * 4 * 5 * 6);
   EXPECT_EQ(matmul_flops("zoo::packed_mm", {{4, 5}, {5, 6}}), 2.0 * 4 * 5 * 6);
-  EXPECT_EQ(matmul_flops("zoo::outer_sum", {{7, 5}, {7, 6}}), 2.0 * 7 * 5 * 6);
   EXPECT_EQ(matmul_flops("zoo::gru_packed_step", {{4, 16}, {4, 48}}), 2.0 * 4 * 16 * 48);
-  EXPECT_EQ(matmul_flops("zoo::packed_mlp", {{2, 7, 8}, {16, 8}, {5, 16}}),
-            2.0 * 14 * (8 * 16 + 16 * 5));  // 14 rows through both layers
   // The training GRU node (x [R, T, I], w_hh [3H, H]): per step 2 R I 3H + 2 R H 3H; backward
   // twice.
   EXPECT_EQ(matmul_flops("zoo::gru_projected", {{5, 7, 3}, {48, 16}}), 7 * 6.0 * 5 * 16 * (3 + 16));

@@ -11,6 +11,7 @@
 #include "gru_cell_kernel.h"
 #include "gru_internal.h"
 #include "step_weight.h"
+#include "zoo/cpu.h"
 
 namespace zoo::nn {
 
@@ -26,9 +27,10 @@ namespace {
 // gates (both the same), a float state.
 bool fusable(const torch::Tensor& gi, const torch::Tensor& gh, const torch::Tensor& h) {
   const auto type = gi.scalar_type();
-  return cpu_rows(gi) && cpu_rows(gh) && cpu_rows(h) && gh.scalar_type() == type &&
-         (type == torch::kFloat || type == torch::kBFloat16) && h.scalar_type() == torch::kFloat &&
-         !records_grad(gi) && !records_grad(gh) && !records_grad(h);
+  return zoo::cpu::features().zoo_kernels && cpu_rows(gi) && cpu_rows(gh) && cpu_rows(h) &&
+         gh.scalar_type() == type && (type == torch::kFloat || type == torch::kBFloat16) &&
+         h.scalar_type() == torch::kFloat && !records_grad(gi) && !records_grad(gh) &&
+         !records_grad(h);
 }
 
 }  // namespace

@@ -1,13 +1,15 @@
-// Vectorised by the compiler: one clone of each loop per instruction set
-// (x86-64-v4 = AVX-512 F/BW/DQ/VL, AVX2, baseline), picked at load time by
-// the CPU (target_clones; a plain "avx512f" clone read bf16 gates at a
-// third of the speed). exp is a range reduction and a degree-6 polynomial
+// Vectorised by the compiler: one variant of each loop per instruction set
+// (x86-64-v4 = AVX-512 F/BW/DQ/VL, AVX2, baseline), picked at run time by
+// zoo::cpu::features() (isa_variants.h; a plain "avx512f" variant read bf16
+// gates at a third of the speed). exp is a range reduction and a degree-6 polynomial
 // (relative error about 2e-7), so that the loops need no library call.
 #include "gru_cell_kernel.h"
 
 #include <cmath>
 #include <cstring>
 #include <vector>
+
+#include "isa_variants.h"
 
 namespace zoo::nn::kernel {
 namespace {
@@ -93,17 +95,11 @@ __attribute__((always_inline)) inline void rows(const GruRows& g, int64_t begin,
   }
 }
 
-// One clone per instruction set (target_clones does not take templates).
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void rows_f32(const GruRows& g,
-                                                                                  int64_t begin,
-                                                                                  int64_t end) {
-  rows<float>(g, begin, end);
-}
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void rows_bf16(const GruRows& g,
-                                                                                   int64_t begin,
-                                                                                   int64_t end) {
-  rows<uint16_t>(g, begin, end);
-}
+// One variant per instruction set (isa_variants.h).
+ZOO_ISA_VARIANTS(rows_f32, (const GruRows& g, int64_t begin, int64_t end),
+                 rows<float>(g, begin, end))
+ZOO_ISA_VARIANTS(rows_bf16, (const GruRows& g, int64_t begin, int64_t end),
+                 rows<uint16_t>(g, begin, end))
 
 }  // namespace
 
@@ -115,9 +111,9 @@ void gru_rows(const GruRows& in, int64_t begin, int64_t end) {
   if (!g.b_ih) g.b_ih = zeros.data();
   if (!g.b_hh) g.b_hh = zeros.data();
   if (g.bf16)
-    rows_bf16(g, begin, end);
+    ZOO_ISA_CALL(rows_bf16, (g, begin, end));
   else
-    rows_f32(g, begin, end);
+    ZOO_ISA_CALL(rows_f32, (g, begin, end));
 }
 
 }  // namespace zoo::nn::kernel

@@ -1,7 +1,8 @@
 // The GRU step's backward (gru_cell_kernel.h, GruRowsGrad) in one pass over
-// memory, vectorised by the compiler with one clone per instruction set as
-// the forward is (gru_cell_kernel.cpp).
+// memory, vectorised by the compiler with one variant per instruction set
+// as the forward is (gru_cell_kernel.cpp, isa_variants.h).
 #include "gru_cell_kernel.h"
+#include "isa_variants.h"
 
 namespace zoo::nn::kernel {
 namespace {
@@ -79,18 +80,21 @@ __attribute__((always_inline)) inline void rows_of(const GruRowsGrad& g, int64_t
     rows<false, false, Sums>(g, begin, end);
 }
 
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void rows_any(
-    const GruRowsGrad& g, int64_t begin, int64_t end) {
+__attribute__((always_inline)) inline void rows_any(const GruRowsGrad& g, int64_t begin,
+                                                    int64_t end) {
   if (g.bias_sums)
     rows_of<true>(g, begin, end);
   else
     rows_of<false>(g, begin, end);
 }
+// One variant per instruction set (isa_variants.h).
+ZOO_ISA_VARIANTS(backward_rows, (const GruRowsGrad& g, int64_t begin, int64_t end),
+                 rows_any(g, begin, end))
 
 }  // namespace
 
 void gru_rows_backward(const GruRowsGrad& g, int64_t begin, int64_t end) {
-  rows_any(g, begin, end);
+  ZOO_ISA_CALL(backward_rows, (g, begin, end));
 }
 
 }  // namespace zoo::nn::kernel

@@ -6,6 +6,7 @@
 
 #include "gru_cell_kernel.h"
 #include "gru_internal.h"
+#include "zoo/cpu.h"
 
 namespace zoo::nn::internal {
 
@@ -141,12 +142,13 @@ bool sequence_fits(const torch::Tensor& gi, const torch::Tensor& h0, const torch
                    const torch::Tensor& b_hh) {
   const auto type = gi.scalar_type();
   const int64_t H = h0.dim() == 2 ? h0.size(1) : -1;
-  return gi.device().is_cpu() && h0.device().is_cpu() && w_hh.device().is_cpu() &&
-         b_hh.device().is_cpu() && gi.dim() == 3 && gi.size(0) > 0 && gi.size(2) == 3 * H &&
-         gi.stride(2) == 1 && (type == torch::kFloat || type == torch::kBFloat16) &&
-         h0.scalar_type() == torch::kFloat && h0.size(0) == gi.size(1) &&
-         w_hh.scalar_type() == torch::kFloat && b_hh.scalar_type() == torch::kFloat &&
-         w_hh.dim() == 2 && w_hh.size(0) == 3 * H && w_hh.size(1) == H && b_hh.numel() == 3 * H;
+  return zoo::cpu::features().zoo_kernels && gi.device().is_cpu() && h0.device().is_cpu() &&
+         w_hh.device().is_cpu() && b_hh.device().is_cpu() && gi.dim() == 3 && gi.size(0) > 0 &&
+         gi.size(2) == 3 * H && gi.stride(2) == 1 &&
+         (type == torch::kFloat || type == torch::kBFloat16) && h0.scalar_type() == torch::kFloat &&
+         h0.size(0) == gi.size(1) && w_hh.scalar_type() == torch::kFloat &&
+         b_hh.scalar_type() == torch::kFloat && w_hh.dim() == 2 && w_hh.size(0) == 3 * H &&
+         w_hh.size(1) == H && b_hh.numel() == 3 * H;
 }
 
 SequenceOutput gru_sequence(const torch::Tensor& gi, const torch::Tensor& h0,

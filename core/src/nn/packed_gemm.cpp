@@ -10,6 +10,8 @@
 // tile of the 48 passes it, so that the panels and the rows stay in cache.
 #include "packed_gemm.h"
 
+#include "zoo/cpu.h"
+
 #include <immintrin.h>
 
 #include <algorithm>
@@ -350,12 +352,8 @@ constexpr GatesFn kGates[kTileRows] = {&gates<1>, &gates<2>, &gates<3>,
 }  // namespace
 
 bool packed_products_supported(bool bf16) {
-  static const bool avx512 = __builtin_cpu_supports("avx512f") &&
-                             __builtin_cpu_supports("avx512bw") &&
-                             __builtin_cpu_supports("avx512dq") &&
-                             __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("fma");
-  static const bool with_bf16 = avx512 && __builtin_cpu_supports("avx512bf16");
-  return bf16 ? with_bf16 : avx512;
+  const auto& cpu = zoo::cpu::features();  // the CPU's, capped by ZOO_CPU_FEATURES / ZOO_KERNELS
+  return cpu.zoo_kernels && cpu.isa == zoo::cpu::Isa::kAvx512 && (!bf16 || cpu.avx512_bf16);
 }
 
 namespace {

@@ -5,6 +5,8 @@
 #include <ATen/record_function.h>
 #include <torch/torch.h>
 
+#include "isa_variants.h"
+
 namespace zoo::nn {
 
 namespace {
@@ -24,9 +26,8 @@ struct Product {
 };
 
 // C's row r = sum_j A(r, j) B's row j: the inner loop runs along p (one
-// clone of it per instruction set, picked by the CPU at load time).
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void product_rows(
-    const Product& q) {
+// variant of it per instruction set, isa_variants.h).
+__attribute__((always_inline)) inline void rows_of_product(const Product& q) {
   for (int64_t r = 0; r < q.m; ++r) {
     float* __restrict c = q.c + r * q.p;
     for (int64_t i = 0; i < q.p; ++i)
@@ -39,6 +40,7 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void product
     }
   }
 }
+ZOO_ISA_VARIANTS(product_rows, (const Product& q), rows_of_product(q))
 
 // a [N, m, k] (any strides) x b [N, k, p] -> [N, m, p], no autograd.
 torch::Tensor products(const torch::Tensor& a, const torch::Tensor& b_in) {
@@ -52,8 +54,9 @@ torch::Tensor products(const torch::Tensor& a, const torch::Tensor& b_in) {
   const int64_t grain = std::max<int64_t>(1, (int64_t{1} << 16) / std::max<int64_t>(1, m * k * p));
   at::parallel_for(0, N, grain, [&](int64_t begin, int64_t end) {
     for (int64_t n = begin; n < end; ++n)
-      product_rows({a_data + n * a.stride(0), a.stride(1), a.stride(2), b_data + n * b.stride(0),
-                    b.stride(1), c_data + n * m * p, m, k, p});
+      ZOO_ISA_CALL(product_rows,
+                   ({a_data + n * a.stride(0), a.stride(1), a.stride(2), b_data + n * b.stride(0),
+                     b.stride(1), c_data + n * m * p, m, k, p}));
   });
   return c;
 }
@@ -79,7 +82,8 @@ bool takes(const torch::Tensor& a, const torch::Tensor& b) {
   auto float_cpu = [](const torch::Tensor& t) {
     return t.device().is_cpu() && t.scalar_type() == torch::kFloat && t.dim() == 3;
   };
-  return float_cpu(a) && float_cpu(b) && a.size(0) == b.size(0) && a.size(2) == b.size(1);
+  return zoo::cpu::features().zoo_kernels && float_cpu(a) && float_cpu(b) &&
+         a.size(0) == b.size(0) && a.size(2) == b.size(1);
 }
 
 }  // namespace
