@@ -150,9 +150,10 @@ void write_breakdown(const std::vector<Column>& columns, double frame_rate, std:
     const std::vector<std::string> horizons = horizons_of(columns, s.group);
     if (horizons.empty()) continue;
     md << "\n\n## " << s.title
-       << ", by the target's maneuver\n\nL / R: at t + 4 s the target is "
-          "in a lane to the left / right of its lane at t (the label rule), K: in the same "
-          "lane; windows: "
+       << ", by the target's maneuver\n\nL / R / K: the target's label by its "
+          "dataset's rule ([dataset.windows] maneuver: \"lanes\", in a lane to the left / "
+          "right of its lane at t or the same one at t + 4 s; \"turn\", its heading turned "
+          "left / right by more than turn_degrees, or neither); windows: "
        << counts << ".\n\n";
     std::string head = "| maneuver, horizon |", rule = "|---|";
     for (const Column& c : columns)
