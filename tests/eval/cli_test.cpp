@@ -62,6 +62,21 @@ TEST(Cli, PluginPathFromTheEnvironment) {
   EXPECT_NE(r.out.find("cv"), std::string::npos) << r.out;
 }
 
+// ZOO_CPU_FEATURES / ZOO_KERNELS (zoo/cpu.h): a value zoo does not know
+// stops any command with one line naming the variable; a known one runs.
+TEST(Cli, CpuVariablesAreCheckedAtStartUp) {
+  for (const char* env : {"ZOO_CPU_FEATURES=avx3", "ZOO_KERNELS=mkl"}) {
+    Result r = run_zoo("plugins", env);
+    EXPECT_EQ(r.code, 1) << env;
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    const std::string name(env, std::string(env).find('='));
+    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  Result ok = run_zoo("plugins", "ZOO_CPU_FEATURES=avx2");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
 TEST(Cli, LoadingANonPluginLibraryIsOneLine) {
   Result r = run_zoo("plugins --plugin-dir /usr/lib/x86_64-linux-gnu/libz.so.1");
   EXPECT_EQ(r.code, 1);
