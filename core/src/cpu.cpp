@@ -16,9 +16,9 @@ std::string env(const char* name, const char* fallback) {
 Features detect() {
   Features f;
 #if defined(__x86_64__) && defined(__GNUC__)
-  const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
-                      __builtin_cpu_supports("fma");
+  // All of x86-64-v4 (AVX-512 F/BW/DQ/VL/CD and what v3 has): the level
+  // the AVX-512 variants are compiled for (isa_variants.h).
+  const bool avx512 = __builtin_cpu_supports("x86-64-v4");
   f.isa = avx512 ? Isa::kAvx512 : __builtin_cpu_supports("avx2") ? Isa::kAvx2 : Isa::kBaseline;
   f.avx512_bf16 = avx512 && __builtin_cpu_supports("avx512bf16");
 #endif

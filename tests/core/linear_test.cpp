@@ -96,6 +96,14 @@ TEST(Linear, PicksItsKernelBySizeAndIsTorchsUnderAutocast) {
     EXPECT_EQ(ops.count("zoo::onednn_mm"), 0u);
     EXPECT_TRUE(ours.equal(layer(x)));
   }
+  {  // a bias that broadcasts ([1]) is torch's to add, not read as [130] values
+    torch::NoGradGuard no_grad;
+    auto x = torch::randn({100, 64}), one = torch::randn({1});
+    torch::Tensor ours;
+    const auto ops = zoo::testing::ops_run([&] { ours = zoo::nn::linear(x, layer->weight, one); });
+    EXPECT_EQ(ops.count("zoo::onednn_mm"), 0u);
+    EXPECT_TRUE(ours.equal(torch::linear(x, layer->weight, one)));
+  }
   torch::NoGradGuard no_grad;
   auto large = torch::randn({600, 64});
   zoo::PrecisionScope bf16(zoo::Precision::kBFloat16);

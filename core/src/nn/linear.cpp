@@ -33,8 +33,8 @@ bool takes_onednn(const torch::Tensor& x, const torch::Tensor& w, const torch::T
     return t.device().is_cpu() && t.scalar_type() == torch::kFloat;
   };
   if (x.dim() < 1 || w.dim() != 2 || !float_cpu(x) || !float_cpu(w) ||
-      (b.defined() && !float_cpu(b)))
-    return false;
+      (b.defined() && (!float_cpu(b) || b.dim() != 1 || b.size(0) != w.size(0))))
+    return false;  // (a bias that broadcasts, [1], is torch's to add)
   if (at::autocast::is_cpu_enabled() || !zoo::cpu::features().zoo_kernels) return false;
   const int64_t K = w.size(1), N = w.size(0), M = K > 0 ? x.numel() / K : 0;
   if (x.size(-1) != K || M == 0) return false;
@@ -137,7 +137,8 @@ torch::Tensor linear_relu_linear(const torch::nn::LinearImpl& first,
   const auto &w1 = first.weight, &b1 = first.bias, &w2 = second.weight, &b2 = second.bias;
   if (records_any_grad({x, w1, b1, w2, b2}) || !takes_onednn(x, w1, b1, true) || w2.dim() != 2 ||
       w2.size(1) != w1.size(0) || w2.scalar_type() != torch::kFloat || !w2.device().is_cpu() ||
-      (b2.defined() && b2.scalar_type() != torch::kFloat))
+      (b2.defined() && (b2.scalar_type() != torch::kFloat || !b2.device().is_cpu() ||
+                        b2.dim() != 1 || b2.size(0) != w2.size(0))))
     return linear(second, linear(first, x).relu_());
   const int64_t K = w1.size(1), N1 = w1.size(0), N2 = w2.size(0);
   const auto x2d = x.reshape({-1, K}).contiguous();  // [M, K]

@@ -1,6 +1,9 @@
 #include "onednn_matmul.h"
 
+#include <omp.h>
 #include <dnnl.hpp>
+
+#include <algorithm>
 
 #include <map>
 #include <optional>
@@ -48,16 +51,19 @@ struct Cached {
 };
 
 // Models run a few dozen shapes; a thread that meets more (a sweep over
-// many batch sizes) starts its cache again rather than growing it.
-constexpr std::size_t kMaxCached = 512;
+// many batch sizes) starts its cache again rather than growing it. An entry
+// holds at most a packed B and its scratch memory (a few hundred KB at
+// zoo's shapes).
+constexpr std::size_t kMaxCached = 64;
 
 // zoo_dnnl_bench: with B read in place oneDNN trails zoo's kernels (which
 // pack at every call) by 9-20 % at 1728 rows and more, and leads below.
 constexpr int64_t kPackFromRows = 256;
 
+// Never destroyed: threads' caches may outlive static destruction.
 dnnl::engine& engine() {
-  static dnnl::engine e(dnnl::engine::kind::cpu, 0);
-  return e;
+  static auto* e = new dnnl::engine(dnnl::engine::kind::cpu, 0);
+  return *e;
 }
 
 Cached make(const Product& p) {
@@ -114,6 +120,15 @@ Cached& cached(const Product& p) {
 
 void matmul(const Product& p) {
   if (p.m == 0 || p.n == 0) return;
+  if (p.k == 0) {  // an empty sum: C = bias (or 0), kept when accumulating
+    if (p.accumulate) return;
+    for (int64_t i = 0; i < p.m; ++i)
+      for (int64_t j = 0; j < p.n; ++j) {
+        const float v = p.bias ? p.bias[j] : 0.0f;
+        p.c[i * p.n + j] = p.relu ? std::max(v, 0.0f) : v;
+      }
+    return;
+  }
   try {
     Cached& c = cached(p);
     thread_local dnnl::stream stream(engine());
