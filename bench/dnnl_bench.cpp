@@ -45,19 +45,18 @@ bool zoo_kernels(benchmark::State& state, bool bf16) {
   return false;
 }
 
-// Forward: C [m, n] = A [m, k] W^T + bias, W [n, k] row-major (a layer's
-// weight as torch stores it).
+// Forward: C [m, n] = A [m, k] W^T (oneDNN: + bias, inside its product), W [n, k] row-major (a
+// layer's weight as torch stores it).
 void zoo_forward(benchmark::State& state, bool bf16, bool pack_each_call = false) {
   if (!zoo_kernels(state, bf16)) return;
   const int64_t m = state.range(0), k = state.range(1), n = state.range(2);
-  auto a = torch::randn({m, k}), w = torch::randn({n, k}), bias = torch::randn({n});
+  auto a = torch::randn({m, k}), w = torch::randn({n, k});
   auto c = torch::empty({m, n});
   auto b = kz::pack_matrix(w.data_ptr<float>(), k, n, 1, k, bf16);
   for (auto _ : state) {
     if (pack_each_call) b = kz::pack_matrix(w.data_ptr<float>(), k, n, 1, k, bf16);
     at::parallel_for(0, m, kz::rows_per_task(2 * k * n), [&](int64_t begin, int64_t end) {
-      kz::packed_gemm_bias(a.data_ptr<float>(), k, b, bias.data_ptr<float>(), c.data_ptr<float>(),
-                           n, begin, end);
+      kz::packed_gemm(a.data_ptr<float>(), k, b, c.data_ptr<float>(), n, false, begin, end);
     });
     benchmark::DoNotOptimize(c.data_ptr());
   }
@@ -161,7 +160,7 @@ void dnnl_backward(benchmark::State& state) {
 }
 
 // One GRU step of R rows, input I = H (torch's GRU, linear before reset):
-// zoo: gi = x W_ih^T + b_ih by packed_gemm_bias, then gru_rows_packed
+// zoo: gi = x W_ih^T by packed_gemm (b_ih added in the gate pass), then gru_rows_packed
 // (h W_hh^T and the gates in one sweep); oneDNN: lbr_gru_forward, T = 1.
 void zoo_gru_step(benchmark::State& state, bool bf16) {
   if (!zoo_kernels(state, bf16)) return;
@@ -173,13 +172,13 @@ void zoo_gru_step(benchmark::State& state, bool bf16) {
   const auto wh = kz::pack_gru_weight(w_hh.data_ptr<float>(), H, bf16);
   kz::GruRows g;
   g.rows = R, g.hidden = H, g.gi = gi.data_ptr<float>(), g.gi_stride = 3 * H;
-  g.b_hh = b_hh.data_ptr<float>(), g.h = h.data_ptr<float>(), g.h_stride = H;
+  g.b_ih = b_ih.data_ptr<float>(), g.b_hh = b_hh.data_ptr<float>();
+  g.h = h.data_ptr<float>(), g.h_stride = H;
   g.out = out.data_ptr<float>(), g.out_stride = H;
   const int64_t grain = kz::rows_per_task(6 * H * (I + H));
   for (auto _ : state) {
     at::parallel_for(0, R, grain, [&](int64_t begin, int64_t end) {
-      kz::packed_gemm_bias(x.data_ptr<float>(), I, wi, b_ih.data_ptr<float>(), gi.data_ptr<float>(),
-                           3 * H, begin, end);
+      kz::packed_gemm(x.data_ptr<float>(), I, wi, gi.data_ptr<float>(), 3 * H, false, begin, end);
       kz::gru_rows_packed(g, wh, begin, end);
     });
     benchmark::DoNotOptimize(out.data_ptr());

@@ -59,12 +59,11 @@ TEST(PackedGemm, EqualsTorchsProductAtEveryTileRemainder) {
                                                        operand(b, bf16).to(torch::kDouble));
           EXPECT_LT(max_diff(c2, ref2), 1e-5 * K);
 
-          // With a bias added to every row (C's old values not read).
-          auto bias = torch::randn({N});
+          // Not accumulating: C's old values are not read.
           auto c3 = torch::full({M, N}, std::nanf(""));
-          zoo::nn::kernel::packed_gemm_bias(a.data_ptr<float>(), K, packed, bias.data_ptr<float>(),
-                                            c3.data_ptr<float>(), N, 0, M);
-          EXPECT_LT(max_diff(c3, ref + bias.to(torch::kDouble)), 1e-5 * K);
+          zoo::nn::kernel::packed_gemm(a.data_ptr<float>(), K, packed, c3.data_ptr<float>(), N,
+                                       false, 0, M);
+          EXPECT_LT(max_diff(c3, ref), 1e-5 * K);
         }
   }
 }

@@ -55,8 +55,6 @@ struct TileArgs {
   float* dst = nullptr;
   int64_t ldd = 0;
   bool accumulate = false;
-  // When not accumulating: each row starts from it (the tile's columns).
-  const float* bias = nullptr;
   __mmask16 last_mask = 0xffff;
 };
 using TileFn = void (*)(const TileArgs&);
@@ -73,18 +71,11 @@ ZOO_AVX512 __attribute__((always_inline)) inline void load_tile(__m512 (&acc)[MR
                   : q + 1 < NR ? _mm512_loadu_ps(c + i * ldc + q * kLanes)
                                : _mm512_maskz_loadu_ps(last_mask, c + i * ldc + q * kLanes);
 }
-// A tile's accumulators for C = A B: zeros, C itself (accumulate), or the
-// bias row in every row.
+// A tile's accumulators for C = A B: zeros, or C itself (accumulate).
 template <int MR, int NR>
 ZOO_AVX512 __attribute__((always_inline)) inline void start_tile(__m512 (&acc)[MR][NR],
                                                                  const TileArgs& t) {
-  if (!t.bias) return load_tile<MR, NR>(acc, t.accumulate ? t.dst : nullptr, t.ldd, t.last_mask);
-  for (int q = 0; q < NR; ++q) {
-    const __m512 row = q + 1 < NR ? _mm512_loadu_ps(t.bias + q * kLanes)
-                                  : _mm512_maskz_loadu_ps(t.last_mask, t.bias + q * kLanes);
-    for (int i = 0; i < MR; ++i)
-      acc[i][q] = row;
-  }
+  load_tile<MR, NR>(acc, t.accumulate ? t.dst : nullptr, t.ldd, t.last_mask);
 }
 template <int MR, int NR>
 ZOO_AVX512 __attribute__((always_inline)) inline void store_tile(const __m512 (&acc)[MR][NR],
@@ -401,9 +392,8 @@ PackedMatrix pack_gru_weight(const float* w_hh, int64_t hidden, bool bf16) {
   return pack_panels(w_hh, hidden, 3 * hidden, 1, hidden, bf16, starts);
 }
 
-namespace {
-void packed_rows(const float* a, int64_t lda, const PackedMatrix& b, const float* bias, float* c,
-                 int64_t ldc, bool accumulate, int64_t begin, int64_t end) {
+void packed_gemm(const float* a, int64_t lda, const PackedMatrix& b, float* c, int64_t ldc,
+                 bool accumulate, int64_t begin, int64_t end) {
   thread_local std::vector<uint16_t> scratch;
   const auto& tiles = b.bf16 ? kTilesBf16 : kTilesF32;
   const int64_t depth = b.bf16 ? (b.k + 1) / 2 : b.k;
@@ -416,7 +406,6 @@ void packed_rows(const float* a, int64_t lda, const PackedMatrix& b, const float
       TileArgs t;
       t.lda = op.lda, t.b = panel_of(b, p0), t.depth = depth, t.ldd = ldc;
       t.accumulate = accumulate;
-      if (bias) t.bias = bias + p0 * kLanes;
       if (p0 + panels == b.panels) t.last_mask = static_cast<__mmask16>((1u << last_width) - 1u);
       for (int64_t r0 = 0; r0 < rows; r0 += kTileRows) {
         const int64_t tile_rows = std::min(kTileRows, rows - r0);
@@ -426,17 +415,6 @@ void packed_rows(const float* a, int64_t lda, const PackedMatrix& b, const float
       }
     }
   }
-}
-}  // namespace
-
-void packed_gemm(const float* a, int64_t lda, const PackedMatrix& b, float* c, int64_t ldc,
-                 bool accumulate, int64_t begin, int64_t end) {
-  packed_rows(a, lda, b, nullptr, c, ldc, accumulate, begin, end);
-}
-
-void packed_gemm_bias(const float* a, int64_t lda, const PackedMatrix& b, const float* bias,
-                      float* c, int64_t ldc, int64_t begin, int64_t end) {
-  packed_rows(a, lda, b, bias, c, ldc, false, begin, end);
 }
 
 void sum_outer_products(const float* a, int64_t lda, const float* b, int64_t ldb, int64_t rows,

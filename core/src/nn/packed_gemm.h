@@ -1,6 +1,7 @@
 #pragma once
 // Matrix products against a weight packed once for many calls (internal to
-// libzoo_core: the GRUs' recurrence and training node, zoo::nn::linear).
+// libzoo_core: the GRUs' recurrence and training node; zoo::nn::linear's
+// layers run on oneDNN, onednn_matmul.h, docs/kernels.md).
 // Torch-free: rows of floats. Outputs must not overlap inputs (A and h are
 // read again after parts of C / out are written).
 //
@@ -59,11 +60,6 @@ PackedMatrix pack_gru_weight(const float* w_hh, int64_t hidden, bool bf16);
 // not rounded to bf16 as LibTorch's bf16 product is).
 void packed_gemm(const float* a, int64_t lda, const PackedMatrix& b, float* c, int64_t ldc,
                  bool accumulate, int64_t begin, int64_t end);
-// The same with C = A B + bias (bias [n] added to every row, inside the
-// tiles: no pass of its own over C); a null bias gives C = A B.
-void packed_gemm_bias(const float* a, int64_t lda, const PackedMatrix& b, const float* bias,
-                      float* c, int64_t ldc, int64_t begin, int64_t end);
-
 // C [m, n] (ldc) += A^T B = sum over rows r of A[r]^T B[r], for A [rows, m]
 // and B [rows, n] float rows lda / ldb apart (a weight gradient summed over
 // a batch's rows; neither is packed: both are read row by row). fp32.
