@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libboost-dev libboost-program-options-dev
   libtomlplusplus-dev libfmt-dev libgtest-dev libbenchmark-dev
   zlib1g-dev                         # reads the shipped .csv.gz samples
-  libdnnl-dev                        # oneDNN headers: build/bench/zoo_dnnl_bench (docs/kernels.md)
+  libdnnl-dev ocl-icd-opencl-dev     # oneDNN: zoo::nn::linear's products (its CMake config wants OpenCL's)
   libgloo-dev                        # the headers of c10d's Gloo process group (data-parallel training)
   python3-dev python3-pybind11 python3-torch python3-pytest  # the Python module (python/) and its suite
   "$@"
