@@ -4,7 +4,6 @@
 #include <dnnl.hpp>
 
 #include <algorithm>
-
 #include <map>
 #include <optional>
 #include <tuple>
@@ -23,8 +22,10 @@ tag tag_of(Layout l) {
   return l == Layout::kRows ? tag::ab : tag::ba;
 }
 
-// What makes one primitive: the shapes, the layouts, the epilogue.
-using Key = std::tuple<int64_t, int64_t, int64_t, int, int, bool, bool, bool>;
+// What makes one primitive: the shapes, the layouts, the epilogue, and the
+// OpenMP threads it was made for (oneDNN fixes them at creation; LibTorch's
+// thread count and SerialWhenSmall change them).
+using Key = std::tuple<int64_t, int64_t, int64_t, int, int, bool, bool, bool, int>;
 Key key_of(const Product& p) {
   return {p.m,
           p.k,
@@ -33,7 +34,8 @@ Key key_of(const Product& p) {
           static_cast<int>(p.b_layout),
           p.bias != nullptr,
           p.relu,
-          p.accumulate};
+          p.accumulate,
+          omp_get_max_threads()};
 }
 
 // One product's primitive and the memory objects it reads and writes
