@@ -45,4 +45,14 @@ struct TempDir {
   }
 };
 
+// A report without its "Wall time" section: the minutes differ from run to
+// run (a busy machine rounds 0.04 minutes of training up to 0.1), so tests
+// that compare whole reports compare the rest.
+inline std::string without_wall_time(const std::string& report) {
+  const auto begin = report.find("## Wall time");
+  if (begin == std::string::npos) return report;
+  const auto end = report.find("\n## ", begin);
+  return report.substr(0, begin) + (end == std::string::npos ? "" : report.substr(end + 1));
+}
+
 }  // namespace zoo::test

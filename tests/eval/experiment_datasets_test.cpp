@@ -115,7 +115,8 @@ TEST(ExperimentDatasets, OneReportWithRowsDatasetByHorizon) {
   fs::remove(out / "tiny-b/report.md");
   Result again = t.zoo("report " + out.string());
   ASSERT_EQ(again.code, 0) << again.err;
-  EXPECT_EQ(slurp(out / "report.md"), md);
+  EXPECT_EQ(zoo::test::without_wall_time(zoo::test::slurp(out / "report.md")),
+            zoo::test::without_wall_time(md));
   EXPECT_TRUE(fs::exists(out / "tiny-b/report.md"));
 }
 

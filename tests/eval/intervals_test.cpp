@@ -147,7 +147,8 @@ TEST(Intervals, EarlyStoppingCurvesWindowErrorsAndPairedDifferences) {
   // zoo report rebuilds the same report and intervals.
   fs::remove(out / "report.md"), fs::remove(out / "intervals.csv");
   ASSERT_EQ(t.zoo("report " + out.string()).code, 0);
-  EXPECT_EQ(slurp(out / "report.md"), md);
+  EXPECT_EQ(zoo::test::without_wall_time(zoo::test::slurp(out / "report.md")),
+            zoo::test::without_wall_time(md));
   EXPECT_EQ(slurp(out / "intervals.csv"), csv);
 }
 

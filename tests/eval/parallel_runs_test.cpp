@@ -19,15 +19,6 @@ using zoo::test::Result;
 using zoo::test::slurp;
 using zoo::test::Tiny;
 
-// A report without its "Wall time" section: the minutes differ from run to
-// run (a busy machine rounds 0.04 minutes of training up to 0.1).
-static std::string without_wall_time(const std::string& report) {
-  const auto begin = report.find("## Wall time");
-  if (begin == std::string::npos) return report;
-  const auto end = report.find("\n## ", begin);
-  return report.substr(0, begin) + (end == std::string::npos ? "" : report.substr(end + 1));
-}
-
 // --jobs N: the runs as child processes, a run after its stage_run; the
 // same numbers as one process (each run gets the same thread count), a
 // second run trains nothing, and a run that fails is named in one line.
@@ -54,7 +45,8 @@ stage_run = "giraffe"
   Result p = t.zoo("run " + experiment.string() + " --out " + parallel.string() + " --jobs 3");
   ASSERT_EQ(p.code, 0) << p.err;
   EXPECT_NE(p.out.find("## Wall time"), std::string::npos);
-  EXPECT_EQ(without_wall_time(p.out), without_wall_time(s.out));  // the report
+  EXPECT_EQ(zoo::test::without_wall_time(p.out),
+            zoo::test::without_wall_time(s.out));  // the report
   for (const char* run :
        {"cv-seed0", "cv-seed1", "giraffe-seed0", "giraffe-seed1", "rhino-seed0", "rhino-seed1"}) {
     EXPECT_EQ(slurp(parallel / run / "metrics.json"), slurp(serial / run / "metrics.json")) << run;

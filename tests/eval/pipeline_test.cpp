@@ -136,7 +136,8 @@ TEST(Pipeline, RunTrainsEvaluatesReportsAndIsRepeatable) {
   fs::remove(out / "tables.tex");
   Result rebuilt = t.zoo("report " + out.string());
   ASSERT_EQ(rebuilt.code, 0) << rebuilt.err;
-  EXPECT_EQ(slurp(out / "report.md"), report);
+  EXPECT_EQ(zoo::test::without_wall_time(zoo::test::slurp(out / "report.md")),
+            zoo::test::without_wall_time(report));
   EXPECT_TRUE(fs::exists(out / "results.csv"));
   EXPECT_EQ(slurp(out / "tables.tex"), tex);
   EXPECT_EQ(slurp(out / "rmse-point.svg"), figure);

@@ -94,7 +94,8 @@ TEST(Published, FiguresSitBesideTheirColumnWithTheDifference) {
   fs::remove(out / "report.md");
   Result again = run_zoo("report " + out.string() + " --quiet");
   ASSERT_EQ(again.code, 0) << again.err;
-  EXPECT_EQ(slurp(out / "report.md"), md);
+  EXPECT_EQ(zoo::test::without_wall_time(zoo::test::slurp(out / "report.md")),
+            zoo::test::without_wall_time(md));
   EXPECT_EQ(slurp(out / "tables.tex"), tex);
 }
 
@@ -140,7 +141,8 @@ values = [0.2, 0.8]
   // zoo report rebuilds the same from the manifest.
   fs::remove(out / "report.md");
   ASSERT_EQ(run_zoo("report " + out.string() + " --quiet").code, 0);
-  EXPECT_EQ(slurp(out / "report.md"), md);
+  EXPECT_EQ(zoo::test::without_wall_time(zoo::test::slurp(out / "report.md")),
+            zoo::test::without_wall_time(md));
 }
 
 TEST(Published, BadFilesAreOneLineErrorsNamingTheKey) {

@@ -241,7 +241,8 @@ TEST(Sweep, SeedsRepeatEveryRunAndTheReportShowsMeanAndStd) {
   const std::string log = zoo::test::slurp(out / "v-encoder_hidden=4-seed1" / "train.log");
   ASSERT_EQ(run().code, 0);
   EXPECT_EQ(zoo::test::slurp(out / "v-encoder_hidden=4-seed1" / "train.log"), log);
-  EXPECT_EQ(zoo::test::slurp(out / "report.md"), report);
+  EXPECT_EQ(zoo::test::without_wall_time(zoo::test::slurp(out / "report.md")),
+            zoo::test::without_wall_time(report));
 
   fs::path twice =
       dir.write("twice.toml",
