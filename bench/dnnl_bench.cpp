@@ -235,6 +235,98 @@ void dnnl_gru_step(benchmark::State& state, bool bf16) {
   set_rate(state, 6.0 * R * H * (I + H));
 }
 
+// The GRU backward's two products a block of kGruBlock rows at a time, as
+// gru_projected.cpp runs them while the block is in a thread's cache:
+// d h_{t-1} [48, H] += dgh [48, 3H] W_hh [3H, H], and the thread's own
+// dW_hh [3H, H] += dgh^T h_{t-1}. zoo: packed_gemm and sum_outer_products;
+// oneDNN: a matmul primitive each, accumulating (sum post-op), made once,
+// W_hh reordered once, run on each OpenMP thread with its own stream.
+// fp32; R a multiple of 48 (blocks of the whole rows, shared by both).
+constexpr int64_t kGruBlock = 48;
+
+void zoo_gru_backward_blocks(benchmark::State& state) {
+  if (!zoo_kernels(state, false)) return;
+  const int64_t R = state.range(0), H = state.range(1), G = 3 * H;
+  auto dgh = torch::randn({R, G}), h = torch::randn({R, H}), next = torch::zeros({R, H});
+  auto w_hh = torch::randn({G, H});
+  const auto wp = kz::pack_matrix(w_hh.data_ptr<float>(), G, H, H, 1, false);
+  auto sums = torch::zeros({at::get_num_threads(), G, H});
+  for (auto _ : state) {
+    at::parallel_for(0, R / kGruBlock, 1, [&](int64_t b, int64_t e) {
+      float* sum = sums[at::get_thread_num()].data_ptr<float>();
+      for (int64_t r0 = b * kGruBlock; r0 < e * kGruBlock; r0 += kGruBlock) {
+        const float* d = dgh.data_ptr<float>() + r0 * G;
+        kz::packed_gemm(d, G, wp, next.data_ptr<float>() + r0 * H, H, true, 0, kGruBlock);
+        kz::sum_outer_products(d, G, h.data_ptr<float>() + r0 * H, H, kGruBlock, G, H, sum, H);
+      }
+    });
+    benchmark::DoNotOptimize(sums.data_ptr());
+  }
+  set_rate(state, 4.0 * R * G * H);
+}
+
+void dnnl_gru_backward_blocks(benchmark::State& state) {
+  const int64_t R = state.range(0), H = state.range(1), G = 3 * H, B = kGruBlock;
+  auto& eng = engine();
+  auto dgh = torch::randn({R, G}), h = torch::randn({R, H}), next = torch::zeros({R, H});
+  auto w_hh = torch::randn({G, H});
+  const int threads = at::get_num_threads();
+  auto sums = torch::zeros({threads, G, H});
+  dnnl::post_ops accumulate;
+  accumulate.append_sum(1.0f);
+  dnnl::primitive_attr attr;
+  attr.set_post_ops(accumulate);
+  // Each thread its own scratchpad: the library's one is shared.
+  attr.set_scratchpad_mode(dnnl::scratchpad_mode::user);
+  const dnnl::memory::desc dgh_md({B, G}, dt::f32, tag::ab), dght_md({G, B}, dt::f32, tag::ba),
+      w_md({G, H}, dt::f32, tag::any), rows_md({B, H}, dt::f32, tag::ab),
+      sum_md({G, H}, dt::f32, tag::ab);
+  dnnl::matmul::primitive_desc data_pd(dnnl::matmul::desc(dgh_md, w_md, rows_md), attr, eng);
+  dnnl::matmul::primitive_desc weight_pd(dnnl::matmul::desc(dght_md, rows_md, sum_md), attr, eng);
+  dnnl::matmul data_product(data_pd), weight_product(weight_pd);
+  dnnl::stream once(eng);
+  dnnl::memory w_user({{G, H}, dt::f32, tag::ab}, eng, w_hh.data_ptr<float>());
+  dnnl::memory w_packed(data_pd.weights_desc(), eng);
+  dnnl::reorder(w_user, w_packed).execute(once, w_user, w_packed);
+  once.wait();
+  // Per thread: a stream, and memory objects whose data handles move block by block.
+  struct Thread {
+    dnnl::stream s;
+    dnnl::memory dgh, dght, h, next, sum, data_scratch, weight_scratch;
+  };
+  std::vector<Thread> t;
+  for (int i = 0; i < threads; ++i)
+    t.push_back({dnnl::stream(eng), dnnl::memory(dgh_md, eng, nullptr),
+                 dnnl::memory(dght_md, eng, nullptr), dnnl::memory(rows_md, eng, nullptr),
+                 dnnl::memory(rows_md, eng, nullptr),
+                 dnnl::memory(sum_md, eng, sums[i].data_ptr<float>()),
+                 dnnl::memory(data_pd.scratchpad_desc(), eng),
+                 dnnl::memory(weight_pd.scratchpad_desc(), eng)});
+  for (auto _ : state) {
+    at::parallel_for(0, R / B, 1, [&](int64_t b, int64_t e) {
+      Thread& m = t[at::get_thread_num()];
+      for (int64_t r0 = b * B; r0 < e * B; r0 += B) {
+        float* d = dgh.data_ptr<float>() + r0 * G;
+        m.dgh.set_data_handle(d), m.dght.set_data_handle(d);
+        m.h.set_data_handle(h.data_ptr<float>() + r0 * H);
+        m.next.set_data_handle(next.data_ptr<float>() + r0 * H);
+        data_product.execute(m.s, {{DNNL_ARG_SRC, m.dgh},
+                                   {DNNL_ARG_WEIGHTS, w_packed},
+                                   {DNNL_ARG_DST, m.next},
+                                   {DNNL_ARG_SCRATCHPAD, m.data_scratch}});
+        weight_product.execute(m.s, {{DNNL_ARG_SRC, m.dght},
+                                     {DNNL_ARG_WEIGHTS, m.h},
+                                     {DNNL_ARG_DST, m.sum},
+                                     {DNNL_ARG_SCRATCHPAD, m.weight_scratch}});
+      }
+      m.s.wait();
+    });
+    benchmark::DoNotOptimize(sums.data_ptr());
+  }
+  state.SetLabel(weight_pd.impl_info_str());
+  set_rate(state, 4.0 * R * G * H);
+}
+
 void zoo_fp32(benchmark::State& s) {
   zoo_forward(s, false);
 }
@@ -357,6 +449,11 @@ void gru_steps(benchmark::internal::Benchmark* b) {
       ->Args({180, 64})
       ->Unit(benchmark::kMicrosecond);
 }
+// Rows x hidden of the GRU backward: RHINO's second stage at b 64 and b 1,
+// GIRAFFE's GRUs at b 64 (rows a multiple of 48).
+void gru_backward_blocks(benchmark::internal::Benchmark* b) {
+  b->Args({11520, 64})->Args({192, 64})->Args({1728, 128})->Unit(benchmark::kMicrosecond);
+}
 BENCHMARK(zoo_fp32)->Apply(products);
 BENCHMARK(dnnl_fp32)->Apply(products);
 BENCHMARK(torch_fp32)->Apply(products);
@@ -377,6 +474,8 @@ BENCHMARK(zoo_gru_fp32)->Apply(gru_steps);
 BENCHMARK(dnnl_gru_fp32)->Apply(gru_steps);
 BENCHMARK(zoo_gru_bf16)->Apply(gru_steps);
 BENCHMARK(dnnl_gru_bf16)->Apply(gru_steps);
+BENCHMARK(zoo_gru_backward_blocks)->Apply(gru_backward_blocks);
+BENCHMARK(dnnl_gru_backward_blocks)->Apply(gru_backward_blocks);
 
 }  // namespace
 
