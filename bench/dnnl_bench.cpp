@@ -240,8 +240,9 @@ void dnnl_gru_step(benchmark::State& state, bool bf16) {
 // d h_{t-1} [48, H] += dgh [48, 3H] W_hh [3H, H], and the thread's own
 // dW_hh [3H, H] += dgh^T h_{t-1}. zoo: packed_gemm and sum_outer_products;
 // oneDNN: a matmul primitive each, accumulating (sum post-op), made once,
-// W_hh reordered once, run on each OpenMP thread with its own stream.
-// fp32; R a multiple of 48 (blocks of the whole rows, shared by both).
+// W_hh reordered once, run on each OpenMP thread with its own stream and
+// scratchpad. fp32; R a multiple of 48 (blocks of the whole rows, shared
+// by both).
 constexpr int64_t kGruBlock = 48;
 
 void zoo_gru_backward_blocks(benchmark::State& state) {
@@ -276,7 +277,8 @@ void dnnl_gru_backward_blocks(benchmark::State& state) {
   accumulate.append_sum(1.0f);
   dnnl::primitive_attr attr;
   attr.set_post_ops(accumulate);
-  // Each thread its own scratchpad: the library's one is shared.
+  // The caller's scratchpads, one a thread: with oneDNN's own the same
+  // calls ran 1.8x slower (docs/kernels.md).
   attr.set_scratchpad_mode(dnnl::scratchpad_mode::user);
   const dnnl::memory::desc dgh_md({B, G}, dt::f32, tag::ab), dght_md({G, B}, dt::f32, tag::ba),
       w_md({G, H}, dt::f32, tag::any), rows_md({B, H}, dt::f32, tag::ab),
