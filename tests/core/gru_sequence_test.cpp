@@ -217,39 +217,4 @@ TEST(GruSequence, LastHiddenTrainsUnderBf16Autocast) {
   }
 }
 
-// Under bf16 autocast a layer before the GRU hands it bf16 rows: the
-// training node still takes the projected path (which rounds its rows to
-// bf16 itself) instead of LibTorch's input product and gru_sequence, and
-// the gradient reaches the bf16 input within bf16's rounding of fp32's.
-TEST(GruSequence, LastHiddenTakesBf16InputsOnTheProjectedPath) {
-  torch::manual_seed(26);
-  torch::nn::GRU gru(torch::nn::GRUOptions(8, 32).batch_first(true));
-  auto x = torch::randn({40, 6, 8}).to(torch::kBFloat16).to(torch::kFloat);  // bf16-exact
-  auto up = torch::randn({40, 32});
-  auto run = [&](zoo::Precision precision, torch::ScalarType input) {
-    for (auto& p : gru->parameters())
-      p.mutable_grad() = torch::Tensor();
-    auto x1 = x.to(input).clone().requires_grad_();  // a leaf of its own
-    torch::Tensor out;
-    {
-      zoo::PrecisionScope scope(precision);
-      out = zoo::nn::gru_last_hidden(*gru, x1);
-      (out * up).sum().backward();
-    }
-    return std::make_pair(
-        out, std::vector<torch::Tensor>{out.detach().to(torch::kFloat), x1.grad().to(torch::kFloat),
-                                        gru->all_weights()[1].grad().clone()});
-  };
-  auto [fp32_out, fp32] = run(zoo::Precision::kFloat32, torch::kFloat);
-  auto [bf16_out, bf16] = run(zoo::Precision::kBFloat16, torch::kBFloat16);
-  if (zoo::nn::kernel::packed_products_supported(true)) {
-    EXPECT_TRUE(graph_has(bf16_out, "GruProjected"));
-  }
-  for (std::size_t i = 0; i < fp32.size(); ++i) {
-    EXPECT_TRUE(torch::isfinite(bf16[i]).all().item<bool>()) << i;
-    const double scale = fp32[i].abs().max().item<double>();
-    EXPECT_LT(max_diff(bf16[i], fp32[i]), 0.05 * scale) << i;
-  }
-}
-
 }  // namespace

@@ -76,11 +76,14 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
   auto w_ih = weights[0].t();
   torch::Tensor w_hh;  // W_hh^T, cast for autocast when first needed
   if (records_any_grad({x, weights[0], weights[1], weights[2], weights[3]})) {  // training
-    // Under bf16 autocast x arrives in bf16: the projected node rounds its
-    // rows to bf16 inside the products itself, so give it float rows.
-    const auto x_float = x.scalar_type() == torch::kBFloat16 ? x.to(torch::kFloat) : x;
-    if (internal::projected_fits(x_float, weights))
-      return internal::gru_projected_last(x_float, weights);
+    // bf16 x (a layer under bf16 autocast) takes LibTorch's input product
+    // and gru_sequence. Handing the projected node x.to(float) instead made
+    // GIRAFFE's bf16 step 1.54 -> 1.33 ms a window, but RHINO's full-bf16
+    // training then stopped 4 times in about 70 epochs with std::bad_alloc
+    // inside LibTorch's bf16 matmul (oneDNN 2.6.3 brgemm_kernel_create),
+    // against none in 100 without it. Cause not found (plugins/rhino/
+    // README.md, "Training in bf16").
+    if (internal::projected_fits(x, weights)) return internal::gru_projected_last(x, weights);
     auto x_steps = x.transpose(0, 1).reshape({T * R, I});  // time-major
     auto gi = torch::addmm(weights[2], x_steps, w_ih).view({T, R, 3 * H});
     auto h0 = torch::zeros({R, H}, x.options().dtype(torch::kFloat));
