@@ -79,10 +79,10 @@ torch::Tensor gru_last_hidden(torch::nn::GRUImpl& gru, const torch::Tensor& x) {
     // bf16 x (a layer under bf16 autocast) takes LibTorch's input product
     // and gru_sequence. Handing the projected node x.to(float) instead made
     // GIRAFFE's bf16 step 1.54 -> 1.33 ms a window, but RHINO's full-bf16
-    // training then stopped 4 times in about 70 epochs with std::bad_alloc
-    // inside LibTorch's bf16 matmul (oneDNN 2.6.3 brgemm_kernel_create),
-    // against none in 100 without it. Cause not found (plugins/rhino/
-    // README.md, "Training in bf16").
+    // training on US-101 then stopped 4 times in about 70 epochs with
+    // std::bad_alloc inside LibTorch's bf16 matmul (oneDNN 2.6.3
+    // brgemm_kernel_create), against none in 100 without it. (The ETH fold
+    // stops without it too: plugins/rhino/README.md, "Training in bf16".)
     if (internal::projected_fits(x, weights)) return internal::gru_projected_last(x, weights);
     auto x_steps = x.transpose(0, 1).reshape({T * R, I});  // time-major
     auto gi = torch::addmm(weights[2], x_steps, w_ih).view({T, R, 3 * H});
